@@ -1,0 +1,180 @@
+// Typed configuration read from YAML. Every section is a plain struct with defaults and a
+// `visit` template that lists its fields once; the reader, the writer and the printer are
+// visitors, so a field added to a struct is read, validated, written and printed everywhere.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cdas {
+
+// A config problem: names the source (file or --set), the key path and what was expected.
+// Command-line apps map it to exit status 2.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Allowed values for a field, with the words used in error messages.
+template <typename T>
+struct Constraint {
+  std::function<bool(const T&)> ok;
+  std::string expected;
+};
+
+Constraint<int> int_range(int lo, int hi);
+Constraint<std::int64_t> int64_range(std::int64_t lo, std::int64_t hi);
+Constraint<double> real_range(double lo, double hi, bool lo_open = false);
+Constraint<std::string> one_of(std::vector<std::string> choices);
+Constraint<bool> any_bool();
+Constraint<std::vector<std::string>> nonempty_list();
+
+struct GridConfig {
+  int rows = 1;
+  int cols = 16;
+  template <class V>
+  void visit(V& v) {
+    v.field("rows", rows, int_range(1, 1024));
+    v.field("cols", cols, int_range(1, 1024));
+  }
+};
+
+struct SensingConfig {
+  double sigma = 0.0625;  // observation noise standard deviation
+  int fov_depth = 3;      // wedge depth in cells (2, 4, 6 cells at depths 1, 2, 3)
+  template <class V>
+  void visit(V& v) {
+    v.field("sigma", sigma, real_range(0.0, 10.0, /*lo_open=*/true));
+    v.field("fov_depth", fov_depth, int_range(1, 64));
+  }
+};
+
+struct TargetsConfig {
+  int k = 1;
+  template <class V>
+  void visit(V& v) {
+    v.field("k", k, int_range(1, 1 << 20));
+  }
+};
+
+struct TeamConfig {
+  int agents = 1;
+  double p_drop = 0.0;   // probability that a teammate does not receive a broadcast
+  double delay_s = 0.0;  // communication delay in simulated seconds
+  template <class V>
+  void visit(V& v) {
+    v.field("agents", agents, int_range(1, 1024));
+    v.field("p_drop", p_drop, real_range(0.0, 1.0));
+    v.field("delay_s", delay_s, real_range(0.0, 1e9));
+  }
+};
+
+struct CostConfig {
+  double speed_mps = 1.0;
+  double cell_size_m = 1.0;
+  double sensing_s = 0.0;
+  template <class V>
+  void visit(V& v) {
+    v.field("speed_mps", speed_mps, real_range(0.0, 1e9, /*lo_open=*/true));
+    v.field("cell_size_m", cell_size_m, real_range(0.0, 1e9, /*lo_open=*/true));
+    v.field("sensing_s", sensing_s, real_range(0.0, 1e9));
+  }
+};
+
+struct RecoveryConfig {
+  std::string rule = "probability";  // probability: p_i > 1/2; relative: mean > max(mean)/2
+  template <class V>
+  void visit(V& v) {
+    v.field("rule", rule, one_of({"probability", "relative"}));
+  }
+};
+
+struct EigConfig {
+  std::string form = "gaussian";  // gaussian: sum of 1/2 log(1 + var/sigma^2); bernoulli: entropy drop of p_i
+  template <class V>
+  void visit(V& v) {
+    v.field("form", form, one_of({"gaussian", "bernoulli"}));
+  }
+};
+
+struct TsConfig {
+  std::string sampler = "bernoulli";  // bernoulli: per-cell Bernoulli(p_i); gaussian: posterior draw > 1/2
+  template <class V>
+  void visit(V& v) {
+    v.field("sampler", sampler, one_of({"bernoulli", "gaussian"}));
+  }
+};
+
+struct EvalConfig {
+  int trials = 20;
+  int max_measurements = 16;
+  std::vector<std::string> policies = {"eig", "ts", "random"};
+  std::string out_dir = "runs/eval";
+  bool plots = true;  // draw PNGs with /usr/bin/python3 + matplotlib when available
+  template <class V>
+  void visit(V& v) {
+    v.field("trials", trials, int_range(1, 1000000));
+    v.field("max_measurements", max_measurements, int_range(1, 1000000));
+    v.field("policies", policies, nonempty_list());
+    v.field("out_dir", out_dir, Constraint<std::string>{[](const std::string& s) { return !s.empty(); },
+                                                         "a non-empty path"});
+    v.field("plots", plots, any_bool());
+  }
+};
+
+struct Config {
+  std::int64_t seed = 0;
+  int threads = 0;  // 0 = all cores
+  GridConfig grid;
+  SensingConfig sensing;
+  TargetsConfig targets;
+  TeamConfig team;
+  CostConfig cost;
+  RecoveryConfig recovery;
+  EigConfig eig;
+  TsConfig ts;
+  EvalConfig eval;
+
+  // Where the values came from, for error messages ("configs/x.yaml" or "defaults").
+  std::string source = "defaults";
+
+  template <class V>
+  void visit(V& v) {
+    v.field("seed", seed, int64_range(0, INT64_MAX));
+    v.field("threads", threads, int_range(0, 4096));
+    v.section("grid", grid);
+    v.section("sensing", sensing);
+    v.section("targets", targets);
+    v.section("team", team);
+    v.section("cost", cost);
+    v.section("recovery", recovery);
+    v.section("eig", eig);
+    v.section("ts", ts);
+    v.section("eval", eval);
+  }
+
+  // Checks that involve several keys; throws ConfigError naming them.
+  void validate() const;
+  // Threads to use: `threads`, or all hardware threads when it is 0.
+  int resolved_threads() const;
+  // The resolved config as YAML that `--config` reads back to the same values.
+  std::string to_yaml() const;
+  // The resolved config as a JSON object (for results files).
+  std::string to_json() const;
+  // One line per key: "grid.rows = 1".
+  std::string to_string() const;
+};
+
+// Reads `path` (empty = defaults only), applies `overrides` ("key.path=yaml-value"), validates.
+// Throws ConfigError naming the file or the --set override, the key path and what was expected.
+Config load_config(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Reads a config from YAML text (for tests and for configs embedded in other files).
+Config parse_config(const std::string& yaml_text, const std::string& source_name,
+                    const std::vector<std::string>& overrides = {});
+
+}  // namespace cdas
