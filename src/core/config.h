@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <climits>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,7 @@ Constraint<double> real_range(double lo, double hi, bool lo_open = false);
 Constraint<std::string> one_of(std::vector<std::string> choices);
 Constraint<bool> any_bool();
 Constraint<std::vector<std::string>> nonempty_list();
+Constraint<std::string> nonempty_string(const std::string& what);
 
 struct GridConfig {
   int rows = 1;
@@ -120,8 +122,7 @@ struct EvalConfig {
     v.field("trials", trials, int_range(1, 1000000));
     v.field("max_measurements", max_measurements, int_range(1, 1000000));
     v.field("policies", policies, nonempty_list());
-    v.field("out_dir", out_dir, Constraint<std::string>{[](const std::string& s) { return !s.empty(); },
-                                                         "a non-empty path"});
+    v.field("out_dir", out_dir, nonempty_string("a non-empty path"));
     v.field("plots", plots, any_bool());
   }
 };

@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.18)
+project(cdas LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(CDAS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CDAS_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(CDAS_BUILD_APPS "Build the cdas command-line app (needs yaml-cpp, spdlog, CLI11)" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# core: config, logging, progress, files (no LibTorch, no Eigen).
+add_library(cdas_core STATIC
+  src/core/config.cpp
+  src/core/files.cpp
+  src/core/logging.cpp
+  src/core/progress.cpp)
+target_include_directories(cdas_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+target_link_libraries(cdas_core PUBLIC yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+
+# sim + search policies + evaluation: Eigen only.
+add_library(cdas_sim STATIC
+  src/sim/actions.cpp
+  src/sim/belief.cpp
+  src/sim/team.cpp
+  src/policies/registry.cpp
+  src/policies/random.cpp
+  src/policies/eig.cpp
+  src/policies/ts.cpp
+  src/eval/evaluate.cpp)
+target_link_libraries(cdas_sim PUBLIC cdas_core Eigen3::Eigen)
+
+if(CDAS_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  add_executable(cdas apps/cdas.cpp)
+  target_compile_definitions(cdas PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(cdas PRIVATE cdas_sim CLI11::CLI11)
+endif()
+
+if(CDAS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(CDAS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_sim bench/bench_sim.cpp)
+  target_link_libraries(bench_sim PRIVATE cdas_sim benchmark::benchmark)
+endif()

@@ -1,0 +1,340 @@
+#include "core/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <climits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "core/files.h"
+
+namespace cdas {
+
+namespace {
+
+std::string format_real(double x) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a float when read back
+  return s;
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
+  return out;
+}
+
+std::string show(const YAML::Node& v) {
+  if (v.IsNull()) return "null (no value)";
+  if (v.IsScalar()) return "'" + v.Scalar() + "'";
+  YAML::Emitter e;
+  e << YAML::Flow << v;
+  return std::string(e.c_str());
+}
+
+template <typename T>
+bool convert_node(const YAML::Node& v, T& out) {
+  if (!v.IsScalar()) return false;
+  try {
+    out = v.as<T>();
+    return true;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+bool convert_node(const YAML::Node& v, std::vector<std::string>& out) {
+  if (!v.IsSequence()) return false;
+  std::vector<std::string> items;
+  for (const auto& item : v) {
+    if (!item.IsScalar()) return false;
+    items.push_back(item.Scalar());
+  }
+  out = std::move(items);
+  return true;
+}
+
+// Reads fields from one YAML mapping, remembering which keys it knows so that the rest can be
+// reported as unknown.
+class Reader {
+ public:
+  Reader(YAML::Node node, std::string prefix, const std::string& source)
+      : node_(std::move(node)), prefix_(std::move(prefix)), source_(source) {}
+
+  template <typename T>
+  void field(const char* name, T& member, const Constraint<T>& c) {
+    known_.emplace_back(name);
+    const YAML::Node& cnode = node_;
+    const YAML::Node v = cnode[name];
+    if (!v) return;
+    T value{};
+    if (!convert_node(v, value) || !c.ok(value))
+      throw ConfigError(source_ + ": key '" + prefix_ + name + "': expected " + c.expected + ", got " + show(v));
+    member = value;
+  }
+
+  template <typename S>
+  void section(const char* name, S& s) {
+    known_.emplace_back(name);
+    const YAML::Node& cnode = node_;
+    const YAML::Node v = cnode[name];
+    if (!v) return;
+    if (!v.IsMap())
+      throw ConfigError(source_ + ": key '" + prefix_ + name + "': expected a section (a mapping of keys), got " +
+                        show(v));
+    Reader inner(v, prefix_ + name + ".", source_);
+    s.visit(inner);
+    inner.check_unknown();
+  }
+
+  void check_unknown() const {
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.Scalar();
+      if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
+        const std::string where =
+            prefix_.empty() ? "at the top level" : "in '" + prefix_.substr(0, prefix_.size() - 1) + "'";
+        throw ConfigError(source_ + ": unknown key '" + prefix_ + key + "'; known keys " + where + ": " +
+                          join(known_, ", "));
+      }
+    }
+  }
+
+ private:
+  YAML::Node node_;
+  std::string prefix_;
+  const std::string& source_;
+  std::vector<std::string> known_;
+};
+
+void apply_yaml(Config& cfg, const YAML::Node& root, const std::string& source) {
+  if (!root || root.IsNull()) return;
+  if (!root.IsMap()) throw ConfigError(source + ": expected a mapping of keys at the top level, got " + show(root));
+  Reader reader(root, "", source);
+  cfg.visit(reader);
+  reader.check_unknown();
+}
+
+void apply_override(Config& cfg, const std::string& text) {
+  const std::string source = "--set " + text;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(source + ": expected key=value, for example --set grid.rows=8");
+  const std::string key = text.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ": the value is not valid YAML: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw ConfigError(source + ": key '" + key + "' has an empty component");
+    parts.push_back(part);
+  }
+  // Wrap the value in fresh maps from the innermost key outwards (no node is reassigned, which
+  // avoids yaml-cpp's reference semantics on assignment).
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    YAML::Node wrapper(YAML::NodeType::Map);
+    wrapper[*it] = value;
+    value = wrapper;
+  }
+  apply_yaml(cfg, value, source);
+}
+
+class YamlWriter {
+ public:
+  explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
+  void field(const char* name, int& v, const Constraint<int>&) { out_ << YAML::Key << name << YAML::Value << v; }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&) {
+    out_ << YAML::Key << name << YAML::Value << v;
+  }
+  void field(const char* name, double& v, const Constraint<double>&) {
+    out_ << YAML::Key << name << YAML::Value << format_real(v);
+  }
+  void field(const char* name, bool& v, const Constraint<bool>&) {
+    out_ << YAML::Key << name << YAML::Value << (v ? "true" : "false");
+  }
+  void field(const char* name, std::string& v, const Constraint<std::string>&) {
+    out_ << YAML::Key << name << YAML::Value << YAML::DoubleQuoted << v;
+  }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&) {
+    out_ << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& s : v) out_ << s;
+    out_ << YAML::EndSeq;
+  }
+  template <typename S>
+  void section(const char* name, S& s) {
+    out_ << YAML::Key << name << YAML::Value << YAML::BeginMap;
+    s.visit(*this);
+    out_ << YAML::EndMap;
+  }
+
+ private:
+  YAML::Emitter& out_;
+};
+
+class JsonWriter {
+ public:
+  explicit JsonWriter(nlohmann::json& out) : out_(out) {}
+  template <typename T>
+  void field(const char* name, T& v, const Constraint<T>&) {
+    out_[name] = v;
+  }
+  template <typename S>
+  void section(const char* name, S& s) {
+    nlohmann::json inner = nlohmann::json::object();
+    JsonWriter w(inner);
+    s.visit(w);
+    out_[name] = std::move(inner);
+  }
+
+ private:
+  nlohmann::json& out_;
+};
+
+class LinePrinter {
+ public:
+  LinePrinter(std::ostringstream& out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
+  void field(const char* name, double& v, const Constraint<double>&) {
+    out_ << prefix_ << name << " = " << format_real(v) << "\n";
+  }
+  void field(const char* name, bool& v, const Constraint<bool>&) {
+    out_ << prefix_ << name << " = " << (v ? "true" : "false") << "\n";
+  }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&) {
+    out_ << prefix_ << name << " = [" << join(v, ", ") << "]\n";
+  }
+  template <typename T>
+  void field(const char* name, T& v, const Constraint<T>&) {
+    out_ << prefix_ << name << " = " << v << "\n";
+  }
+  template <typename S>
+  void section(const char* name, S& s) {
+    LinePrinter inner(out_, prefix_ + name + ".");
+    s.visit(inner);
+  }
+
+ private:
+  std::ostringstream& out_;
+  std::string prefix_;
+};
+
+}  // namespace
+
+Constraint<int> int_range(int lo, int hi) {
+  return {[lo, hi](const int& x) { return x >= lo && x <= hi; },
+          "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
+}
+
+Constraint<std::int64_t> int64_range(std::int64_t lo, std::int64_t hi) {
+  return {[lo, hi](const std::int64_t& x) { return x >= lo && x <= hi; },
+          "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
+}
+
+Constraint<double> real_range(double lo, double hi, bool lo_open) {
+  return {[lo, hi, lo_open](const double& x) { return (lo_open ? x > lo : x >= lo) && x <= hi; },
+          std::string("a number in ") + (lo_open ? "(" : "[") + format_real(lo) + ", " + format_real(hi) + "]"};
+}
+
+Constraint<std::string> one_of(std::vector<std::string> choices) {
+  const std::string words = "one of " + join(choices, ", ");
+  return {[choices = std::move(choices)](const std::string& s) {
+            return std::find(choices.begin(), choices.end(), s) != choices.end();
+          },
+          words};
+}
+
+Constraint<bool> any_bool() {
+  return {[](const bool&) { return true; }, "true or false"};
+}
+
+Constraint<std::vector<std::string>> nonempty_list() {
+  return {[](const std::vector<std::string>& v) { return !v.empty(); }, "a non-empty list of names, e.g. [eig, ts]"};
+}
+
+Constraint<std::string> nonempty_string(const std::string& what) {
+  return {[](const std::string& s) { return !s.empty(); }, what};
+}
+
+void Config::validate() const {
+  const long long n = static_cast<long long>(grid.rows) * grid.cols;
+  if (n < 2)
+    throw ConfigError(source + ": keys 'grid.rows' x 'grid.cols': expected at least 2 cells, got " +
+                      std::to_string(n));
+  if (targets.k > n)
+    throw ConfigError(source + ": key 'targets.k': expected at most grid.rows*grid.cols = " + std::to_string(n) +
+                      " targets, got " + std::to_string(targets.k));
+  std::set<std::string> seen;
+  for (const auto& p : eval.policies)
+    if (!seen.insert(p).second)
+      throw ConfigError(source + ": key 'eval.policies': policy '" + p + "' is listed twice");
+}
+
+int Config::resolved_threads() const {
+  if (threads > 0) return threads;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 0 ? static_cast<int>(hw) : 1;
+}
+
+std::string Config::to_yaml() const {
+  Config copy = *this;
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  YamlWriter w(out);
+  copy.visit(w);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string Config::to_json() const {
+  Config copy = *this;
+  nlohmann::json j = nlohmann::json::object();
+  JsonWriter w(j);
+  copy.visit(w);
+  return j.dump(2);
+}
+
+std::string Config::to_string() const {
+  Config copy = *this;
+  std::ostringstream out;
+  LinePrinter p(out, "");
+  copy.visit(p);
+  return out.str();
+}
+
+Config parse_config(const std::string& yaml_text, const std::string& source_name,
+                    const std::vector<std::string>& overrides) {
+  Config cfg;
+  cfg.source = source_name;
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source_name + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
+                      std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  apply_yaml(cfg, root, source_name);
+  for (const auto& o : overrides) apply_override(cfg, o);
+  cfg.validate();
+  return cfg;
+}
+
+Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  if (path.empty()) return parse_config("", "defaults", overrides);
+  std::string text;
+  try {
+    text = read_file(path);
+  } catch (const std::exception&) {
+    throw ConfigError(path + ": config file not found or not readable");
+  }
+  return parse_config(text, path, overrides);
+}
+
+}  // namespace cdas

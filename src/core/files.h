@@ -1,0 +1,38 @@
+// File helpers. Outputs are written to a temporary name beside the target and renamed into place,
+// so an interrupted run never leaves a half-written file under the real name.
+#pragma once
+
+#include <string>
+
+namespace cdas {
+
+// Writes `content` to `path` atomically (temporary file + rename). Creates parent directories.
+// Throws std::runtime_error naming the path on failure.
+void write_file_atomic(const std::string& path, const std::string& content);
+
+// Reads a whole file; throws std::runtime_error naming the path when it cannot be read.
+std::string read_file(const std::string& path);
+
+// A temporary path next to `path` ("<path>.tmp.<pid>") for writers that need a file name
+// (HDF5, torch::save); call commit() to rename it into place. The destructor removes an
+// uncommitted temporary file.
+class AtomicPath {
+ public:
+  explicit AtomicPath(std::string path);
+  ~AtomicPath();
+  AtomicPath(const AtomicPath&) = delete;
+  AtomicPath& operator=(const AtomicPath&) = delete;
+  const std::string& tmp() const { return tmp_; }
+  const std::string& target() const { return target_; }
+  void commit();
+
+ private:
+  std::string target_;
+  std::string tmp_;
+  bool committed_ = false;
+};
+
+// Creates a directory and its parents; throws naming the path on failure.
+void make_dirs(const std::string& path);
+
+}  // namespace cdas

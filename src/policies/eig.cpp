@@ -1,0 +1,87 @@
+#include "policies/eig.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/config.h"
+#include "policies/builtin.h"
+
+namespace cdas {
+
+namespace {
+double binary_entropy_from_log_odds(double z) {
+  // H(sigmoid(z)) in nats, stable for large |z|.
+  const double a = std::abs(z);
+  const double e = std::exp(-a);
+  const double log1pe = std::log1p(e);
+  const double p_small = e / (1.0 + e);  // the smaller of p, 1-p
+  return log1pe + p_small * a;
+}
+}  // namespace
+
+double EigPolicy::bernoulli_cell_gain(double log_odds, double sigma) {
+  // E over z ~ N(0,1) of H(sigmoid(lo + (beta - 1/2)/sigma^2 + z/sigma)) for beta in {0,1}, by
+  // the trapezoid rule on [-8, 8] (the integrand is smooth; the step resolves its width sigma).
+  const double p = 1.0 / (1.0 + std::exp(-log_odds));
+  const double shift = 0.5 / (sigma * sigma);
+  const double h = std::min(0.05, sigma / 2.0);
+  const int steps = static_cast<int>(std::ceil(16.0 / h));
+  const double dz = 16.0 / steps;
+  double e1 = 0, e0 = 0, wsum = 0;
+  for (int k = 0; k <= steps; ++k) {
+    const double z = -8.0 + k * dz;
+    const double w = std::exp(-0.5 * z * z) * ((k == 0 || k == steps) ? 0.5 : 1.0);
+    e1 += w * binary_entropy_from_log_odds(log_odds + shift + z / sigma);
+    e0 += w * binary_entropy_from_log_odds(log_odds - shift + z / sigma);
+    wsum += w;
+  }
+  const double expected_after = (p * e1 + (1.0 - p) * e0) / wsum;
+  return binary_entropy_from_log_odds(log_odds) - expected_after;
+}
+
+void EigPolicy::refresh(const KalmanBelief& belief) {
+  const int n = belief.cells();
+  if (static_cast<int>(gain_.size()) != n) {
+    gain_.assign(static_cast<size_t>(n), 0.0);
+    cached_var_.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
+  }
+  const double inv_s2 = 1.0 / (belief.sigma() * belief.sigma());
+  const auto& var = belief.var();
+  for (int i = 0; i < n; ++i) {
+    const size_t u = static_cast<size_t>(i);
+    if (var[i] == cached_var_[u]) continue;  // NaN never compares equal, so the first call fills all
+    cached_var_[u] = var[i];
+    gain_[u] = form_ == EigForm::kGaussian ? 0.5 * std::log1p(var[i] * inv_s2)
+                                           : bernoulli_cell_gain(belief.log_odds(i), belief.sigma());
+  }
+}
+
+double EigPolicy::score(const AgentView& view, int action) {
+  refresh(view.belief);
+  double s = 0;
+  for (int c : view.actions.cells(action)) s += gain_[static_cast<size_t>(c)];
+  return s;
+}
+
+int EigPolicy::decide(const AgentView& view, Rng& rng) {
+  refresh(view.belief);
+  ArgmaxTies best(rng);
+  const int count = view.actions.size();
+  const double* gain = gain_.data();
+  for (int a = 0; a < count; ++a) {
+    double s = 0;
+    for (int c : view.actions.cells(a)) s += gain[c];
+    best.offer(a, s);
+  }
+  return best.best();
+}
+
+void register_eig_policy(PolicyRegistry& registry) {
+  registry.add("eig", "greedy expected information gain (eig.form: gaussian | bernoulli)",
+               [](const PolicyContext& ctx) {
+                 return std::make_unique<EigPolicy>(ctx.config.eig.form == "bernoulli" ? EigForm::kBernoulli
+                                                                                       : EigForm::kGaussian);
+               });
+}
+
+}  // namespace cdas

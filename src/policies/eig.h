@@ -1,0 +1,31 @@
+// Greedy expected information gain, the behaviour policy of the training data.
+//   gaussian:  EIG(x) = sum_{i in FOV(x)} 1/2 log(1 + var_i / sigma^2)   (independent of y)
+//   bernoulli: EIG(x) = sum_{i in FOV(x)} H(p_i) - E_y[H(p_i | y)], y_i ~ N(beta_i, sigma^2)
+// Per-cell gains are cached and recomputed only for cells whose belief changed.
+#pragma once
+
+#include <vector>
+
+#include "policies/policy.h"
+
+namespace cdas {
+
+enum class EigForm { kGaussian, kBernoulli };
+
+class EigPolicy final : public Policy {
+ public:
+  explicit EigPolicy(EigForm form) : form_(form) {}
+  int decide(const AgentView& view, Rng& rng) override;
+  // The score the policy maximises, for tests and for labelling.
+  double score(const AgentView& view, int action);
+  // Per-cell gain of one more look (exposed for tests).
+  static double bernoulli_cell_gain(double log_odds, double sigma);
+
+ private:
+  void refresh(const KalmanBelief& belief);
+  EigForm form_;
+  std::vector<double> gain_;
+  std::vector<double> cached_var_;
+};
+
+}  // namespace cdas

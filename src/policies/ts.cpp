@@ -1,0 +1,66 @@
+#include "policies/ts.h"
+
+#include <cmath>
+
+#include "core/config.h"
+#include "policies/builtin.h"
+
+namespace cdas {
+
+namespace {
+inline double cell_score(double beta, double mean, double var, double sigma2) {
+  const double g = var / (var + sigma2);
+  const double d = beta - mean;
+  return (2.0 * g - g * g) * d * d - g * g * sigma2;
+}
+}  // namespace
+
+void TsPolicy::sample(const KalmanBelief& belief, Rng& rng, std::vector<double>& out) const {
+  const int n = belief.cells();
+  out.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    if (sampler_ == TsSampler::kBernoulli) {
+      out[static_cast<size_t>(i)] = rng.bernoulli(belief.probability(i)) ? 1.0 : 0.0;
+    } else {
+      const double draw = belief.mean()[i] + std::sqrt(belief.var()[i]) * rng.normal();
+      out[static_cast<size_t>(i)] = draw > 0.5 ? 1.0 : 0.0;
+    }
+  }
+}
+
+double TsPolicy::score(const ActionTable& actions, const KalmanBelief& belief, const std::vector<double>& sample,
+                       int action) {
+  const double s2 = belief.sigma() * belief.sigma();
+  double s = 0;
+  for (int c : actions.cells(action))
+    s += cell_score(sample[static_cast<size_t>(c)], belief.mean()[c], belief.var()[c], s2);
+  return s;
+}
+
+int TsPolicy::decide(const AgentView& view, Rng& rng) {
+  const KalmanBelief& b = view.belief;
+  sample(b, rng, sample_);
+  const int n = b.cells();
+  const double s2 = b.sigma() * b.sigma();
+  cell_score_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i)
+    cell_score_[static_cast<size_t>(i)] = cell_score(sample_[static_cast<size_t>(i)], b.mean()[i], b.var()[i], s2);
+  ArgmaxTies best(rng);
+  const double* cs = cell_score_.data();
+  for (int a = 0; a < view.actions.size(); ++a) {
+    double s = 0;
+    for (int c : view.actions.cells(a)) s += cs[c];
+    best.offer(a, s);
+  }
+  return best.best();
+}
+
+void register_ts_policy(PolicyRegistry& registry) {
+  registry.add("ts", "Thompson sampling with the closed-form expected squared error (ts.sampler)",
+               [](const PolicyContext& ctx) {
+                 return std::make_unique<TsPolicy>(ctx.config.ts.sampler == "gaussian" ? TsSampler::kGaussian
+                                                                                       : TsSampler::kBernoulli);
+               });
+}
+
+}  // namespace cdas

@@ -1,0 +1,95 @@
+// Event-driven, asynchronous team search in simulated seconds. Each agent's action ends after
+// its travel and sensing time; it then broadcasts (x, y), each teammate receives it with
+// probability 1 - p_drop after delay_s, and the agent decides its next action at once from its
+// own belief, never waiting. T counts team measurements. A single agent is the J = 1 case.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/rng.h"
+#include "policies/policy.h"
+#include "sim/actions.h"
+#include "sim/belief.h"
+#include "sim/cost.h"
+
+namespace cdas {
+
+struct Config;
+
+// The hidden truth of one trial and where the agents start.
+struct Scenario {
+  std::vector<int> targets;          // k distinct cells
+  std::vector<std::uint8_t> truth;   // beta as {0,1}, length n
+  std::vector<int> starts;           // one cell per agent
+};
+
+Scenario sample_scenario(const Grid& grid, int k, int agents, Rng& rng);
+
+struct TeamSettings {
+  double sigma = 0.0625;
+  RecoveryRule rule = RecoveryRule::kProbability;
+  CostModel cost;
+  int agents = 1;
+  double p_drop = 0.0;
+  double delay_s = 0.0;
+
+  static TeamSettings from_config(const Config& config);
+};
+
+// One completed measurement, as the observer sees it. The pointers are valid only during the
+// callback; copy what you keep.
+struct StepRecord {
+  int t = 0;              // team measurement index, from 0
+  int agent = 0;
+  double time_s = 0;      // completion time
+  int action = 0;
+  int from_cell = 0;      // where the agent was when it decided
+  CellSpan cells;
+  const double* y = nullptr;
+  const KalmanBelief* agent_belief = nullptr;  // after its own update
+  const KalmanBelief* team_belief = nullptr;   // pooled over all team measurements so far
+  bool recovered = false;                      // full recovery of the pooled estimate
+  double travel_s = 0;
+  double sensing_s = 0;
+  double agent_cost_s = 0;  // that agent's total so far
+  double team_cost_s = 0;   // sum over the team's completed actions
+  double decision_s = 0;    // wall time the policy took to choose this action
+};
+
+class TeamObserver {
+ public:
+  virtual ~TeamObserver() = default;
+  // Before an action starts: the deciding agent's view and its choice.
+  virtual void on_decision(const AgentView& /*view*/, int /*action*/) {}
+  virtual void on_measurement(const StepRecord& /*step*/) {}
+};
+
+struct EpisodeResult {
+  std::vector<std::uint8_t> recovered;  // index T = 0..max: pooled full recovery after T measurements
+  std::vector<double> team_cost_s;      // index T: total team cost of the first T measurements
+  std::vector<double> decision_s;       // wall time of every decision
+  int first_recovery = -1;              // smallest T with recovery, or -1
+  double cost_to_recovery_s = -1;       // team_cost_s at first_recovery, or -1
+};
+
+class TeamSimulator {
+ public:
+  TeamSimulator(const ActionTable& actions, TeamSettings settings);
+
+  // Runs until `max_measurements` team measurements. policies[j] drives agent j; `seed` fixes
+  // every random stream of the episode (observation noise, message drops, policy draws).
+  EpisodeResult run(const Scenario& scenario, const std::vector<Policy*>& policies, int max_measurements,
+                    std::uint64_t seed, TeamObserver* observer = nullptr) const;
+
+  const TeamSettings& settings() const { return settings_; }
+
+ private:
+  const ActionTable& actions_;
+  TeamSettings settings_;
+};
+
+// Seeded streams of an episode; also used by tools that replay parts of one.
+enum class Stream : std::uint64_t { kPolicy = 1, kObservation = 2, kComms = 3, kScenario = 4 };
+
+}  // namespace cdas
