@@ -242,22 +242,22 @@ void write_evaluation(const Config& config, const std::vector<PolicySummary>& su
 
 std::string summary_table(const Config& config, const std::vector<PolicySummary>& summaries) {
   std::ostringstream out;
-  char buf[256];
   out << "| policy | recovered | measurements to recovery | cost to recovery (s) | recovery at T=" << config.eval.max_measurements
       << " | decision mean / p95 (us) |\n";
   out << "|---|---|---|---|---|---|\n";
+  auto pm = [](double mean, double se) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.2f ± %.2f", mean, se);
+    return std::string(buf);
+  };
   for (const auto& s : summaries) {
-    auto pm = [&](const Stat& st) {
-      if (st.count == 0) return std::string("-");
-      std::snprintf(buf, sizeof buf, "%.2f ± %.2f", st.mean, st.se);
-      return std::string(buf);
-    };
-    std::snprintf(buf, sizeof buf, "%.2f ± %.2f", s.recovery_mean.back(), s.recovery_se.back());
-    const std::string final_rate = buf;
-    std::snprintf(buf, sizeof buf, "%.1f / %.1f", s.decision_mean_s * 1e6, s.decision_p95_s * 1e6);
+    const auto& m = s.measurements_to_recovery;
+    const auto& c = s.cost_to_recovery;
+    char timing[64];
+    std::snprintf(timing, sizeof timing, "%.1f / %.1f", s.decision_mean_s * 1e6, s.decision_p95_s * 1e6);
     out << "| " << s.policy << " | " << s.recovered_trials << "/" << s.first_recovery.size() << " | "
-        << pm(s.measurements_to_recovery) << " | " << pm(s.cost_to_recovery) << " | " << final_rate << " | " << buf
-        << " |\n";
+        << (m.count ? pm(m.mean, m.se) : "-") << " | " << (c.count ? pm(c.mean, c.se) : "-") << " | "
+        << pm(s.recovery_mean.back(), s.recovery_se.back()) << " | " << timing << " |\n";
   }
   return out.str();
 }

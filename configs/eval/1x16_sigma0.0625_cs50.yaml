@@ -1,0 +1,14 @@
+# 1x16 grid, sigma = 0.0625, k = 1 target(s), J = 1 agent(s), sensing time c_s = 50 s.
+seed: 0
+threads: 0  # 0 = all cores
+grid: {rows: 1, cols: 16}
+sensing: {sigma: 0.0625, fov_depth: 3}
+targets: {k: 1}
+team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
+cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 50}
+recovery: {rule: probability}
+eval:
+  trials: 20
+  max_measurements: 20
+  policies: [eig, ts, random]
+  out_dir: runs/eval/1x16_sigma0.0625_cs50
