@@ -44,6 +44,7 @@ add_library(cdas_sim STATIC
   src/policies/random.cpp
   src/policies/eig.cpp
   src/policies/ts.cpp
+  src/policies/cast.cpp
   src/eval/evaluate.cpp)
 target_link_libraries(cdas_sim PUBLIC cdas_core Eigen3::Eigen)
 

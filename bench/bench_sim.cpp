@@ -2,6 +2,7 @@
 // Target: >= 100,000 EIG decisions/s on 8x8 on one core.
 #include <benchmark/benchmark.h>
 
+#include "policies/cast.h"
 #include "policies/eig.h"
 #include "policies/ts.h"
 #include "sim/team.h"
@@ -74,8 +75,30 @@ void BM_EpisodeEig8x8(benchmark::State& state) {
   state.counters["episodes/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// CAST at the paper's settings: depth 2, 5000 rollouts on 1x16 and 25000 on 8x8 (args: rows,
+// cols, rollouts), from a belief a few measurements into an episode.
+void BM_CastDecision(benchmark::State& state) {
+  const ActionTable t(Grid{static_cast<int>(state.range(0)), static_cast<int>(state.range(1))}, 3);
+  KalmanBelief b(t.grid().cells(), 0.0625);
+  Rng rng(4);
+  std::vector<double> y(static_cast<size_t>(t.max_cells()), 0.0);
+  for (int k = 0; k < 3; ++k) b.update(t.cells(static_cast<int>(rng.below(static_cast<std::uint64_t>(t.size())))), y.data());
+  CostModel cost;
+  CastOptions o;
+  o.depth = 2;
+  o.rollouts = static_cast<int>(state.range(2));
+  CastPolicy p(o);
+  for (auto _ : state) {
+    const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
+    benchmark::DoNotOptimize(p.decide(v, rng));
+  }
+  state.counters["rollouts/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * o.rollouts, benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
+BENCHMARK(BM_CastDecision)->Args({1, 16, 5000})->Args({8, 8, 25000})->Args({16, 16, 25000})->Args({32, 32, 25000})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EigGaussianDecision)->Arg(8)->Arg(32);
 BENCHMARK(BM_EigBernoulliDecision)->Arg(8)->Arg(32);
 BENCHMARK(BM_TsDecision)->Arg(8)->Arg(32);

@@ -7,8 +7,9 @@ targets: {k: 1}
 team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
 recovery: {rule: probability}
+cast: {depth: 2, rollouts: 5000, root: uniform}  # the paper's CAST settings
 eval:
   trials: 20
   max_measurements: 30
-  policies: [eig, ts, random]
+  policies: [eig, ts, cast, random]
   out_dir: runs/eval/1x16_sigma0.2

@@ -7,8 +7,9 @@ targets: {k: 4}
 team: {agents: 3, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 50}
 recovery: {rule: probability}
+cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
 eval:
   trials: 10
   max_measurements: 60
-  policies: [eig, ts, random]
+  policies: [eig, ts, cast, random]
   out_dir: runs/eval/8x8_J3k4_sigma0.0625_cs50

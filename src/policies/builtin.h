@@ -7,4 +7,5 @@ namespace cdas {
 void register_random_policy(PolicyRegistry& registry);
 void register_eig_policy(PolicyRegistry& registry);
 void register_ts_policy(PolicyRegistry& registry);
+void register_cast_policy(PolicyRegistry& registry);
 }  // namespace cdas

@@ -62,7 +62,7 @@ class PolicyRegistry {
   std::map<std::string, Entry> entries_;
 };
 
-// random, eig, ts (the policies that need only the simulator).
+// random, eig, ts, cast (the policies that need only the simulator).
 void register_search_policies(PolicyRegistry& registry);
 
 // Argmax over actions with uniform random tie-breaking (ties within a relative 1e-12), in one

@@ -36,5 +36,6 @@ void register_search_policies(PolicyRegistry& registry) {
   register_random_policy(registry);
   register_eig_policy(registry);
   register_ts_policy(registry);
+  register_cast_policy(registry);
 }
 }  // namespace cdas
