@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(cdas LANGUAGES CXX)
+project(cdas LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -48,11 +48,20 @@ add_library(cdas_sim STATIC
   src/eval/evaluate.cpp)
 target_link_libraries(cdas_sim PUBLIC cdas_core Eigen3::Eigen)
 
+# episodes: HDF5 files, reward labels, generation (no LibTorch).
+find_package(HDF5 REQUIRED COMPONENTS C)
+add_library(cdas_data STATIC
+  datasets/h5.cpp
+  datasets/episodes.cpp
+  datasets/labels.cpp
+  datasets/generate.cpp)
+target_link_libraries(cdas_data PUBLIC cdas_sim hdf5::hdf5)
+
 if(CDAS_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_executable(cdas apps/cdas.cpp)
   target_compile_definitions(cdas PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(cdas PRIVATE cdas_sim CLI11::CLI11)
+  target_link_libraries(cdas PRIVATE cdas_sim cdas_data CLI11::CLI11)
 endif()
 
 if(CDAS_BUILD_TESTS)

@@ -11,6 +11,8 @@
 #include "core/config.h"
 #include "core/files.h"
 #include "core/logging.h"
+#include "datasets/episodes.h"
+#include "datasets/generate.h"
 #include "eval/evaluate.h"
 #include "policies/policy.h"
 
@@ -65,6 +67,32 @@ int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_co
   return 0;
 }
 
+int run_generate(const CommonOptions& o, const std::string& shard, const std::string& out) {
+  const cdas::Config config = cdas::load_config(o.config_path, o.overrides);
+  cdas::GenerateOptions options;
+  if (!shard.empty()) cdas::parse_shard(shard, options.shard_index, options.shard_count);
+  options.out = out;
+  spdlog::info("generate: {} episodes x {} steps of '{}' on {}x{}, sigma {}, {} label samples, shard {}/{}, {} threads",
+               config.data.episodes, config.data.steps, config.data.policy, config.grid.rows, config.grid.cols,
+               config.sensing.sigma, config.data.label_samples, options.shard_index, options.shard_count,
+               config.resolved_threads());
+  const auto registry = make_registry();
+  const auto s = cdas::generate_episodes(config, registry, options);
+  spdlog::info("wrote {} (episodes {}..{}) in {:.1f} s ({:.0f} episodes/s); mean reward label {:.3f}, recovered at "
+               "the end {:.1f}%",
+               s.path, s.first_episode, s.first_episode + s.episodes - 1, s.seconds,
+               s.seconds > 0 ? s.episodes / s.seconds : 0.0, s.mean_reward, 100.0 * s.recovered_at_end);
+  cdas::write_file_atomic(s.path + ".config.yaml", config.to_yaml());
+  return 0;
+}
+
+int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
+  cdas::merge_episode_files(inputs, out);
+  const auto f = cdas::EpisodeFile::open(out);
+  spdlog::info("merged {} files into {} ({} episodes)", inputs.size(), out, f.episodes());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,6 +112,19 @@ int main(int argc, char** argv) {
                        "write one JSON line per executed action (FILE.<policy>.jsonl when several policies)");
   evaluate->add_flag("--print-config", print_config, "print the resolved config before running");
 
+  CommonOptions gen_opts;
+  std::string shard, gen_out;
+  auto* generate = app.add_subcommand("generate", "simulate behaviour-policy episodes with reward labels into HDF5");
+  add_common(generate, gen_opts);
+  generate->add_option("--shard", shard, "write the i-th of N disjoint parts, as i/N (e.g. 0/4)");
+  generate->add_option("-o,--out", gen_out, "output file (default: data.out, with .shard<i>of<N> when sharded)");
+
+  std::vector<std::string> merge_inputs;
+  std::string merge_out;
+  auto* merge = app.add_subcommand("merge", "join generated shards into one episode file");
+  merge->add_option("inputs", merge_inputs, "shard files")->required()->check(CLI::ExistingFile);
+  merge->add_option("-o,--out", merge_out, "output file")->required();
+
   auto* policies = app.add_subcommand("policies", "list the registered policies");
 
   CommonOptions show_opts;
@@ -91,7 +132,7 @@ int main(int argc, char** argv) {
   add_common(show, show_opts);
 
   // -v/-q are accepted before or after the subcommand.
-  for (auto* sub : {evaluate, show, policies}) {
+  for (auto* sub : {evaluate, show, policies, generate, merge}) {
     sub->add_flag("-v,--verbose", verbose, "more log output");
     sub->add_flag("-q,--quiet", quiet, "only warnings and errors");
   }
@@ -104,6 +145,8 @@ int main(int argc, char** argv) {
   cdas::init_logging(quiet ? -1 : verbose);
   try {
     if (*evaluate) return run_evaluate(eval_opts, trace, print_config);
+    if (*generate) return run_generate(gen_opts, shard, gen_out);
+    if (*merge) return run_merge(merge_inputs, merge_out);
     if (*show) {
       std::cout << cdas::load_config(show_opts.config_path, show_opts.overrides).to_yaml();
       return 0;

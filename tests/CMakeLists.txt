@@ -16,3 +16,14 @@ if(TARGET cdas)
   add_dependencies(test_sim cdas)
 endif()
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60)
+
+add_executable(test_data test_data.cpp)
+target_link_libraries(test_data PRIVATE cdas_data GTest::gtest_main)
+gtest_discover_tests(test_data DISCOVERY_TIMEOUT 60)
+
+# h5py (Debian's /usr/bin/python3) reads a generated file: shapes and a few values.
+if(TARGET cdas)
+  add_test(NAME EpisodesReadableWithH5py
+           COMMAND sh -c "$<TARGET_FILE:cdas> generate -q --set grid.rows=8 --set grid.cols=8 --set data.episodes=20 --set data.steps=12 -o h5py_check.h5 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_episodes.py h5py_check.h5 20 12 8 8"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()

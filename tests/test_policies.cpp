@@ -159,6 +159,6 @@ TEST(Registry, KnowsTheSearchPolicies) {
     r.create("nope", PolicyContext{c, t});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("known policies: eig, random, ts"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("known policies: cast, eig, random, ts"), std::string::npos) << e.what();
   }
 }

@@ -133,6 +133,32 @@ struct CastConfig {
   }
 };
 
+struct DataConfig {
+  int episodes = 1000;         // episodes of the behaviour policy
+  int steps = 16;              // team measurements per episode
+  std::string out = "datasets/episodes.h5";
+  int label_samples = 64;      // Monte Carlo samples per reward label
+  std::string policy = "eig";  // behaviour policy (a registered name)
+  template <class V>
+  void visit(V& v) {
+    v.field("episodes", episodes, int_range(1, 100000000));
+    v.field("steps", steps, int_range(1, 100000));
+    v.field("out", out, nonempty_string("a non-empty path"));
+    v.field("label_samples", label_samples, int_range(1, 10000000));
+    v.field("policy", policy, nonempty_string("a policy name"));
+  }
+};
+
+struct LabelConfig {
+  // The truth drawn for the reward label r_t: bernoulli = per-cell Bernoulli(p_i); gaussian = a
+  // posterior draw binarised at 1/2 (paper-literal; almost never contains a target).
+  std::string sampler = "bernoulli";
+  template <class V>
+  void visit(V& v) {
+    v.field("sampler", sampler, one_of({"bernoulli", "gaussian"}));
+  }
+};
+
 struct EvalConfig {
   int trials = 20;
   int max_measurements = 16;
@@ -161,6 +187,8 @@ struct Config {
   EigConfig eig;
   TsConfig ts;
   CastConfig cast;
+  DataConfig data;
+  LabelConfig label;
   EvalConfig eval;
 
   // Where the values came from, for error messages ("configs/x.yaml" or "defaults").
@@ -179,6 +207,8 @@ struct Config {
     v.section("eig", eig);
     v.section("ts", ts);
     v.section("cast", cast);
+    v.section("data", data);
+    v.section("label", label);
     v.section("eval", eval);
   }
 

@@ -84,7 +84,7 @@ CastOptions cast_options_from_config(const Config& c) {
   o.weighted_root = c.cast.root == "weighted";
   o.root_weight = c.cast.root_weight;
   o.reuse_tree = c.cast.reuse_tree;
-  o.sampler = c.ts.sampler == "gaussian" ? TsSampler::kGaussian : TsSampler::kBernoulli;
+  o.sampler = parse_ts_sampler(c.ts.sampler);
   o.rule = parse_recovery_rule(c.recovery.rule);
   return o;
 }

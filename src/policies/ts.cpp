@@ -15,19 +15,6 @@ inline double cell_score(double beta, double mean, double var, double sigma2) {
 }
 }  // namespace
 
-void TsPolicy::sample(const KalmanBelief& belief, Rng& rng, std::vector<double>& out) const {
-  const int n = belief.cells();
-  out.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    if (sampler_ == TsSampler::kBernoulli) {
-      out[static_cast<size_t>(i)] = rng.bernoulli(belief.probability(i)) ? 1.0 : 0.0;
-    } else {
-      const double draw = belief.mean()[i] + std::sqrt(belief.var()[i]) * rng.normal();
-      out[static_cast<size_t>(i)] = draw > 0.5 ? 1.0 : 0.0;
-    }
-  }
-}
-
 double TsPolicy::score(const ActionTable& actions, const KalmanBelief& belief, const std::vector<double>& sample,
                        int action) {
   const double s2 = belief.sigma() * belief.sigma();
@@ -58,8 +45,7 @@ int TsPolicy::decide(const AgentView& view, Rng& rng) {
 void register_ts_policy(PolicyRegistry& registry) {
   registry.add("ts", "Thompson sampling with the closed-form expected squared error (ts.sampler)",
                [](const PolicyContext& ctx) {
-                 return std::make_unique<TsPolicy>(ctx.config.ts.sampler == "gaussian" ? TsSampler::kGaussian
-                                                                                       : TsSampler::kBernoulli);
+                 return std::make_unique<TsPolicy>(parse_ts_sampler(ctx.config.ts.sampler));
                });
 }
 

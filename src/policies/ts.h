@@ -10,14 +10,14 @@
 
 namespace cdas {
 
-enum class TsSampler { kBernoulli, kGaussian };
-
 class TsPolicy final : public Policy {
  public:
   explicit TsPolicy(TsSampler sampler) : sampler_(sampler) {}
   int decide(const AgentView& view, Rng& rng) override;
-  // Draws beta~ from the belief (Bernoulli(p_i), or a Gaussian draw binarised at 1/2).
-  void sample(const KalmanBelief& belief, Rng& rng, std::vector<double>& out) const;
+  // Draws beta~ from the belief (the first use of `rng` in decide()).
+  void sample(const KalmanBelief& belief, Rng& rng, std::vector<double>& out) const {
+    thompson_sample(belief, sampler_, rng, out);
+  }
   // The score of an action under a given sample (for tests).
   static double score(const ActionTable& actions, const KalmanBelief& belief, const std::vector<double>& sample,
                       int action);

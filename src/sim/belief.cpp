@@ -1,5 +1,7 @@
 #include "sim/belief.h"
 
+#include "core/rng.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -32,6 +34,25 @@ RecoveryRule parse_recovery_rule(const std::string& name) {
   if (name == "probability") return RecoveryRule::kProbability;
   if (name == "relative") return RecoveryRule::kRelative;
   throw std::invalid_argument("recovery.rule: expected one of probability, relative, got '" + name + "'");
+}
+
+TsSampler parse_ts_sampler(const std::string& name) {
+  if (name == "bernoulli") return TsSampler::kBernoulli;
+  if (name == "gaussian") return TsSampler::kGaussian;
+  throw std::invalid_argument("sampler: expected one of bernoulli, gaussian, got '" + name + "'");
+}
+
+void thompson_sample(const KalmanBelief& belief, TsSampler sampler, Rng& rng, std::vector<double>& out) {
+  const int n = belief.cells();
+  out.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    if (sampler == TsSampler::kBernoulli) {
+      out[static_cast<size_t>(i)] = rng.bernoulli(belief.probability(i)) ? 1.0 : 0.0;
+    } else {
+      const double draw = belief.mean()[i] + std::sqrt(belief.var()[i]) * rng.normal();
+      out[static_cast<size_t>(i)] = draw > 0.5 ? 1.0 : 0.0;
+    }
+  }
 }
 
 std::vector<std::uint8_t> estimated_support(const KalmanBelief& belief, RecoveryRule rule) {

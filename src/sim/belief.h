@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "sim/actions.h"
@@ -62,6 +63,13 @@ RecoveryRule parse_recovery_rule(const std::string& name);
 
 // Estimated support as a {0,1} vector: p_i > 1/2 (kProbability) or mean_i > max(mean)/2 (kRelative).
 std::vector<std::uint8_t> estimated_support(const KalmanBelief& belief, RecoveryRule rule);
+
+// A Thompson draw of the truth, beta~ in {0,1}^n: per-cell Bernoulli(p_i) (kBernoulli), or a
+// Gaussian posterior draw binarised at 1/2 (kGaussian, the paper-literal draw).
+enum class TsSampler { kBernoulli, kGaussian };
+TsSampler parse_ts_sampler(const std::string& name);
+class Rng;
+void thompson_sample(const KalmanBelief& belief, TsSampler sampler, Rng& rng, std::vector<double>& out);
 
 // Full recovery: the estimated support equals the true support exactly.
 bool full_recovery(const KalmanBelief& belief, const std::vector<std::uint8_t>& truth, RecoveryRule rule);

@@ -1,0 +1,41 @@
+// `cdas generate`: episodes of the behaviour policy (EIG by default) with reward labels, written
+// to one HDF5 file. Episode e is seeded from (seed, e) alone, so a file is the same for any
+// thread count and shards are disjoint parts of the same dataset.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/config.h"
+#include "datasets/episodes.h"
+#include "policies/policy.h"
+
+namespace cdas {
+
+struct GenerateOptions {
+  int shard_index = 0;
+  int shard_count = 1;
+  std::string out;  // empty: data.out (with ".shard<i>of<N>" before the extension when sharded)
+  bool progress = true;
+};
+
+struct GenerateSummary {
+  std::string path;
+  std::int64_t first_episode = 0, episodes = 0;
+  double seconds = 0;
+  double mean_reward = 0;
+  double recovered_at_end = 0;  // fraction of episodes fully recovered after the last step
+};
+
+// Parses "i/N" (0 <= i < N); throws ConfigError naming the flag otherwise.
+void parse_shard(const std::string& text, int& index, int& count);
+
+std::string shard_path(const std::string& out, int index, int count);
+
+// Simulates one episode and fills `record` (exposed for tests).
+void simulate_episode(const Config& config, const PolicyRegistry& registry, const ActionTable& actions,
+                      std::int64_t episode, EpisodeRecord& record);
+
+GenerateSummary generate_episodes(const Config& config, const PolicyRegistry& registry, const GenerateOptions& options);
+
+}  // namespace cdas
