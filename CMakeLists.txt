@@ -57,6 +57,15 @@ add_library(cdas_data STATIC
   datasets/generate.cpp)
 target_link_libraries(cdas_data PUBLIC cdas_sim hdf5::hdf5)
 
+# LibTorch part: windowed datasets, models, trainers, diffusion sampler.
+option(CDAS_WITH_TORCH "Build the LibTorch parts (datasets windows, models, trainers, planner)" ON)
+if(CDAS_WITH_TORCH)
+  find_package(Torch REQUIRED)
+  add_library(cdas_learn STATIC
+    datasets/windows.cpp)
+  target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES})
+endif()
+
 if(CDAS_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_executable(cdas apps/cdas.cpp)

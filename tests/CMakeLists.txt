@@ -27,3 +27,9 @@ if(TARGET cdas)
            COMMAND sh -c "$<TARGET_FILE:cdas> generate -q --set grid.rows=8 --set grid.cols=8 --set data.episodes=20 --set data.steps=12 -o h5py_check.h5 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_episodes.py h5py_check.h5 20 12 8 8"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+
+if(TARGET cdas_learn)
+  add_executable(test_learn test_windows.cpp)
+  target_link_libraries(test_learn PRIVATE cdas_learn GTest::gtest_main)
+  gtest_discover_tests(test_learn DISCOVERY_TIMEOUT 120)
+endif()

@@ -159,6 +159,18 @@ struct LabelConfig {
   }
 };
 
+struct WindowsConfig {
+  int horizon = 8;            // H: actions per plan window
+  double gamma = 0.99;        // discount of the window return R_t
+  double val_fraction = 0.1;  // share of episodes held out for validation (split by episode)
+  template <class V>
+  void visit(V& v) {
+    v.field("horizon", horizon, int_range(1, 1024));
+    v.field("gamma", gamma, real_range(0.0, 1.0));
+    v.field("val_fraction", val_fraction, real_range(0.0, 0.9));
+  }
+};
+
 struct EvalConfig {
   int trials = 20;
   int max_measurements = 16;
@@ -189,6 +201,7 @@ struct Config {
   CastConfig cast;
   DataConfig data;
   LabelConfig label;
+  WindowsConfig windows;
   EvalConfig eval;
 
   // Where the values came from, for error messages ("configs/x.yaml" or "defaults").
@@ -209,6 +222,7 @@ struct Config {
     v.section("cast", cast);
     v.section("data", data);
     v.section("label", label);
+    v.section("windows", windows);
     v.section("eval", eval);
   }
 

@@ -1,0 +1,162 @@
+#include "datasets/windows.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "core/rng.h"
+#include "sim/grid.h"
+
+namespace cdas {
+
+EpisodeSplit split_episodes(std::int64_t episodes, double val_fraction, std::uint64_t seed) {
+  std::vector<std::int64_t> order(static_cast<size_t>(episodes));
+  std::iota(order.begin(), order.end(), 0);
+  Rng rng(derive_seed(seed, {0x5B117}));
+  for (std::int64_t i = episodes - 1; i > 0; --i)
+    std::swap(order[static_cast<size_t>(i)], order[rng.below(static_cast<std::uint64_t>(i) + 1)]);
+  std::int64_t n_val = static_cast<std::int64_t>(std::llround(val_fraction * static_cast<double>(episodes)));
+  if (val_fraction > 0 && n_val == 0 && episodes > 1) n_val = 1;
+  EpisodeSplit s;
+  s.val.assign(order.begin(), order.begin() + n_val);
+  s.train.assign(order.begin() + n_val, order.end());
+  std::sort(s.val.begin(), s.val.end());
+  std::sort(s.train.begin(), s.train.end());
+  return s;
+}
+
+torch::Tensor episode_state(const EpisodeFile& file, std::int64_t e, int t) {
+  const EpisodeShape& s = file.shape();
+  const std::int64_t n = s.cells();
+  const auto& all = file.all();
+  const size_t off = (static_cast<size_t>(e) * static_cast<size_t>(s.steps + 1) + static_cast<size_t>(t)) * size_t(n);
+  torch::Tensor out = torch::empty({2, s.rows, s.cols}, torch::kFloat32);
+  float* p = out.data_ptr<float>();
+  std::copy(all.mean.begin() + static_cast<std::ptrdiff_t>(off), all.mean.begin() + static_cast<std::ptrdiff_t>(off + size_t(n)), p);
+  std::copy(all.var.begin() + static_cast<std::ptrdiff_t>(off), all.var.begin() + static_cast<std::ptrdiff_t>(off + size_t(n)), p + n);
+  return out;
+}
+
+WindowIndex::WindowIndex(std::shared_ptr<const EpisodeFile> file, std::vector<std::int64_t> episodes, WindowOptions o)
+    : file_(std::move(file)), opt_(o) {
+  const EpisodeShape& s = file_->shape();
+  if (o.horizon < 1 || o.horizon > s.steps)
+    throw std::invalid_argument("windows.horizon = " + std::to_string(o.horizon) + " must be in [1, " +
+                                std::to_string(s.steps) + "], the steps per episode of '" + file_->path() + "'");
+  for (std::int64_t e : episodes) {
+    if (e < 0 || e >= file_->episodes()) throw std::out_of_range("episode index " + std::to_string(e));
+    for (int t = 0; t + o.horizon <= s.steps; ++t) starts_.push_back({e, t});
+  }
+  const ActionTable actions(Grid{s.rows, s.cols}, file_->info().fov_depth);
+  for (int a = 0; a < actions.size(); ++a) {
+    std::vector<float> m = actions.mask(a);
+    for (float& x : m) x = 2.0f * x - 1.0f;
+    masks_.push_back(std::move(m));
+    action_cell_.push_back(actions.action(a).cell);
+  }
+}
+
+PlanWindow WindowIndex::window(std::size_t i, bool with_states) const {
+  const EpisodeShape& s = file_->shape();
+  const auto [e, t] = starts_.at(i);
+  const int H = opt_.horizon;
+  const std::int64_t n = s.cells();
+  const Grid grid{s.rows, s.cols};
+  const auto& all = file_->all();
+  PlanWindow w;
+  w.state = episode_state(*file_, e, t);
+  w.plan = torch::empty({H, s.rows, s.cols}, torch::kFloat32);
+  w.rewards = torch::empty({H}, torch::kFloat32);
+  w.actions = torch::empty({H}, torch::kInt64);
+  float* plan = w.plan.data_ptr<float>();
+  float* rew = w.rewards.data_ptr<float>();
+  std::int64_t* act = w.actions.data_ptr<std::int64_t>();
+  double ret = 0, discount = 1, distance = 0;
+  int prev_cell = -1;
+  for (int h = 0; h < H; ++h) {
+    const size_t step = static_cast<size_t>(e) * size_t(s.steps) + size_t(t + h);
+    const int id = all.action[step * 4 + 3];
+    const auto& m = masks_[static_cast<size_t>(id)];
+    std::copy(m.begin(), m.end(), plan + h * n);
+    rew[h] = all.reward[step];
+    act[h] = id;
+    ret += discount * all.reward[step];
+    discount *= opt_.gamma;
+    const int cell = action_cell_[static_cast<size_t>(id)];
+    if (prev_cell >= 0) distance += grid.distance(prev_cell, cell);
+    prev_cell = cell;
+  }
+  const int position = all.position[static_cast<size_t>(e) * size_t(s.steps + 1) + size_t(t)];
+  const int first = action_cell_[static_cast<size_t>(act[0])];
+  w.ret = torch::tensor(static_cast<float>(ret));
+  w.distance = torch::tensor(static_cast<float>(distance));
+  w.first_leg = torch::tensor(static_cast<float>(grid.distance(position, first)));
+  w.position = torch::tensor(static_cast<std::int64_t>(position));
+  if (with_states) {
+    w.states = torch::empty({H, 2, s.rows, s.cols}, torch::kFloat32);
+    for (int h = 0; h < H; ++h) w.states[h].copy_(episode_state(*file_, e, t + h));
+  }
+  return w;
+}
+
+PlanWindow WindowIndex::batch(const std::vector<std::size_t>& indices, bool with_states) const {
+  std::vector<torch::Tensor> state, plan, rewards, ret, distance, first_leg, position, actions, states;
+  for (std::size_t i : indices) {
+    PlanWindow w = window(i, with_states);
+    state.push_back(w.state);
+    plan.push_back(w.plan);
+    rewards.push_back(w.rewards);
+    ret.push_back(w.ret);
+    distance.push_back(w.distance);
+    first_leg.push_back(w.first_leg);
+    position.push_back(w.position);
+    actions.push_back(w.actions);
+    if (with_states) states.push_back(w.states);
+  }
+  PlanWindow b;
+  b.state = torch::stack(state);
+  b.plan = torch::stack(plan);
+  b.rewards = torch::stack(rewards);
+  b.ret = torch::stack(ret);
+  b.distance = torch::stack(distance);
+  b.first_leg = torch::stack(first_leg);
+  b.position = torch::stack(position);
+  b.actions = torch::stack(actions);
+  if (with_states) b.states = torch::stack(states);
+  return b;
+}
+
+Transitions::Transitions(std::shared_ptr<const EpisodeFile> file, std::vector<std::int64_t> episodes)
+    : file_(std::move(file)) {
+  for (std::int64_t e : episodes)
+    for (int t = 0; t < file_->shape().steps; ++t) items_.push_back({e, t});
+}
+
+Transition Transitions::get(size_t i) {
+  const auto [e, t] = items_.at(i);
+  const EpisodeShape& s = file_->shape();
+  const size_t step = static_cast<size_t>(e) * size_t(s.steps) + size_t(t);
+  Transition tr;
+  tr.state = episode_state(*file_, e, t);
+  tr.next_state = episode_state(*file_, e, t + 1);
+  tr.action = torch::tensor(static_cast<std::int64_t>(file_->all().action[step * 4 + 3]));
+  tr.reward = torch::tensor(file_->all().reward[step]);
+  tr.done = torch::tensor(t + 1 == s.steps ? 1.0f : 0.0f);
+  return tr;
+}
+
+Transition Transitions::batch(const std::vector<std::size_t>& indices) const {
+  std::vector<torch::Tensor> s, a, r, n, d;
+  for (std::size_t i : indices) {
+    Transition t = const_cast<Transitions*>(this)->get(i);
+    s.push_back(t.state);
+    a.push_back(t.action);
+    r.push_back(t.reward);
+    n.push_back(t.next_state);
+    d.push_back(t.done);
+  }
+  return {torch::stack(s), torch::stack(a), torch::stack(r), torch::stack(n), torch::stack(d)};
+}
+
+}  // namespace cdas

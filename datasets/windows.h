@@ -1,0 +1,100 @@
+// Training datasets cut from an episode file (torch::data datasets). Every window of length H
+// of every selected episode, t in {0 .. T-H}:
+//   PlanWindows:        state s_t [2,R,C] (mean; var), plan [H,R,C] in {-1,+1} (the action masks),
+//                       rewards [H], return R_t = sum_h gamma^h r_{t+h}, distance (cells travelled
+//                       between consecutive plan actions), first_leg (from the agent's cell to
+//                       the first action), position (the agent's cell at t), actions [H] (ids).
+//   StateActionWindows: PlanWindows plus the states along the window [H,2,R,C] (for Diffuser).
+//   Transitions:        (s_t, a_t, r_t, s_{t+1}, done) for IQL; done at the episode's last step.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "datasets/episodes.h"
+
+namespace cdas {
+
+struct WindowOptions {
+  int horizon = 8;
+  double gamma = 0.99;
+};
+
+// A seeded split of episode indices into training and validation parts (by episode, so no
+// window of a validation episode is seen in training).
+struct EpisodeSplit {
+  std::vector<std::int64_t> train, val;
+};
+EpisodeSplit split_episodes(std::int64_t episodes, double val_fraction, std::uint64_t seed);
+
+struct PlanWindow {
+  torch::Tensor state, plan, rewards, ret, distance, first_leg, position, actions, states;
+};
+
+// Shared cut of the episodes into windows; the datasets below are thin views of it.
+class WindowIndex {
+ public:
+  WindowIndex(std::shared_ptr<const EpisodeFile> file, std::vector<std::int64_t> episodes, WindowOptions options);
+  std::size_t size() const { return starts_.size(); }
+  const EpisodeFile& file() const { return *file_; }
+  const WindowOptions& options() const { return opt_; }
+  std::int64_t episode_of(std::size_t i) const { return starts_[i].first; }
+  int step_of(std::size_t i) const { return starts_[i].second; }
+  // Fills one window; `with_states` adds the states along the window.
+  PlanWindow window(std::size_t i, bool with_states) const;
+  // A batch of windows stacked along a new first dimension.
+  PlanWindow batch(const std::vector<std::size_t>& indices, bool with_states) const;
+
+ private:
+  std::shared_ptr<const EpisodeFile> file_;
+  WindowOptions opt_;
+  std::vector<std::pair<std::int64_t, int>> starts_;
+  std::vector<std::vector<float>> masks_;  // per action id, {-1,+1}
+  std::vector<int> action_cell_;
+};
+
+class PlanWindows : public torch::data::datasets::Dataset<PlanWindows, PlanWindow> {
+ public:
+  explicit PlanWindows(std::shared_ptr<const WindowIndex> index) : index_(std::move(index)) {}
+  PlanWindow get(size_t i) override { return index_->window(i, false); }
+  torch::optional<size_t> size() const override { return index_->size(); }
+  PlanWindow batch(const std::vector<std::size_t>& indices) const { return index_->batch(indices, false); }
+
+ private:
+  std::shared_ptr<const WindowIndex> index_;
+};
+
+class StateActionWindows : public torch::data::datasets::Dataset<StateActionWindows, PlanWindow> {
+ public:
+  explicit StateActionWindows(std::shared_ptr<const WindowIndex> index) : index_(std::move(index)) {}
+  PlanWindow get(size_t i) override { return index_->window(i, true); }
+  torch::optional<size_t> size() const override { return index_->size(); }
+  PlanWindow batch(const std::vector<std::size_t>& indices) const { return index_->batch(indices, true); }
+
+ private:
+  std::shared_ptr<const WindowIndex> index_;
+};
+
+struct Transition {
+  torch::Tensor state, action, reward, next_state, done;
+};
+
+class Transitions : public torch::data::datasets::Dataset<Transitions, Transition> {
+ public:
+  Transitions(std::shared_ptr<const EpisodeFile> file, std::vector<std::int64_t> episodes);
+  Transition get(size_t i) override;
+  torch::optional<size_t> size() const override { return items_.size(); }
+  Transition batch(const std::vector<std::size_t>& indices) const;
+
+ private:
+  std::shared_ptr<const EpisodeFile> file_;
+  std::vector<std::pair<std::int64_t, int>> items_;
+};
+
+// The belief at step t of episode e as the network state [2, R, C].
+torch::Tensor episode_state(const EpisodeFile& file, std::int64_t episode, int t);
+
+}  // namespace cdas
