@@ -62,7 +62,17 @@ option(CDAS_WITH_TORCH "Build the LibTorch parts (datasets windows, models, trai
 if(CDAS_WITH_TORCH)
   find_package(Torch REQUIRED)
   add_library(cdas_learn STATIC
-    datasets/windows.cpp)
+    datasets/windows.cpp
+    models/layers.cpp
+    models/unet.cpp
+    models/gat.cpp
+    models/schedule.cpp
+    models/factory.cpp
+    trainers/checkpoint.cpp
+    trainers/trajectory.cpp
+    trainers/return.cpp
+    trainers/distance.cpp
+    trainers/trainer.cpp)
   target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES})
 endif()
 
@@ -71,6 +81,9 @@ if(CDAS_BUILD_APPS)
   add_executable(cdas apps/cdas.cpp)
   target_compile_definitions(cdas PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(cdas PRIVATE cdas_sim cdas_data CLI11::CLI11)
+  if(TARGET cdas_learn)
+    target_link_libraries(cdas PRIVATE cdas_learn)
+  endif()
 endif()
 
 if(CDAS_BUILD_TESTS)

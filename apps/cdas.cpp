@@ -14,6 +14,7 @@
 #include "datasets/episodes.h"
 #include "datasets/generate.h"
 #include "eval/evaluate.h"
+#include "trainers/trainer.h"
 #include "policies/policy.h"
 
 #ifndef CDAS_SOURCE_DIR
@@ -86,6 +87,24 @@ int run_generate(const CommonOptions& o, const std::string& shard, const std::st
   return 0;
 }
 
+int run_train(const CommonOptions& o, bool resume, long long stop_after) {
+  const cdas::Config config = cdas::load_config(o.config_path, o.overrides);
+  spdlog::info("train {} on {} -> {}: {} steps, batch {}, lr {}, {} threads, device {}", config.train.model,
+               config.train.data, config.train.out, config.train.steps, config.train.batch, config.train.lr,
+               config.resolved_threads(), config.device);
+  cdas::TrainOptions options;
+  options.resume = resume;
+  options.stop_after = stop_after;
+  const auto s = cdas::train_model(config, options);
+  spdlog::info("{} parameters, {:.2f} MFLOP forward per sample; {} train / {} validation windows", s.parameters,
+               s.flops_per_sample / 1e6, s.train_windows, s.val_windows);
+  spdlog::info("steps {}..{} in {:.1f} s ({:.0f} samples/s); last train loss {:.5f}, validation loss {}", s.start_step,
+               s.steps, s.seconds, s.samples_per_s, s.train_loss,
+               s.val_loss >= 0 ? fmt::format("{:.5f}", s.val_loss) : std::string("n/a"));
+  spdlog::info("checkpoint: {}", s.checkpoint);
+  return 0;
+}
+
 int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
   cdas::merge_episode_files(inputs, out);
   const auto f = cdas::EpisodeFile::open(out);
@@ -125,6 +144,14 @@ int main(int argc, char** argv) {
   merge->add_option("inputs", merge_inputs, "shard files")->required()->check(CLI::ExistingFile);
   merge->add_option("-o,--out", merge_out, "output file")->required();
 
+  CommonOptions train_opts;
+  bool resume = false;
+  long long stop_after = -1;
+  auto* train = app.add_subcommand("train", "train a model family (train.model: trajectory | return | distance)");
+  add_common(train, train_opts);
+  train->add_flag("--resume", resume, "continue from train.out/checkpoint.pt");
+  train->add_option("--stop-after", stop_after, "stop at this step (with a checkpoint), keeping the schedule of train.steps");
+
   auto* policies = app.add_subcommand("policies", "list the registered policies");
 
   CommonOptions show_opts;
@@ -132,7 +159,7 @@ int main(int argc, char** argv) {
   add_common(show, show_opts);
 
   // -v/-q are accepted before or after the subcommand.
-  for (auto* sub : {evaluate, show, policies, generate, merge}) {
+  for (auto* sub : {evaluate, show, policies, generate, merge, train}) {
     sub->add_flag("-v,--verbose", verbose, "more log output");
     sub->add_flag("-q,--quiet", quiet, "only warnings and errors");
   }
@@ -147,6 +174,7 @@ int main(int argc, char** argv) {
     if (*evaluate) return run_evaluate(eval_opts, trace, print_config);
     if (*generate) return run_generate(gen_opts, shard, gen_out);
     if (*merge) return run_merge(merge_inputs, merge_out);
+    if (*train) return run_train(train_opts, resume, stop_after);
     if (*show) {
       std::cout << cdas::load_config(show_opts.config_path, show_opts.overrides).to_yaml();
       return 0;

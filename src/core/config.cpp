@@ -62,6 +62,18 @@ bool convert_node(const YAML::Node& v, std::vector<std::string>& out) {
 
 // Reads fields from one YAML mapping, remembering which keys it knows so that the rest can be
 // reported as unknown.
+bool convert_node(const YAML::Node& v, std::vector<int>& out) {
+  if (!v.IsSequence()) return false;
+  std::vector<int> items;
+  for (const auto& item : v) {
+    int x = 0;
+    if (!convert_node(item, x)) return false;
+    items.push_back(x);
+  }
+  out = std::move(items);
+  return true;
+}
+
 class Reader {
  public:
   Reader(YAML::Node node, std::string prefix, const std::string& source)
@@ -169,6 +181,11 @@ class YamlWriter {
     for (const auto& s : v) out_ << s;
     out_ << YAML::EndSeq;
   }
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&) {
+    out_ << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int x : v) out_ << x;
+    out_ << YAML::EndSeq;
+  }
   template <typename S>
   void section(const char* name, S& s) {
     out_ << YAML::Key << name << YAML::Value << YAML::BeginMap;
@@ -210,6 +227,11 @@ class LinePrinter {
   }
   void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&) {
     out_ << prefix_ << name << " = [" << join(v, ", ") << "]\n";
+  }
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&) {
+    out_ << prefix_ << name << " = [";
+    for (size_t i = 0; i < v.size(); ++i) out_ << (i ? ", " : "") << v[i];
+    out_ << "]\n";
   }
   template <typename T>
   void field(const char* name, T& v, const Constraint<T>&) {
@@ -257,6 +279,13 @@ Constraint<bool> any_bool() {
 
 Constraint<std::vector<std::string>> nonempty_list() {
   return {[](const std::vector<std::string>& v) { return !v.empty(); }, "a non-empty list of names, e.g. [eig, ts]"};
+}
+
+Constraint<std::vector<int>> positive_int_list() {
+  return {[](const std::vector<int>& v) {
+            return !v.empty() && std::all_of(v.begin(), v.end(), [](int x) { return x >= 1 && x <= 64; });
+          },
+          "a non-empty list of integers in [1, 64], e.g. [1, 2]"};
 }
 
 Constraint<std::string> nonempty_string(const std::string& what) {

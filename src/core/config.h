@@ -34,6 +34,7 @@ Constraint<std::string> one_of(std::vector<std::string> choices);
 Constraint<bool> any_bool();
 Constraint<std::vector<std::string>> nonempty_list();
 Constraint<std::string> nonempty_string(const std::string& what);
+Constraint<std::vector<int>> positive_int_list();
 
 struct GridConfig {
   int rows = 1;
@@ -171,6 +172,97 @@ struct WindowsConfig {
   }
 };
 
+// Networks (issue 4). Each section maps one to one onto a model's Options struct.
+struct UNetConfig {
+  int width = 32;                     // channels at the first level
+  std::vector<int> multipliers = {1, 2};  // channels per level = width * multiplier; one halving between levels
+  int time_dim = 32;                  // diffusion-step embedding size
+  int state_dim = 64;                 // encoded belief size (FiLM condition = time + state)
+  int groups = 8;                     // GroupNorm groups
+  template <class V>
+  void visit(V& v) {
+    v.field("width", width, int_range(4, 1024));
+    v.field("multipliers", multipliers, positive_int_list());
+    v.field("time_dim", time_dim, int_range(4, 1024));
+    v.field("state_dim", state_dim, int_range(4, 4096));
+    v.field("groups", groups, int_range(1, 64));
+  }
+};
+
+struct GatConfig {
+  int dim = 32;    // node feature size inside the attention layers
+  int heads = 4;   // attention heads (dim must be divisible by heads)
+  int layers = 2;  // attention layers
+  template <class V>
+  void visit(V& v) {
+    v.field("dim", dim, int_range(4, 1024));
+    v.field("heads", heads, int_range(1, 64));
+    v.field("layers", layers, int_range(1, 16));
+  }
+};
+
+struct DiffusionConfig {
+  int steps = 64;                    // T_diff, training steps of the noise schedule
+  std::string schedule = "cosine";   // cosine (s = 0.008) | linear
+  bool clip = true;                  // clamp predicted x0 to [-1, 1]
+  template <class V>
+  void visit(V& v) {
+    v.field("steps", steps, int_range(1, 10000));
+    v.field("schedule", schedule, one_of({"cosine", "linear"}));
+    v.field("clip", clip, any_bool());
+  }
+};
+
+struct ModelConfig {
+  std::string return_arch = "gat";  // return model nu: gat | unet
+  UNetConfig unet;
+  GatConfig gat;
+  template <class V>
+  void visit(V& v) {
+    v.field("return_arch", return_arch, one_of({"gat", "unet"}));
+    v.section("unet", unet);
+    v.section("gat", gat);
+  }
+};
+
+struct TrainConfig {
+  std::string model = "trajectory";  // trajectory (rho) | return (nu) | distance (d)
+  std::string data = "datasets/episodes.h5";
+  std::string out = "checkpoints/run";
+  int steps = 2000;
+  int batch = 64;
+  double lr = 1e-3;
+  double weight_decay = 1e-4;
+  int warmup = 100;             // linear warm-up steps, then cosine decay to lr * lr_min_ratio
+  double lr_min_ratio = 0.05;
+  double grad_clip = 1.0;       // max global gradient norm (0 = off)
+  double ema_decay = 0.995;
+  int log_every = 50;
+  int val_every = 250;
+  int val_windows = 2048;       // validation windows evaluated (a fixed seeded subset)
+  int checkpoint_every = 500;
+  bool noise_return = false;    // train nu on noised plans (paper: clean plans work better)
+  template <class V>
+  void visit(V& v) {
+    v.field("model", model, one_of({"trajectory", "return", "distance"}));
+    v.field("data", data, nonempty_string("a path to an episode file"));
+    v.field("out", out, nonempty_string("a checkpoint folder"));
+    v.field("steps", steps, int_range(1, 100000000));
+    v.field("batch", batch, int_range(1, 1000000));
+    v.field("lr", lr, real_range(0.0, 10.0, /*lo_open=*/true));
+    v.field("weight_decay", weight_decay, real_range(0.0, 10.0));
+    v.field("warmup", warmup, int_range(0, 100000000));
+    v.field("lr_min_ratio", lr_min_ratio, real_range(0.0, 1.0));
+    v.field("grad_clip", grad_clip, real_range(0.0, 1e9));
+    v.field("ema_decay", ema_decay, real_range(0.0, 1.0));
+    v.field("log_every", log_every, int_range(1, 100000000));
+    v.field("val_every", val_every, int_range(1, 100000000));
+    v.field("val_windows", val_windows, int_range(1, 100000000));
+    v.field("checkpoint_every", checkpoint_every, int_range(1, 100000000));
+    v.field("noise_return", noise_return, any_bool());
+  }
+};
+
 struct EvalConfig {
   int trials = 20;
   int max_measurements = 16;
@@ -190,6 +282,7 @@ struct EvalConfig {
 struct Config {
   std::int64_t seed = 0;
   int threads = 0;  // 0 = all cores
+  std::string device = "cpu";  // cpu | cuda | auto (CUDA when present, else CPU)
   GridConfig grid;
   SensingConfig sensing;
   TargetsConfig targets;
@@ -202,6 +295,9 @@ struct Config {
   DataConfig data;
   LabelConfig label;
   WindowsConfig windows;
+  ModelConfig model;
+  DiffusionConfig diffusion;
+  TrainConfig train;
   EvalConfig eval;
 
   // Where the values came from, for error messages ("configs/x.yaml" or "defaults").
@@ -211,6 +307,7 @@ struct Config {
   void visit(V& v) {
     v.field("seed", seed, int64_range(0, INT64_MAX));
     v.field("threads", threads, int_range(0, 4096));
+    v.field("device", device, one_of({"cpu", "cuda", "auto"}));
     v.section("grid", grid);
     v.section("sensing", sensing);
     v.section("targets", targets);
@@ -223,6 +320,9 @@ struct Config {
     v.section("data", data);
     v.section("label", label);
     v.section("windows", windows);
+    v.section("model", model);
+    v.section("diffusion", diffusion);
+    v.section("train", train);
     v.section("eval", eval);
   }
 

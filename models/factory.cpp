@@ -1,0 +1,216 @@
+#include "models/factory.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "models/gat.h"
+#include "models/unet.h"
+
+namespace cdas {
+
+std::string ModelSpec::to_json() const {
+  nlohmann::ordered_json j;
+  j["family"] = family;
+  j["arch"] = arch;
+  j["horizon"] = horizon;
+  j["rows"] = rows;
+  j["cols"] = cols;
+  j["fov_depth"] = fov_depth;
+  j["sigma"] = sigma;
+  j["diffusion_steps"] = diffusion_steps;
+  j["schedule"] = schedule;
+  j["clip"] = clip;
+  j["unet"] = {{"width", unet.width}, {"multipliers", unet.multipliers}, {"time_dim", unet.time_dim},
+               {"state_dim", unet.state_dim}, {"groups", unet.groups}};
+  j["gat"] = {{"dim", gat.dim}, {"heads", gat.heads}, {"layers", gat.layers}};
+  return j.dump();
+}
+
+ModelSpec ModelSpec::from_json(const std::string& text) {
+  const auto j = nlohmann::json::parse(text);
+  ModelSpec s;
+  s.family = j.at("family");
+  s.arch = j.at("arch");
+  s.horizon = j.at("horizon");
+  s.rows = j.at("rows");
+  s.cols = j.at("cols");
+  s.fov_depth = j.at("fov_depth");
+  s.sigma = j.at("sigma");
+  s.diffusion_steps = j.at("diffusion_steps");
+  s.schedule = j.at("schedule");
+  s.clip = j.at("clip");
+  s.unet.width = j.at("unet").at("width");
+  s.unet.multipliers = j.at("unet").at("multipliers").get<std::vector<int>>();
+  s.unet.time_dim = j.at("unet").at("time_dim");
+  s.unet.state_dim = j.at("unet").at("state_dim");
+  s.unet.groups = j.at("unet").at("groups");
+  s.gat.dim = j.at("gat").at("dim");
+  s.gat.heads = j.at("gat").at("heads");
+  s.gat.layers = j.at("gat").at("layers");
+  return s;
+}
+
+ModelSpec spec_from_config(const Config& c, int rows, int cols, double sigma) {
+  ModelSpec s;
+  s.family = c.train.model;
+  s.arch = c.train.model == "trajectory" ? "unet" : c.train.model == "distance" ? "gat" : c.model.return_arch;
+  s.horizon = c.windows.horizon;
+  s.rows = rows;
+  s.cols = cols;
+  s.fov_depth = c.sensing.fov_depth;
+  s.sigma = sigma;
+  s.diffusion_steps = c.diffusion.steps;
+  s.schedule = c.diffusion.schedule;
+  s.clip = c.diffusion.clip;
+  s.unet = c.model.unet;
+  s.gat = c.model.gat;
+  return s;
+}
+
+namespace {
+UNet2dOptions unet_options(const ModelSpec& s) {
+  std::vector<int64_t> mult(s.unet.multipliers.begin(), s.unet.multipliers.end());
+  return UNet2dOptions(s.horizon, s.rows, s.cols)
+      .width(s.unet.width)
+      .multipliers(mult)
+      .time_dim(s.unet.time_dim)
+      .state_dim(s.unet.state_dim)
+      .groups(s.unet.groups)
+      .sigma(s.sigma);
+}
+GatOptions gat_options(const ModelSpec& s) {
+  return GatOptions(s.horizon, s.rows, s.cols)
+      .dim(s.gat.dim)
+      .heads(s.gat.heads)
+      .layers(s.gat.layers)
+      .diffusion_steps(s.diffusion_steps)
+      .sigma(s.sigma)
+      .use_state(s.family != "distance");
+}
+}  // namespace
+
+PlanModel make_model(const ModelSpec& spec) {
+  PlanModel m;
+  m.spec = spec;
+  if (spec.family == "trajectory") {
+    if (spec.arch != "unet") throw std::invalid_argument("trajectory model: arch must be unet, got '" + spec.arch + "'");
+    UNet2d net(unet_options(spec));
+    m.module = net.ptr();
+    m.forward = [net](const torch::Tensor& s, const torch::Tensor& x, const torch::Tensor& t) mutable {
+      return net->forward(s, x, t);
+    };
+  } else if (spec.arch == "unet" && spec.family == "return") {
+    UNetReturn net(UNetReturnOptions(unet_options(spec)));
+    m.module = net.ptr();
+    m.target_mean = net->target_mean;
+    m.target_std = net->target_std;
+    m.forward = [net](const torch::Tensor& s, const torch::Tensor& x, const torch::Tensor& t) mutable {
+      return net->forward(s, x, t);
+    };
+  } else if (spec.arch == "gat" && (spec.family == "return" || spec.family == "distance")) {
+    if (spec.gat.dim % spec.gat.heads != 0)
+      throw std::invalid_argument("model.gat.dim (" + std::to_string(spec.gat.dim) + ") must be divisible by model.gat.heads (" +
+                                  std::to_string(spec.gat.heads) + ")");
+    GatScorer net(gat_options(spec));
+    m.module = net.ptr();
+    m.target_mean = net->target_mean;
+    m.target_std = net->target_std;
+    m.forward = [net](const torch::Tensor& s, const torch::Tensor& x, const torch::Tensor& t) mutable {
+      return net->forward(s, x, t);
+    };
+  } else {
+    throw std::invalid_argument("no model for family '" + spec.family + "' with arch '" + spec.arch + "'");
+  }
+  return m;
+}
+
+double forward_flops_per_sample(const PlanModel& model) {
+  // Analytic count from the parameter shapes: every weight of a convolution or linear layer is
+  // used once per output position; attention adds its two n x n products per head.
+  const ModelSpec& s = model.spec;
+  const int64_t n = static_cast<int64_t>(s.rows) * s.cols;
+  double flops = 0;
+  std::function<void(const torch::nn::Module&, int64_t)> visit = [&](const torch::nn::Module& m, int64_t positions) {
+    for (const auto& child : m.named_children()) {
+      const auto& mod = *child.value();
+      int64_t pos = positions;
+      if (auto* conv = dynamic_cast<const torch::nn::Conv2dImpl*>(&mod)) {
+        flops += 2.0 * static_cast<double>(conv->weight.numel()) * static_cast<double>(pos);
+        continue;
+      }
+      if (auto* convt = dynamic_cast<const torch::nn::ConvTranspose2dImpl*>(&mod)) {
+        flops += 2.0 * static_cast<double>(convt->weight.numel()) * static_cast<double>(pos);
+        continue;
+      }
+      if (auto* lin = dynamic_cast<const torch::nn::LinearImpl*>(&mod)) {
+        flops += 2.0 * static_cast<double>(lin->weight.numel()) * static_cast<double>(pos);
+        continue;
+      }
+      if (auto* film = dynamic_cast<const FiLMImpl*>(&mod)) {  // once per sample, not per position
+        flops += 2.0 * static_cast<double>(film->proj->weight.numel());
+        continue;
+      }
+      if (auto* ga = dynamic_cast<const GraphAttentionImpl*>(&mod)) {
+        flops += 2.0 * static_cast<double>(ga->proj->weight.numel()) * static_cast<double>(n);
+        if (ga->residual) flops += 2.0 * static_cast<double>(ga->residual->weight.numel()) * static_cast<double>(n);
+        flops += 2.0 * static_cast<double>(n) * static_cast<double>(n) * static_cast<double>(ga->options.out());
+        continue;
+      }
+      visit(mod, pos);
+    }
+  };
+  // Output positions per U-Net level: the full grid, then a quarter (a half in one-row grids) per level.
+  if (auto* unet = dynamic_cast<UNet2dImpl*>(model.module.get())) {
+    const double shrink = s.rows == 1 ? 2.0 : 4.0;
+    const int64_t L = static_cast<int64_t>(s.unet.multipliers.size());
+    auto level_pos = [&](int64_t level) { return static_cast<int64_t>(static_cast<double>(n) / std::pow(shrink, level)); };
+    for (int64_t i = 0; i < L; ++i) {
+      visit(*unet->down_blocks[size_t(2 * i)], level_pos(i));
+      visit(*unet->down_blocks[size_t(2 * i + 1)], level_pos(i));
+      if (i + 1 < L) {
+        auto conv = unet->down_samples[size_t(i)]->as<torch::nn::Conv2d>();
+        flops += 2.0 * static_cast<double>(conv->weight.numel()) * static_cast<double>(level_pos(i + 1));
+      }
+    }
+    visit(*unet->mid[0], level_pos(L - 1));
+    visit(*unet->mid[1], level_pos(L - 1));
+    for (int64_t j = 0; j < L; ++j) {
+      const int64_t i = L - 1 - j;
+      visit(*unet->up_blocks[size_t(2 * j)], level_pos(i));
+      visit(*unet->up_blocks[size_t(2 * j + 1)], level_pos(i));
+      if (i > 0) {
+        auto conv = unet->up_samples[size_t(j)]->as<torch::nn::ConvTranspose2d>();
+        flops += 2.0 * static_cast<double>(conv->weight.numel()) * static_cast<double>(level_pos(i));  // per input position
+      }
+    }
+    flops += 2.0 * static_cast<double>(unet->final_conv->weight.numel() + unet->out_conv->weight.numel()) *
+             static_cast<double>(n);
+    visit(*unet->time, 1);
+    visit(*unet->state_encoder, 1);
+    return flops;
+  }
+  if (auto* ret = dynamic_cast<UNetReturnImpl*>(model.module.get())) {
+    const double shrink = s.rows == 1 ? 2.0 : 4.0;
+    const int64_t L = static_cast<int64_t>(s.unet.multipliers.size());
+    for (int64_t i = 0; i < L; ++i) {
+      const auto pos = static_cast<int64_t>(static_cast<double>(n) / std::pow(shrink, i));
+      visit(*ret->blocks[size_t(2 * i)], pos);
+      visit(*ret->blocks[size_t(2 * i + 1)], pos);
+    }
+    visit(*ret->time, 1);
+    visit(*ret->state_encoder, 1);
+    flops += 2.0 * static_cast<double>(ret->head1->weight.numel() + ret->head2->weight.numel());
+    return flops;
+  }
+  if (auto* gat = dynamic_cast<GatScorerImpl*>(model.module.get())) {
+    flops += 2.0 * static_cast<double>(gat->input->weight.numel()) * static_cast<double>(n);
+    visit(*gat->layers, n);
+    flops += 2.0 * static_cast<double>(gat->head1->weight.numel() + gat->head2->weight.numel());
+    return flops;
+  }
+  visit(*model.module, n);
+  return flops;
+}
+
+}  // namespace cdas

@@ -1,0 +1,52 @@
+// Builds the network of a model family from its architecture spec, which is stored in every
+// checkpoint so that a checkpoint alone is enough to rebuild its model.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+
+namespace cdas {
+
+struct ModelSpec {
+  std::string family = "trajectory";  // trajectory | return | distance
+  std::string arch = "unet";          // unet | gat
+  int horizon = 8, rows = 1, cols = 16, fov_depth = 3;
+  double sigma = 0.0625;
+  int diffusion_steps = 64;
+  std::string schedule = "cosine";
+  bool clip = true;
+  UNetConfig unet;
+  GatConfig gat;
+
+  std::string to_json() const;
+  static ModelSpec from_json(const std::string& text);
+  bool operator==(const ModelSpec& o) const { return to_json() == o.to_json(); }
+};
+
+// The spec `cdas train` builds for config.train.model on a dataset of this grid and noise.
+ModelSpec spec_from_config(const Config& config, int rows, int cols, double sigma);
+
+// A built network: its module (for parameters, buffers and serialisation) and a forward over
+// (state [B,2,R,C], plan [B,H,R,C], step [B]) -> [B,H,R,C] (trajectory) or [B] (return, distance).
+struct PlanModel {
+  ModelSpec spec;
+  std::shared_ptr<torch::nn::Module> module;
+  std::function<torch::Tensor(const torch::Tensor&, const torch::Tensor&, const torch::Tensor&)> forward;
+  // Output normalisation of scalar models (target = raw * std + mean); null for trajectory.
+  torch::Tensor target_mean, target_std;
+};
+
+PlanModel make_model(const ModelSpec& spec);
+
+// Forward FLOPs per sample: 2 x the multiply-adds of convolutions, linear layers and attention
+// products, from the weight shapes and the positions each layer runs at (element-wise operations
+// such as GroupNorm and Mish are not counted).
+double forward_flops_per_sample(const PlanModel& model);
+
+}  // namespace cdas

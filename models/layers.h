@@ -1,0 +1,72 @@
+// Building blocks shared by the CD-AS networks: diffusion-step embedding, FiLM and the
+// conditional residual block (GroupNorm + Mish, FiLM between the two convolutions), following
+// Diffusion Policy's ConditionalResidualBlock with 2D convolutions.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <utility>
+
+namespace cdas {
+
+// Sinusoidal embedding of a (possibly fractional) diffusion step, then Linear -> Mish -> Linear.
+struct TimeEmbeddingOptions {
+  explicit TimeEmbeddingOptions(int64_t dim) : dim_(dim) {}
+  TORCH_ARG(int64_t, dim);
+};
+
+class TimeEmbeddingImpl : public torch::nn::Cloneable<TimeEmbeddingImpl> {
+ public:
+  explicit TimeEmbeddingImpl(const TimeEmbeddingOptions& options);
+  void reset() override;
+  torch::Tensor forward(const torch::Tensor& t);  // [B] -> [B, dim]
+  TimeEmbeddingOptions options;
+  torch::nn::Linear fc1{nullptr}, fc2{nullptr};
+};
+TORCH_MODULE(TimeEmbedding);
+
+torch::Tensor sinusoidal_embedding(const torch::Tensor& t, int64_t dim);
+
+// FiLM: (scale, shift) per channel from a condition vector; out = scale * x + shift (as in
+// Diffusion Policy, without 1 + scale).
+struct FiLMOptions {
+  FiLMOptions(int64_t cond_dim, int64_t channels) : cond_dim_(cond_dim), channels_(channels) {}
+  TORCH_ARG(int64_t, cond_dim);
+  TORCH_ARG(int64_t, channels);
+};
+
+class FiLMImpl : public torch::nn::Cloneable<FiLMImpl> {
+ public:
+  explicit FiLMImpl(const FiLMOptions& options);
+  void reset() override;
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& cond);  // x [B,C,H,W], cond [B,D]
+  FiLMOptions options;
+  torch::nn::Linear proj{nullptr};
+};
+TORCH_MODULE(FiLM);
+
+struct ResidualBlockOptions {
+  ResidualBlockOptions(int64_t in, int64_t out, int64_t cond_dim) : in_(in), out_(out), cond_dim_(cond_dim) {}
+  TORCH_ARG(int64_t, in);
+  TORCH_ARG(int64_t, out);
+  TORCH_ARG(int64_t, cond_dim);
+  TORCH_ARG(int64_t, groups) = 8;
+  TORCH_ARG(bool, one_row) = false;  // 1 x n grids: (1, 3) kernels
+};
+
+class ResidualBlockImpl : public torch::nn::Cloneable<ResidualBlockImpl> {
+ public:
+  explicit ResidualBlockImpl(const ResidualBlockOptions& options);
+  void reset() override;
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& cond);
+  ResidualBlockOptions options;
+  torch::nn::Conv2d conv1{nullptr}, conv2{nullptr}, skip{nullptr};
+  torch::nn::GroupNorm norm1{nullptr}, norm2{nullptr};
+  FiLM film{nullptr};
+};
+TORCH_MODULE(ResidualBlock);
+
+// Largest divisor of `channels` that is <= `groups` (GroupNorm needs a divisor).
+int64_t group_count(int64_t channels, int64_t groups);
+
+}  // namespace cdas

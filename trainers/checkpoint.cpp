@@ -1,0 +1,167 @@
+#include "trainers/checkpoint.h"
+
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/files.h"
+
+namespace cdas {
+
+namespace {
+
+constexpr const char* kFormat = "cdas.checkpoint/1";
+
+std::string shape_string(const torch::Tensor& t) {
+  std::ostringstream s;
+  s << t.sizes();
+  return s.str();
+}
+
+// Tensors are stored as "t0", "t1", ... with their names in one string (archive keys must not
+// contain dots).
+void write_state(torch::serialize::OutputArchive& out, const torch::nn::Module& m) {
+  std::string names;
+  int64_t i = 0;
+  for (const auto& p : m.named_parameters(true)) {
+    names += p.key() + "\n";
+    out.write("t" + std::to_string(i++), p.value().detach().cpu());
+  }
+  for (const auto& b : m.named_buffers(true)) {
+    names += b.key() + "\n";
+    out.write("t" + std::to_string(i++), b.value().detach().cpu(), /*is_buffer=*/true);
+  }
+  out.write("names", c10::IValue(names));
+}
+
+void read_state(torch::serialize::InputArchive& in, torch::nn::Module& m, const std::string& path,
+                const std::string& what) {
+  c10::IValue names_value;
+  if (!in.try_read("names", names_value)) throw std::runtime_error("checkpoint '" + path + "': no " + what + " weights");
+  std::map<std::string, int64_t> index;
+  std::istringstream names(names_value.toStringRef());
+  int64_t i = 0;
+  for (std::string line; std::getline(names, line);) index[line] = i++;
+  torch::NoGradGuard no_grad;
+  auto load = [&](const std::string& name, torch::Tensor& target, bool buffer) {
+    auto it = index.find(name);
+    if (it == index.end())
+      throw std::runtime_error("checkpoint '" + path + "': " + what + " has no " + (buffer ? "buffer" : "parameter") +
+                               " '" + name + "' (it holds another architecture)");
+    torch::Tensor t;
+    in.read("t" + std::to_string(it->second), t, buffer);
+    if (t.sizes() != target.sizes())
+      throw std::runtime_error("checkpoint '" + path + "': " + what + " parameter '" + name + "' has shape " +
+                               shape_string(t) + " in the checkpoint, the model expects " + shape_string(target));
+    target.copy_(t);
+    index.erase(it);
+  };
+  for (auto& p : m.named_parameters(true)) load(p.key(), p.value(), false);
+  for (auto& b : m.named_buffers(true)) load(b.key(), b.value(), true);
+  if (!index.empty())
+    throw std::runtime_error("checkpoint '" + path + "': " + what + " holds '" + index.begin()->first +
+                             "', which the model does not have (another architecture)");
+}
+
+std::string read_string(torch::serialize::InputArchive& in, const std::string& key, const std::string& path) {
+  c10::IValue v;
+  if (!in.try_read(key, v) || !v.isString()) throw std::runtime_error("checkpoint '" + path + "': missing '" + key + "'");
+  return v.toStringRef();
+}
+
+void open_archive(torch::serialize::InputArchive& in, const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error("checkpoint '" + path + "': no such file");
+  try {
+    in.load_from(path);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error("checkpoint '" + path + "': not a readable checkpoint (truncated or corrupt)");
+  }
+  c10::IValue format;
+  if (!in.try_read("format", format) || !format.isString() || format.toStringRef() != kFormat)
+    throw std::runtime_error("checkpoint '" + path + "': not a cdas checkpoint (expected format " + kFormat + ")");
+}
+
+}  // namespace
+
+std::string checkpoint_file(const std::string& p) {
+  return std::filesystem::is_directory(p) ? (std::filesystem::path(p) / "checkpoint.pt").string() : p;
+}
+
+void save_checkpoint(const std::string& path, const CheckpointMeta& meta, const PlanModel& model, const PlanModel& ema,
+                     torch::optim::Optimizer& optimizer) {
+  torch::serialize::OutputArchive out;
+  out.write("format", c10::IValue(std::string(kFormat)));
+  out.write("spec", c10::IValue(meta.spec.to_json()));
+  out.write("config", c10::IValue(meta.config_json));
+  out.write("dataset", c10::IValue(meta.dataset_json));
+  out.write("step", c10::IValue(meta.step));
+  torch::serialize::OutputArchive m, e, o;
+  write_state(m, *model.module);
+  write_state(e, *ema.module);
+  optimizer.save(o);
+  out.write("model", m);
+  out.write("ema", e);
+  out.write("optimizer", o);
+  AtomicPath target(path);
+  out.save_to(target.tmp());
+  target.commit();
+}
+
+CheckpointMeta read_checkpoint_meta(const std::string& p) {
+  const std::string path = checkpoint_file(p);
+  torch::serialize::InputArchive in;
+  open_archive(in, path);
+  CheckpointMeta meta;
+  meta.spec = ModelSpec::from_json(read_string(in, "spec", path));
+  meta.config_json = read_string(in, "config", path);
+  meta.dataset_json = read_string(in, "dataset", path);
+  c10::IValue step;
+  if (!in.try_read("step", step)) throw std::runtime_error("checkpoint '" + path + "': missing 'step'");
+  meta.step = step.toInt();
+  return meta;
+}
+
+void load_checkpoint(const std::string& p, const std::string& expected_family, PlanModel& model, PlanModel* ema,
+                     torch::optim::Optimizer* optimizer) {
+  const std::string path = checkpoint_file(p);
+  torch::serialize::InputArchive in;
+  open_archive(in, path);
+  const ModelSpec spec = ModelSpec::from_json(read_string(in, "spec", path));
+  if (!expected_family.empty() && spec.family != expected_family)
+    throw std::runtime_error("checkpoint '" + path + "' holds a '" + spec.family + "' model (" + spec.arch +
+                             "), expected a '" + expected_family + "' model");
+  if (spec.family != model.spec.family)
+    throw std::runtime_error("checkpoint '" + path + "' holds a '" + spec.family + "' model, the model is '" +
+                             model.spec.family + "'");
+  torch::serialize::InputArchive m;
+  in.read("model", m);
+  read_state(m, *model.module, path, "model");
+  if (ema) {
+    torch::serialize::InputArchive e;
+    in.read("ema", e);
+    read_state(e, *ema->module, path, "ema");
+  }
+  if (optimizer) {
+    torch::serialize::InputArchive o;
+    in.read("optimizer", o);
+    optimizer->load(o);
+  }
+}
+
+PlanModel load_model(const std::string& p, const std::string& expected_family) {
+  const std::string path = checkpoint_file(p);
+  const CheckpointMeta meta = read_checkpoint_meta(path);
+  if (!expected_family.empty() && meta.spec.family != expected_family)
+    throw std::runtime_error("checkpoint '" + path + "' holds a '" + meta.spec.family + "' model, expected a '" +
+                             expected_family + "' model");
+  PlanModel model = make_model(meta.spec);
+  torch::serialize::InputArchive in;
+  open_archive(in, path);
+  torch::serialize::InputArchive e;
+  in.read("ema", e);
+  read_state(e, *model.module, path, "ema");
+  model.module->eval();
+  return model;
+}
+
+}  // namespace cdas

@@ -1,0 +1,62 @@
+// nu_psi: the discounted return R_t of a plan, ||R - nu(s, tau, 0)||^2 on clean plans by default
+// (train.noise_return: true trains on noised plans at their step, as in Diffuser's value model).
+#include <cmath>
+
+#include "trainers/family.h"
+
+namespace cdas {
+
+std::pair<double, double> target_stats(const WindowIndex& w, bool distance) {
+  const size_t n = w.size();
+  const size_t stride = std::max<size_t>(1, n / 20000);
+  double sum = 0, sq = 0;
+  size_t count = 0;
+  for (size_t i = 0; i < n; i += stride) {
+    const PlanWindow x = w.window(i, false);
+    const double v = (distance ? x.distance : x.ret).item<float>();
+    sum += v;
+    sq += v * v;
+    ++count;
+  }
+  const double mean = count ? sum / count : 0.0;
+  const double var = count ? sq / count - mean * mean : 1.0;
+  return {mean, std::sqrt(std::max(var, 1e-6))};
+}
+
+void set_target_normalisation(PlanModel& model, double mean, double std) {
+  torch::NoGradGuard g;
+  model.target_mean.fill_(mean);
+  model.target_std.fill_(std);
+}
+
+namespace {
+
+class ReturnFamily final : public ModelFamily {
+ public:
+  explicit ReturnFamily(const Config& c)
+      : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)), noise_(c.train.noise_return) {}
+  void fit_targets(PlanModel& model, const WindowIndex& train) const override {
+    const auto [mean, std] = target_stats(train, false);
+    set_target_normalisation(model, mean, std);
+  }
+  torch::Tensor loss(PlanModel& model, const PlanWindow& b, at::Generator& gen) const override {
+    torch::Tensor x = b.plan, t = torch::zeros({b.plan.size(0)}, b.plan.options());
+    if (noise_) {
+      auto [xt, ti] = noised(schedule_, b.plan, gen);
+      x = xt;
+      t = ti.to(torch::kFloat32);
+    }
+    auto pred = model.forward(b.state, x, t);
+    return torch::mse_loss(pred / model.target_std, b.ret / model.target_std);
+  }
+
+ private:
+  NoiseSchedule schedule_;
+  bool noise_;
+};
+
+}  // namespace
+
+std::unique_ptr<ModelFamily> make_return_family(const Config& c) { return std::make_unique<ReturnFamily>(c); }
+
+}  // namespace cdas

@@ -1,0 +1,271 @@
+#include "trainers/trainer.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
+
+#include "core/files.h"
+#include "core/progress.h"
+#include "core/rng.h"
+#include "datasets/windows.h"
+#include "trainers/checkpoint.h"
+#include "trainers/family.h"
+
+namespace cdas {
+
+double learning_rate(const TrainConfig& t, std::int64_t step) {
+  if (t.warmup > 0 && step < t.warmup) return t.lr * static_cast<double>(step + 1) / t.warmup;
+  const double span = std::max<double>(1.0, static_cast<double>(t.steps - t.warmup));
+  const double progress = std::min(1.0, static_cast<double>(step - t.warmup) / span);
+  const double lo = t.lr * t.lr_min_ratio;
+  return lo + 0.5 * (t.lr - lo) * (1.0 + std::cos(M_PI * progress));
+}
+
+namespace {
+
+constexpr std::uint64_t kBatchStream = 0xBA7C4, kNoiseStream = 0x4015E, kValStream = 0x7A1;
+
+std::string fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+torch::Device choose_device(const std::string& name) {
+  if (name == "cuda") {
+    if (!torch::cuda::is_available()) throw ConfigError("key 'device': cuda was asked for but CUDA is not available");
+    return torch::kCUDA;
+  }
+  if (name == "auto" && torch::cuda::is_available()) return torch::kCUDA;
+  return torch::kCPU;
+}
+
+PlanWindow to_device(PlanWindow b, torch::Device d) {
+  for (torch::Tensor* t : {&b.state, &b.plan, &b.rewards, &b.ret, &b.distance, &b.first_leg, &b.position, &b.actions})
+    *t = t->to(d);
+  if (b.states.defined()) b.states = b.states.to(d);
+  return b;
+}
+
+// The windows of step k: positions [k*B, (k+1)*B) of the endless sequence of seeded epoch
+// permutations, so a resumed run sees the batches an uninterrupted one would.
+class BatchOrder {
+ public:
+  BatchOrder(std::size_t size, std::uint64_t seed) : size_(size), seed_(seed) {}
+  std::vector<std::size_t> batch(std::int64_t step, int B) {
+    std::vector<std::size_t> out;
+    for (std::int64_t pos = step * B; pos < (step + 1) * B; ++pos) {
+      const std::int64_t epoch = pos / static_cast<std::int64_t>(size_);
+      if (epoch != epoch_) shuffle(epoch);
+      out.push_back(perm_[static_cast<std::size_t>(pos % static_cast<std::int64_t>(size_))]);
+    }
+    return out;
+  }
+
+ private:
+  void shuffle(std::int64_t epoch) {
+    perm_.resize(size_);
+    std::iota(perm_.begin(), perm_.end(), 0);
+    Rng rng(derive_seed(seed_, {kBatchStream, static_cast<std::uint64_t>(epoch)}));
+    for (std::size_t i = size_ - 1; i > 0; --i) std::swap(perm_[i], perm_[rng.below(i + 1)]);
+    epoch_ = epoch;
+  }
+  std::size_t size_;
+  std::uint64_t seed_;
+  std::int64_t epoch_ = -1;
+  std::vector<std::size_t> perm_;
+};
+
+void copy_weights(PlanModel& to, const PlanModel& from) {
+  torch::NoGradGuard g;
+  auto tp = to.module->parameters(true), fp = from.module->parameters(true);
+  for (size_t i = 0; i < tp.size(); ++i) tp[i].copy_(fp[i]);
+  auto tb = to.module->buffers(true), fb = from.module->buffers(true);
+  for (size_t i = 0; i < tb.size(); ++i) tb[i].copy_(fb[i]);
+}
+
+void ema_update(PlanModel& ema, const PlanModel& model, double decay) {
+  torch::NoGradGuard g;
+  auto ep = ema.module->parameters(true), mp = model.module->parameters(true);
+  for (size_t i = 0; i < ep.size(); ++i) ep[i].mul_(decay).add_(mp[i], 1.0 - decay);
+}
+
+// Keeps metrics.jsonl lines up to `step` (a resumed run continues after its checkpoint).
+void truncate_metrics(const std::string& path, std::int64_t step) {
+  if (!std::filesystem::exists(path)) return;
+  std::ifstream in(path);
+  std::string kept;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (!j.is_discarded() && j.value("step", std::int64_t(0)) <= step) kept += line + "\n";
+  }
+  write_file_atomic(path, kept);
+}
+
+}  // namespace
+
+TrainSummary train_model(const Config& c, const TrainOptions& o) {
+  torch::set_num_threads(c.resolved_threads());
+  const torch::Device device = choose_device(c.device);
+  const auto seed = static_cast<std::uint64_t>(c.seed);
+  auto file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));
+  const EpisodeFileInfo& info = file->info();
+  const EpisodeSplit split = split_episodes(file->episodes(), c.windows.val_fraction, seed);
+  const WindowOptions wopt{c.windows.horizon, c.windows.gamma};
+  auto train_windows = std::make_shared<const WindowIndex>(file, split.train, wopt);
+  auto val_windows = std::make_shared<const WindowIndex>(file, split.val, wopt);
+  if (train_windows->size() == 0) throw ConfigError(c.source + ": key 'train.data': no training windows in '" + c.train.data + "'");
+
+  const ModelSpec spec = spec_from_config(c, info.shape.rows, info.shape.cols, info.sigma);
+  PlanModel model = make_model(spec), ema = make_model(spec);
+  auto family = make_family(c);
+  model.module->to(device);
+  ema.module->to(device);
+  // Rebind the normalisation handles after the move.
+  if (model.target_mean.defined()) {
+    model.target_mean = model.module->named_buffers(true)["target_mean"];
+    model.target_std = model.module->named_buffers(true)["target_std"];
+    ema.target_mean = ema.module->named_buffers(true)["target_mean"];
+    ema.target_std = ema.module->named_buffers(true)["target_std"];
+  }
+  family->fit_targets(model, *train_windows);
+  copy_weights(ema, model);
+
+  torch::optim::AdamW optimizer(model.module->parameters(),
+                                torch::optim::AdamWOptions(c.train.lr).weight_decay(c.train.weight_decay));
+
+  nlohmann::ordered_json dataset;
+  dataset["path"] = c.train.data;
+  dataset["episodes"] = file->episodes();
+  dataset["steps"] = info.shape.steps;
+  dataset["seed"] = info.seed;
+  dataset["config_hash"] = fnv1a(info.config_yaml);
+  CheckpointMeta meta{spec, c.to_json(), dataset.dump(), 0};
+
+  make_dirs(c.train.out);
+  const std::string ckpt = (std::filesystem::path(c.train.out) / "checkpoint.pt").string();
+  const std::string metrics_path = (std::filesystem::path(c.train.out) / "metrics.jsonl").string();
+  std::int64_t step = 0;
+  if (o.resume) {
+    const CheckpointMeta old = read_checkpoint_meta(ckpt);
+    if (!(old.spec == spec))
+      throw ConfigError("--resume: checkpoint '" + ckpt + "' has architecture " + old.spec.to_json() +
+                        ", the config builds " + spec.to_json());
+    if (old.dataset_json != meta.dataset_json)
+      throw ConfigError("--resume: checkpoint '" + ckpt + "' was trained on " + old.dataset_json + ", not on " +
+                        meta.dataset_json);
+    load_checkpoint(ckpt, spec.family, model, &ema, &optimizer);
+    step = old.step;
+    truncate_metrics(metrics_path, step);
+    spdlog::info("resumed {} at step {}", ckpt, step);
+  } else if (std::filesystem::exists(metrics_path)) {
+    std::filesystem::remove(metrics_path);
+  }
+  write_file_atomic((std::filesystem::path(c.train.out) / "config.yaml").string(), c.to_yaml());
+  write_file_atomic((std::filesystem::path(c.train.out) / "config.json").string(), c.to_json() + "\n");
+
+  TrainSummary summary;
+  summary.checkpoint = ckpt;
+  summary.start_step = step;
+  summary.parameters = 0;
+  for (const auto& p : model.module->parameters()) summary.parameters += p.numel();
+  summary.flops_per_sample = forward_flops_per_sample(model);
+  summary.train_windows = static_cast<std::int64_t>(train_windows->size());
+  summary.val_windows = static_cast<std::int64_t>(val_windows->size());
+
+  // A fixed, seeded validation subset with fixed noise: losses are comparable across steps.
+  std::vector<std::size_t> val_subset(val_windows->size());
+  std::iota(val_subset.begin(), val_subset.end(), 0);
+  {
+    Rng rng(derive_seed(seed, {kValStream}));
+    for (std::size_t i = val_subset.size(); i > 1; --i) std::swap(val_subset[i - 1], val_subset[rng.below(i)]);
+    if (val_subset.size() > static_cast<std::size_t>(c.train.val_windows)) val_subset.resize(static_cast<std::size_t>(c.train.val_windows));
+  }
+  auto validate = [&]() -> double {
+    if (val_subset.empty()) return -1;
+    torch::NoGradGuard g;
+    ema.module->eval();
+    double total = 0;
+    std::size_t count = 0;
+    for (std::size_t b0 = 0; b0 < val_subset.size(); b0 += static_cast<std::size_t>(c.train.batch)) {
+      const std::size_t b1 = std::min(val_subset.size(), b0 + static_cast<std::size_t>(c.train.batch));
+      std::vector<std::size_t> idx(val_subset.begin() + static_cast<std::ptrdiff_t>(b0), val_subset.begin() + static_cast<std::ptrdiff_t>(b1));
+      at::Generator gen = at::detail::createCPUGenerator(derive_seed(seed, {kValStream, b0}));
+      const PlanWindow batch = to_device(val_windows->batch(idx, false), device);
+      total += family->loss(ema, batch, gen).item<double>() * static_cast<double>(idx.size());
+      count += idx.size();
+    }
+    ema.module->train();
+    return total / static_cast<double>(count);
+  };
+
+  BatchOrder order(train_windows->size(), seed);
+  const std::int64_t end = o.stop_after >= 0 ? std::min<std::int64_t>(o.stop_after, c.train.steps) : c.train.steps;
+  Progress progress("train " + spec.family, std::max<std::int64_t>(0, end - step), "steps");
+  std::ofstream metrics(metrics_path, std::ios::app);
+  double loss_sum = 0;
+  int loss_count = 0;
+  auto t_start = std::chrono::steady_clock::now(), t_log = t_start;
+  std::int64_t samples_since_log = 0;
+  model.module->train();
+  while (step < end) {
+    const double lr = learning_rate(c.train, step);
+    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+    const PlanWindow batch = to_device(train_windows->batch(order.batch(step, c.train.batch), false), device);
+    at::Generator gen = at::detail::createCPUGenerator(derive_seed(seed, {kNoiseStream, static_cast<std::uint64_t>(step)}));
+    optimizer.zero_grad();
+    torch::Tensor loss = family->loss(model, batch, gen);
+    loss.backward();
+    if (c.train.grad_clip > 0) torch::nn::utils::clip_grad_norm_(model.module->parameters(), c.train.grad_clip);
+    optimizer.step();
+    ema_update(ema, model, c.train.ema_decay);
+    ++step;
+    loss_sum += loss.item<double>();
+    ++loss_count;
+    samples_since_log += c.train.batch;
+    if (o.progress) progress.advance();
+    const bool last = step == end;
+    const bool do_val = step % c.train.val_every == 0 || last;
+    if (step % c.train.log_every == 0 || do_val || last) {
+      const auto now = std::chrono::steady_clock::now();
+      const double dt = std::chrono::duration<double>(now - t_log).count();
+      nlohmann::ordered_json line;
+      line["step"] = step;
+      line["train_loss"] = loss_sum / std::max(1, loss_count);
+      const double vl = do_val ? validate() : -1;
+      line["val_loss"] = vl >= 0 ? nlohmann::json(vl) : nlohmann::json(nullptr);
+      line["lr"] = lr;
+      line["samples_per_s"] = dt > 0 ? static_cast<double>(samples_since_log) / dt : 0.0;
+      metrics << line.dump() << "\n" << std::flush;
+      summary.train_loss = loss_sum / std::max(1, loss_count);
+      if (vl >= 0) summary.val_loss = vl;
+      spdlog::debug("step {} train {:.5f} val {} lr {:.2e}", step, summary.train_loss, vl, lr);
+      loss_sum = 0;
+      loss_count = 0;
+      samples_since_log = 0;
+      t_log = std::chrono::steady_clock::now();
+    }
+    if (step % c.train.checkpoint_every == 0 || last) {
+      meta.step = step;
+      save_checkpoint(ckpt, meta, model, ema, optimizer);
+    }
+  }
+  progress.finish();
+  summary.steps = step;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  summary.samples_per_s =
+      summary.seconds > 0 ? static_cast<double>((step - summary.start_step) * c.train.batch) / summary.seconds : 0;
+  return summary;
+}
+
+}  // namespace cdas
