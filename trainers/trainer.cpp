@@ -30,7 +30,7 @@ double learning_rate(const TrainConfig& t, std::int64_t step) {
 
 namespace {
 
-constexpr std::uint64_t kBatchStream = 0xBA7C4, kNoiseStream = 0x4015E, kValStream = 0x7A1;
+constexpr std::uint64_t kBatchStream = 0xBA7C4, kNoiseStream = 0x4015E, kValStream = 0x7A1, kInitStream = 0x1417;
 
 std::string fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ULL;
@@ -127,6 +127,7 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
   if (train_windows->size() == 0) throw ConfigError(c.source + ": key 'train.data': no training windows in '" + c.train.data + "'");
 
   const ModelSpec spec = spec_from_config(c, info.shape.rows, info.shape.cols, info.sigma);
+  torch::manual_seed(derive_seed(seed, {kInitStream}));  // initial weights depend on the seed alone
   PlanModel model = make_model(spec), ema = make_model(spec);
   auto family = make_family(c);
   model.module->to(device);

@@ -1,0 +1,290 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "datasets/generate.h"
+#include "models/factory.h"
+#include "models/gat.h"
+#include "models/schedule.h"
+#include "models/unet.h"
+#include "trainers/checkpoint.h"
+#include "trainers/trainer.h"
+
+using namespace cdas;
+namespace fs = std::filesystem;
+
+namespace {
+
+ModelSpec small_spec(const std::string& family, const std::string& arch, int rows, int cols, int H) {
+  ModelSpec s;
+  s.family = family;
+  s.arch = arch;
+  s.rows = rows;
+  s.cols = cols;
+  s.horizon = H;
+  s.unet.width = 8;
+  s.unet.multipliers = {1, 2};
+  s.unet.time_dim = 8;
+  s.unet.state_dim = 8;
+  s.unet.groups = 4;
+  s.gat.dim = 8;
+  s.gat.heads = 2;
+  s.gat.layers = 2;
+  s.diffusion_steps = 16;
+  return s;
+}
+
+void expect_all_gradients(const PlanModel& m) {
+  for (const auto& p : m.module->named_parameters()) {
+    ASSERT_TRUE(p.value().grad().defined()) << p.key();
+    EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key() << " got no gradient";
+  }
+}
+
+}  // namespace
+
+TEST(Models, ShapesAndGradientsOnEveryGrid) {
+  torch::manual_seed(0);
+  for (auto [rows, cols] : {std::pair{1, 16}, std::pair{8, 8}, std::pair{16, 16}}) {
+    const int H = 6, B = 3;
+    auto state = torch::rand({B, 2, rows, cols});
+    auto x = torch::randn({B, H, rows, cols});
+    auto t = torch::tensor({0.0f, 3.0f, 15.0f});
+    for (auto [family, arch] : {std::pair{"trajectory", "unet"}, std::pair{"return", "unet"}, std::pair{"return", "gat"},
+                                std::pair{"distance", "gat"}}) {
+      PlanModel m = make_model(small_spec(family, arch, rows, cols, H));
+      auto out = m.forward(state, x, t);
+      if (std::string(family) == "trajectory")
+        EXPECT_EQ(out.sizes(), x.sizes()) << rows << "x" << cols;
+      else
+        EXPECT_EQ(out.sizes(), (std::vector<int64_t>{B})) << family << " " << arch;
+      (out * torch::randn_like(out)).sum().backward();
+      expect_all_gradients(m);
+    }
+  }
+}
+
+TEST(Models, GridsThatCannotBeHalvedAreRefused) {
+  try {
+    make_model(small_spec("trajectory", "unet", 7, 7, 4));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("divisible by 2"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(make_model(small_spec("trajectory", "unet", 1, 10, 4)));  // 10 -> 5 with one halving
+}
+
+TEST(Models, GatIsPermutationEquivariantWithItsDistances) {
+  torch::manual_seed(1);
+  for (const char* family : {"return", "distance"}) {
+    PlanModel m = make_model(small_spec(family, "gat", 4, 4, 5));
+    auto* gat = dynamic_cast<GatScorerImpl*>(m.module.get());
+    ASSERT_NE(gat, nullptr);
+    auto state = torch::rand({2, 2, 4, 4});
+    auto x = torch::randn({2, 5, 4, 4});
+    auto t = torch::zeros({2});
+    auto features = gat->node_features(state, x, t);
+    auto perm = torch::randperm(16, torch::kInt64);
+    auto permuted = features.index_select(1, perm);
+    auto dist = gat->distance.index_select(0, perm).index_select(1, perm);
+    auto a = gat->forward_nodes(features, gat->distance);
+    auto b = gat->forward_nodes(permuted, dist);
+    EXPECT_TRUE(torch::allclose(a, b, 1e-5, 1e-5)) << a << b;
+    // Without permuting the distances the output changes: the bias is used.
+    auto c = gat->forward_nodes(permuted, gat->distance);
+    EXPECT_FALSE(torch::allclose(a, c, 1e-5, 1e-5));
+  }
+}
+
+TEST(Schedule, CosineClosedForm) {
+  const int T = 64;
+  const NoiseSchedule s(T, ScheduleKind::kCosine);
+  auto f = [&](double i) { return std::pow(std::cos(((i / T) + 0.008) / 1.008 * M_PI / 2), 2); };
+  EXPECT_NEAR(s.alphas_cumprod[0], f(1) / f(0), 1e-12);
+  EXPECT_NEAR(s.betas[0], 1 - f(1) / f(0), 1e-12);
+  for (int t = 0; t < T - 1; ++t) EXPECT_NEAR(s.alphas_cumprod[size_t(t)], f(t + 1) / f(0), 1e-10) << t;
+  EXPECT_DOUBLE_EQ(s.betas[T - 1], 0.999);  // clipped: f(T) = 0
+  EXPECT_NEAR(s.alphas_cumprod[T - 1], s.alphas_cumprod[T - 2] * 0.001, 1e-15);
+  EXPECT_DOUBLE_EQ(s.posterior_variance[0], 0.0);
+  for (int t = 1; t < T; ++t) {
+    const double b = s.betas[size_t(t)], ab = s.alphas_cumprod[size_t(t)], abp = s.alphas_cumprod[size_t(t - 1)];
+    EXPECT_NEAR(s.posterior_variance[size_t(t)], b * (1 - abp) / (1 - ab), 1e-14);
+    EXPECT_NEAR(s.coef1[size_t(t)], b * std::sqrt(abp) / (1 - ab), 1e-12);
+  }
+}
+
+TEST(Schedule, LinearEnds) {
+  const NoiseSchedule s(1000, ScheduleKind::kLinear);
+  EXPECT_NEAR(s.betas.front(), 1e-4, 1e-12);
+  EXPECT_NEAR(s.betas.back(), 2e-2, 1e-12);
+  EXPECT_NEAR(s.alphas_cumprod.back(), std::exp(std::accumulate(s.betas.begin(), s.betas.end(), 0.0,
+                                                                [](double a, double b) { return a + std::log1p(-b); })),
+              1e-12);
+}
+
+TEST(Schedule, RespacingKeepsAlphaBarAtKeptSteps) {
+  const NoiseSchedule s(64, ScheduleKind::kCosine);
+  for (int k : {1, 8, 16, 32, 64}) {
+    const NoiseSchedule r = s.respaced(k);
+    EXPECT_EQ(r.size(), k);
+    EXPECT_EQ(r.timesteps.back(), 63);
+    if (k > 1) {
+      EXPECT_EQ(r.timesteps.front(), 0);
+    }
+    for (int i = 0; i < r.size(); ++i)
+      EXPECT_NEAR(r.alphas_cumprod[size_t(i)], s.alphas_cumprod[size_t(r.timesteps[size_t(i)])], 1e-12);
+  }
+  const NoiseSchedule same = s.respaced(64);
+  for (int i = 0; i < 64; ++i) EXPECT_NEAR(same.betas[size_t(i)], s.betas[size_t(i)], 1e-12);
+  EXPECT_THROW(s.respaced(65), std::invalid_argument);
+}
+
+namespace {
+
+struct TinyRun {
+  fs::path dir;
+  Config config;
+  TinyRun(const std::string& name, const std::string& family) {
+    dir = fs::temp_directory_path() / ("cdas_train_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    config = parse_config("grid: {rows: 1, cols: 16}\n", "t");
+    config.data.episodes = 60;
+    config.data.steps = 10;
+    config.data.label_samples = 8;
+    config.data.out = (dir / "d.h5").string();
+    config.threads = 1;
+    PolicyRegistry r;
+    register_search_policies(r);
+    GenerateOptions g;
+    g.progress = false;
+    generate_episodes(config, r, g);
+    config.windows.horizon = 4;
+    config.windows.val_fraction = 0.2;
+    config.diffusion.steps = 16;
+    config.model.unet.width = 8;
+    config.model.unet.time_dim = 8;
+    config.model.unet.state_dim = 8;
+    config.model.unet.groups = 4;
+    config.model.gat.dim = 8;
+    config.model.gat.heads = 2;
+    config.train.model = family;
+    config.train.data = config.data.out;
+    config.train.out = (dir / "run").string();
+    config.train.steps = 60;
+    config.train.batch = 16;
+    config.train.lr = 3e-3;
+    config.train.warmup = 5;
+    config.train.val_every = 20;
+    config.train.log_every = 10;
+    config.train.checkpoint_every = 1000;
+    config.train.ema_decay = 0.9;
+  }
+  ~TinyRun() { fs::remove_all(dir); }
+};
+
+std::vector<double> val_losses(const std::string& metrics) {
+  std::vector<double> out;
+  std::ifstream in(metrics);
+  for (std::string line; std::getline(in, line);) {
+    const auto p = line.find("\"val_loss\":");
+    if (p == std::string::npos || line.compare(p + 11, 4, "null") == 0) continue;
+    out.push_back(std::stod(line.substr(p + 11)));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Training, TinyRunLowersValidationLossForEveryFamily) {
+  for (const char* family : {"trajectory", "return", "distance"}) {
+    TinyRun run(std::string("lower_") + family, family);
+    TrainOptions o;
+    o.progress = false;
+    const TrainSummary s = train_model(run.config, o);
+    EXPECT_EQ(s.steps, 60);
+    const auto losses = val_losses(run.config.train.out + "/metrics.jsonl");
+    ASSERT_GE(losses.size(), 3u);
+    EXPECT_LT(losses.back(), losses.front()) << family;
+    EXPECT_TRUE(fs::exists(run.config.train.out + "/config.yaml"));
+  }
+}
+
+TEST(Training, SaveLoadGivesIdenticalOutputs) {
+  TinyRun run("saveload", "trajectory");
+  TrainOptions o;
+  o.progress = false;
+  run.config.train.steps = 10;
+  train_model(run.config, o);
+  PlanModel a = load_model(run.config.train.out, "trajectory");
+  PlanModel b = load_model(run.config.train.out + "/checkpoint.pt", "");
+  torch::manual_seed(3);
+  auto state = torch::rand({2, 2, 1, 16}), x = torch::randn({2, 4, 1, 16}), t = torch::tensor({1.0f, 9.0f});
+  EXPECT_TRUE(torch::equal(a.forward(state, x, t), b.forward(state, x, t)));
+}
+
+TEST(Training, ResumeEqualsUninterruptedTraining) {
+  TinyRun run("resume", "trajectory");
+  run.config.train.steps = 24;
+  TrainOptions o;
+  o.progress = false;
+  train_model(run.config, o);
+  const PlanModel whole = load_model(run.config.train.out, "trajectory");
+  TrainOptions first = o;
+  first.stop_after = 12;
+  EXPECT_EQ(train_model(run.config, first).steps, 12);
+  TrainOptions rest = o;
+  rest.resume = true;
+  const TrainSummary s = train_model(run.config, rest);
+  EXPECT_EQ(s.start_step, 12);
+  EXPECT_EQ(s.steps, 24);
+  const PlanModel resumed = load_model(run.config.train.out, "trajectory");
+  auto pw = whole.module->parameters(), pr = resumed.module->parameters();
+  ASSERT_EQ(pw.size(), pr.size());
+  for (size_t i = 0; i < pw.size(); ++i) EXPECT_TRUE(torch::equal(pw[i], pr[i])) << "parameter " << i;
+}
+
+TEST(Training, MismatchedCheckpointsGiveNamedErrors) {
+  TinyRun run("mismatch", "return");
+  run.config.train.steps = 2;
+  TrainOptions o;
+  o.progress = false;
+  train_model(run.config, o);
+  const std::string ckpt = run.config.train.out + "/checkpoint.pt";
+  try {
+    load_model(ckpt, "trajectory");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds a 'return' model"), std::string::npos) << e.what();
+  }
+  ModelSpec wider = read_checkpoint_meta(ckpt).spec;
+  wider.gat.dim = 16;
+  PlanModel m = make_model(wider);
+  try {
+    load_checkpoint(ckpt, "return", m, nullptr, nullptr);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("parameter 'input.weight'"), std::string::npos) << w;
+    EXPECT_NE(w.find("has shape [8, 7]"), std::string::npos) << w;
+    EXPECT_NE(w.find("expects [16, 7]"), std::string::npos) << w;
+  }
+  EXPECT_THROW(load_model(run.dir.string() + "/nope.pt", ""), std::runtime_error);
+}
+
+TEST(Training, LearningRateWarmsUpThenDecays) {
+  TrainConfig t;
+  t.lr = 1e-3;
+  t.warmup = 10;
+  t.steps = 110;
+  t.lr_min_ratio = 0.1;
+  EXPECT_NEAR(learning_rate(t, 0), 1e-4, 1e-12);
+  EXPECT_NEAR(learning_rate(t, 9), 1e-3, 1e-12);
+  EXPECT_NEAR(learning_rate(t, 10), 1e-3, 1e-12);
+  EXPECT_NEAR(learning_rate(t, 60), 0.55e-3, 1e-12);
+  EXPECT_NEAR(learning_rate(t, 110), 1e-4, 1e-12);
+}
