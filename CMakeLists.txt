@@ -72,7 +72,10 @@ if(CDAS_WITH_TORCH)
     trainers/trajectory.cpp
     trainers/return.cpp
     trainers/distance.cpp
-    trainers/trainer.cpp)
+    trainers/trainer.cpp
+    src/diffusion/decode.cpp
+    src/diffusion/guided_sampler.cpp
+    src/policies/learned/diffusion_planner.cpp)
   target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES})
 endif()
 
@@ -83,6 +86,7 @@ if(CDAS_BUILD_APPS)
   target_link_libraries(cdas PRIVATE cdas_sim cdas_data CLI11::CLI11)
   if(TARGET cdas_learn)
     target_link_libraries(cdas PRIVATE cdas_learn)
+    target_compile_definitions(cdas PRIVATE CDAS_WITH_TORCH)
   endif()
 endif()
 

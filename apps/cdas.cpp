@@ -16,6 +16,9 @@
 #include "eval/evaluate.h"
 #include "trainers/trainer.h"
 #include "policies/policy.h"
+#ifdef CDAS_WITH_TORCH
+#include "policies/learned/learned.h"
+#endif
 
 #ifndef CDAS_SOURCE_DIR
 #define CDAS_SOURCE_DIR "."
@@ -42,6 +45,9 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
 cdas::PolicyRegistry make_registry() {
   cdas::PolicyRegistry registry;
   cdas::register_search_policies(registry);
+#ifdef CDAS_WITH_TORCH
+  cdas::register_learned_policies(registry);
+#endif
   return registry;
 }
 

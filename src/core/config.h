@@ -263,6 +263,34 @@ struct TrainConfig {
   }
 };
 
+struct PlannerConfig {
+  std::string trajectory = "checkpoints/1x16_sigma0.0625_trajectory";  // rho checkpoint (folder or file)
+  std::string return_model = "checkpoints/1x16_sigma0.0625_return";    // nu checkpoint (key planner.return)
+  std::string distance = "";           // d checkpoint, needed by cdas when lambda > 0 for guidance
+  int samples = 1000;                  // N_diff plans per decision
+  int horizon = 0;                     // H; 0 = the trajectory checkpoint's
+  int steps = 32;                      // sampling steps (respaced from the training steps)
+  double alpha = 10.0;                 // guidance scale
+  double lambda = 0.0;                 // cost weight per metre of travel (cdas; das uses 0)
+  std::string guidance = "posterior";  // posterior (Algorithm 1) | diffuser (steps on x_t) | none
+  int n_guide_steps = 2;               // diffuser mode
+  int t_stopgrad = 2;                  // diffuser mode: no guidance below this step
+  template <class V>
+  void visit(V& v) {
+    v.field("trajectory", trajectory, nonempty_string("a checkpoint path"));
+    v.field("return", return_model, nonempty_string("a checkpoint path"));
+    v.field("distance", distance, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint path or empty"});
+    v.field("samples", samples, int_range(1, 10000000));
+    v.field("horizon", horizon, int_range(0, 1024));
+    v.field("steps", steps, int_range(1, 10000));
+    v.field("alpha", alpha, real_range(0.0, 1e9));
+    v.field("lambda", lambda, real_range(0.0, 1e9));
+    v.field("guidance", guidance, one_of({"posterior", "diffuser", "none"}));
+    v.field("n_guide_steps", n_guide_steps, int_range(1, 100));
+    v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
+  }
+};
+
 struct EvalConfig {
   int trials = 20;
   int max_measurements = 16;
@@ -298,6 +326,7 @@ struct Config {
   ModelConfig model;
   DiffusionConfig diffusion;
   TrainConfig train;
+  PlannerConfig planner;
   EvalConfig eval;
 
   // Where the values came from, for error messages ("configs/x.yaml" or "defaults").
@@ -323,11 +352,16 @@ struct Config {
     v.section("model", model);
     v.section("diffusion", diffusion);
     v.section("train", train);
+    v.section("planner", planner);
     v.section("eval", eval);
   }
 
   // Checks that involve several keys; throws ConfigError naming them.
   void validate() const;
+  // "rows x cols / fov_depth", for caches keyed by the world's shape.
+  std::string grid_key() const {
+    return std::to_string(grid.rows) + "x" + std::to_string(grid.cols) + "/" + std::to_string(sensing.fov_depth);
+  }
   // Threads to use: `threads`, or all hardware threads when it is 0.
   int resolved_threads() const;
   // The resolved config as YAML that `--config` reads back to the same values.

@@ -115,8 +115,16 @@ std::vector<PolicySummary> evaluate_policies(const Config& config, const PolicyR
   Progress progress("evaluate", static_cast<std::int64_t>(episodes.size()), "trials");
   if (!options.progress) progress.finish();
 
+  // Policies that use every core themselves (LibTorch) run their trials one at a time, after the
+  // others have run in parallel.
+  std::vector<int> parallel_jobs, serial_jobs;
+  for (int job = 0; job < P * N; ++job)
+    (registry.parallel_trials(config.eval.policies[static_cast<size_t>(job / N)]) ? parallel_jobs : serial_jobs)
+        .push_back(job);
+  const std::vector<int>* jobs = &parallel_jobs;
   auto worker = [&]() {
-    for (int job = next++; job < P * N; job = next++) {
+    for (int k = next++; k < static_cast<int>(jobs->size()); k = next++) {
+      const int job = (*jobs)[static_cast<size_t>(k)];
       {
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (failure) return;
@@ -145,11 +153,15 @@ std::vector<PolicySummary> evaluate_policies(const Config& config, const PolicyR
       }
     }
   };
-  const int threads = std::min(config.resolved_threads(), P * N);
+  const int threads = std::min(config.resolved_threads(), static_cast<int>(parallel_jobs.size()));
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  jobs = &serial_jobs;
+  next = 0;
+  worker();
   if (failure) std::rethrow_exception(failure);
   progress.finish();
 

@@ -4,9 +4,9 @@
 
 namespace cdas {
 
-void PolicyRegistry::add(const std::string& name, std::string summary, PolicyFactory factory) {
+void PolicyRegistry::add(const std::string& name, std::string summary, PolicyFactory factory, bool parallel_trials) {
   if (entries_.count(name)) throw std::logic_error("policy '" + name + "' registered twice");
-  entries_[name] = Entry{std::move(summary), std::move(factory)};
+  entries_[name] = Entry{std::move(summary), std::move(factory), parallel_trials};
 }
 
 std::unique_ptr<Policy> PolicyRegistry::create(const std::string& name, const PolicyContext& ctx) const {

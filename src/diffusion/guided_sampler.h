@@ -1,0 +1,57 @@
+// Algorithm 1 of CD-AS: N plans denoised in one batch from N(0, I). At each (respaced) step the
+// trajectory model predicts x0, the q-posterior gives the mean, guidance adds
+// alpha * Sigma_t * grad(nu - lambda d) (one autograd call over the whole batch; nothing else
+// records a graph), and noise with Sigma_t is added except at the last step. The `diffuser`
+// mode instead takes n_guide_steps gradient steps on x_t before the mean (Janner et al.'s code).
+#pragma once
+
+#include <ATen/core/Generator.h>
+#include <torch/torch.h>
+
+#include <optional>
+
+#include "models/factory.h"
+#include "models/schedule.h"
+
+namespace cdas {
+
+enum class GuidanceMode { kPosterior, kDiffuser, kNone };
+GuidanceMode parse_guidance(const std::string& name);
+
+struct SamplerOptions {
+  int samples = 1000;
+  int steps = 32;
+  double alpha = 10.0;
+  double lambda = 0.0;
+  GuidanceMode guidance = GuidanceMode::kPosterior;
+  int n_guide_steps = 2;
+  int t_stopgrad = 2;
+  bool clip = true;
+};
+
+struct SamplerTiming {
+  double trajectory_s = 0, guidance_s = 0, other_s = 0;
+  int steps = 0;
+};
+
+// The guidance objective: nu(s, x, 0) - lambda * d(x, 0), summed over the batch.
+class GuidedSampler {
+ public:
+  GuidedSampler(PlanModel trajectory, std::optional<PlanModel> value, std::optional<PlanModel> distance,
+                SamplerOptions options);
+  const SamplerOptions& options() const { return opt_; }
+  const NoiseSchedule& schedule() const { return schedule_; }
+  int horizon() const { return trajectory_.spec.horizon; }
+  // state [2, R, C] -> plans [N, H, R, C]
+  torch::Tensor sample(const torch::Tensor& state, at::Generator& gen, SamplerTiming* timing = nullptr) const;
+  // grad of the guidance objective at x (one autograd call); exposed for tests.
+  torch::Tensor guidance_gradient(const torch::Tensor& states, const torch::Tensor& x) const;
+
+ private:
+  PlanModel trajectory_;
+  std::optional<PlanModel> value_, distance_;
+  SamplerOptions opt_;
+  NoiseSchedule schedule_;
+};
+
+}  // namespace cdas

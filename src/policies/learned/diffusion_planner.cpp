@@ -1,0 +1,143 @@
+#include "policies/learned/diffusion_planner.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "core/config.h"
+#include "policies/learned/learned.h"
+#include "trainers/checkpoint.h"
+
+namespace cdas {
+
+int select_best(const std::vector<double>& scores) {
+  int best = -1;
+  for (size_t i = 0; i < scores.size(); ++i)
+    if (best < 0 || scores[i] > scores[static_cast<size_t>(best)]) best = static_cast<int>(i);
+  return best;
+}
+
+std::shared_ptr<const PlannerModels> load_planner_models(const Config& c, bool cost_aware) {
+  auto models = std::make_shared<PlannerModels>();
+  auto check = [&](const PlanModel& m, const std::string& key, const std::string& path) {
+    if (m.spec.rows != c.grid.rows || m.spec.cols != c.grid.cols)
+      throw ConfigError(c.source + ": key '" + key + "': checkpoint '" + path + "' is for a " +
+                        std::to_string(m.spec.rows) + "x" + std::to_string(m.spec.cols) + " grid, the config has " +
+                        std::to_string(c.grid.rows) + "x" + std::to_string(c.grid.cols));
+    if (m.spec.fov_depth != c.sensing.fov_depth)
+      throw ConfigError(c.source + ": key '" + key + "': checkpoint '" + path + "' was trained with fov_depth " +
+                        std::to_string(m.spec.fov_depth));
+    if (std::abs(m.spec.sigma - c.sensing.sigma) > 1e-12)
+      spdlog::warn("{}: checkpoint '{}' was trained at sigma {}, the config has sigma {}", key, path, m.spec.sigma,
+                   c.sensing.sigma);
+  };
+  models->trajectory = load_model(c.planner.trajectory, "trajectory");
+  check(models->trajectory, "planner.trajectory", c.planner.trajectory);
+  if (c.planner.horizon != 0 && c.planner.horizon != models->trajectory.spec.horizon)
+    throw ConfigError(c.source + ": key 'planner.horizon': " + std::to_string(c.planner.horizon) +
+                      ", but checkpoint '" + c.planner.trajectory + "' plans " +
+                      std::to_string(models->trajectory.spec.horizon) + " steps (use 0 to take it from the checkpoint)");
+  models->value = load_model(c.planner.return_model, "return");
+  check(models->value, "planner.return", c.planner.return_model);
+  if (models->value.spec.horizon != models->trajectory.spec.horizon)
+    throw ConfigError(c.source + ": key 'planner.return': checkpoint horizon " +
+                      std::to_string(models->value.spec.horizon) + " differs from the trajectory model's " +
+                      std::to_string(models->trajectory.spec.horizon));
+  if (cost_aware && c.planner.lambda > 0 && c.planner.guidance != "none") {
+    if (c.planner.distance.empty())
+      throw ConfigError(c.source + ": key 'planner.distance': cdas with lambda > 0 needs a distance checkpoint");
+    models->distance = load_model(c.planner.distance, "distance");
+    check(*models->distance, "planner.distance", c.planner.distance);
+  }
+  return models;
+}
+
+DiffusionPlannerPolicy::DiffusionPlannerPolicy(std::shared_ptr<const PlannerModels> models, const ActionTable& actions,
+                                               SamplerOptions options, double cell_size_m)
+    : models_(std::move(models)),
+      decoder_(actions),
+      sampler_(models_->trajectory, models_->value, models_->distance, options),
+      cell_size_m_(cell_size_m) {}
+
+int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
+  torch::NoGradGuard no_grad;
+  const Grid& g = view.actions.grid();
+  auto state = torch::empty({2, g.rows, g.cols});
+  const auto& b = view.belief;
+  for (int i = 0; i < g.cells(); ++i) {
+    state[0].view(-1)[i] = static_cast<float>(b.mean()[i]);
+    state[1].view(-1)[i] = static_cast<float>(b.var()[i]);
+  }
+  at::Generator gen = at::detail::createCPUGenerator(rng.next_u64());
+  const torch::Tensor plans = sampler_.sample(state, gen, &timing_);
+  const int N = static_cast<int>(plans.size(0)), H = static_cast<int>(plans.size(1));
+  decoder_.decode(plans, view.position, last_.actions, last_.travel_cells);
+  auto frames = decoder_.frames_of(last_.actions, N, H);
+  auto states = state.unsqueeze(0).expand({N, 2, g.rows, g.cols}).contiguous();
+  auto value = models_->value.forward(states, frames, torch::zeros({N})).contiguous();
+  const float* v = value.data_ptr<float>();
+  const double lambda = sampler_.options().lambda;
+  last_.scores.resize(static_cast<size_t>(N));
+  for (int p = 0; p < N; ++p)
+    last_.scores[static_cast<size_t>(p)] = v[p] - lambda * last_.travel_cells[static_cast<size_t>(p)] * cell_size_m_;
+  last_.best = select_best(last_.scores);
+  return last_.actions[static_cast<size_t>(last_.best) * static_cast<size_t>(H)];
+}
+
+namespace {
+
+SamplerOptions sampler_options(const Config& c, bool cost_aware, const PlanModel& trajectory) {
+  SamplerOptions o;
+  o.samples = c.planner.samples;
+  o.steps = c.planner.steps;
+  o.alpha = c.planner.alpha;
+  o.lambda = cost_aware ? c.planner.lambda : 0.0;
+  o.guidance = parse_guidance(c.planner.guidance);
+  o.n_guide_steps = c.planner.n_guide_steps;
+  o.t_stopgrad = c.planner.t_stopgrad;
+  o.clip = trajectory.spec.clip;
+  if (c.planner.steps > trajectory.spec.diffusion_steps)
+    throw ConfigError(c.source + ": key 'planner.steps': " + std::to_string(c.planner.steps) +
+                      " sampling steps, but the trajectory model was trained with " +
+                      std::to_string(trajectory.spec.diffusion_steps));
+  return o;
+}
+
+// Checkpoints are loaded once per registry and shared by every agent and trial.
+struct ModelCache {
+  std::mutex mutex;
+  std::map<std::string, std::shared_ptr<const PlannerModels>> loaded;
+  std::shared_ptr<const PlannerModels> get(const Config& c, bool cost_aware) {
+    const std::string key = c.planner.trajectory + "|" + c.planner.return_model + "|" +
+                            (cost_aware ? c.planner.distance : std::string()) + "|" + c.grid_key();
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = loaded.find(key);
+    if (it == loaded.end()) it = loaded.emplace(key, load_planner_models(c, cost_aware)).first;
+    return it->second;
+  }
+};
+
+}  // namespace
+
+void register_learned_policies(PolicyRegistry& registry) {
+  auto cache = std::make_shared<ModelCache>();
+  for (bool cost_aware : {false, true}) {
+    registry.add(
+        cost_aware ? "cdas" : "das",
+        cost_aware ? "cost-aware diffusion active search: guided plans, score nu - lambda * travel (planner.*)"
+                   : "diffusion active search: guided plans scored by nu (planner.*, lambda = 0)",
+        [cache, cost_aware](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
+          torch::set_num_threads(ctx.config.resolved_threads());
+          auto models = cache->get(ctx.config, cost_aware);
+          return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions,
+                                                          sampler_options(ctx.config, cost_aware, models->trajectory),
+                                                          ctx.config.cost.cell_size_m);
+        },
+        /*parallel_trials=*/false);
+  }
+}
+
+}  // namespace cdas
