@@ -3,7 +3,10 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CDAS := $(BUILD_DIR)/bin/cdas
-DEMO_CONFIGS := configs/eval/1x16_sigma0.0625.yaml configs/eval/8x8_sigma0.0625.yaml
+# The 1x16 config runs as shipped (D-AS, EIG, TS, CAST, random); on 8x8 the demo runs the
+# baselines only: the learned planner takes seconds per 8x8 decision on 2 cores (see README).
+DEMO_1D := configs/eval/1x16_sigma0.0625.yaml
+DEMO_2D := configs/eval/8x8_sigma0.0625.yaml
 
 .PHONY: deps configure build test test-all demo bench clean
 
@@ -26,14 +29,12 @@ test-all: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 demo: build
-	@for c in $(DEMO_CONFIGS); do \
-	  name=$$(basename $$c .yaml); \
-	  echo "== cdas evaluate --config $$c (runs/demo/$$name)"; \
-	  $(CDAS) evaluate --config $$c --set eval.out_dir=runs/demo/$$name || exit $$?; \
-	done
+	$(CDAS) evaluate --config $(DEMO_1D) --set eval.out_dir=runs/demo/1x16_sigma0.0625
+	$(CDAS) evaluate --config $(DEMO_2D) --set eval.out_dir=runs/demo/8x8_sigma0.0625 --set eval.policies=[eig,ts,cast,random]
 
 bench: build
 	$(BUILD_DIR)/bin/bench_sim --benchmark_min_time=0.5
+	$(BUILD_DIR)/bin/bench_planner
 
 clean:
 	rm -rf $(BUILD_DIR)

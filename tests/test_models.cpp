@@ -8,6 +8,7 @@
 
 #include "datasets/generate.h"
 #include "models/factory.h"
+#include "tiny_models.h"
 #include "models/gat.h"
 #include "models/schedule.h"
 #include "models/unet.h"
@@ -20,22 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 ModelSpec small_spec(const std::string& family, const std::string& arch, int rows, int cols, int H) {
-  ModelSpec s;
-  s.family = family;
-  s.arch = arch;
-  s.rows = rows;
-  s.cols = cols;
-  s.horizon = H;
-  s.unet.width = 8;
-  s.unet.multipliers = {1, 2};
-  s.unet.time_dim = 8;
-  s.unet.state_dim = 8;
-  s.unet.groups = 4;
-  s.gat.dim = 8;
-  s.gat.heads = 2;
-  s.gat.layers = 2;
-  s.diffusion_steps = 16;
-  return s;
+  return test_util::tiny_spec(family, arch, rows, cols, H, /*gat_layers=*/2);
 }
 
 void expect_all_gradients(const PlanModel& m) {

@@ -6,28 +6,14 @@
 #include "diffusion/decode.h"
 #include "diffusion/guided_sampler.h"
 #include "policies/learned/diffusion_planner.h"
+#include "tiny_models.h"
 
 using namespace cdas;
 
 namespace {
 
 ModelSpec tiny_spec(const std::string& family, const std::string& arch, int rows, int cols, int H) {
-  ModelSpec s;
-  s.family = family;
-  s.arch = arch;
-  s.rows = rows;
-  s.cols = cols;
-  s.horizon = H;
-  s.unet.width = 8;
-  s.unet.multipliers = {1, 2};
-  s.unet.time_dim = 8;
-  s.unet.state_dim = 8;
-  s.unet.groups = 4;
-  s.gat.dim = 8;
-  s.gat.heads = 2;
-  s.gat.layers = 1;
-  s.diffusion_steps = 16;
-  return s;
+  return test_util::tiny_spec(family, arch, rows, cols, H, /*gat_layers=*/1);
 }
 
 std::shared_ptr<const PlannerModels> tiny_models(int rows, int cols, int H) {

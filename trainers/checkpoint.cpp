@@ -161,6 +161,8 @@ PlanModel load_model(const std::string& p, const std::string& expected_family) {
   in.read("ema", e);
   read_state(e, *model.module, path, "ema");
   model.module->eval();
+  // Inference only: gradients flow to the plans (guidance), never to the weights.
+  for (auto& p : model.module->parameters()) p.requires_grad_(false);
   return model;
 }
 

@@ -30,7 +30,8 @@ CheckpointMeta read_checkpoint_meta(const std::string& path);
 void load_checkpoint(const std::string& path, const std::string& expected_family, PlanModel& model, PlanModel* ema,
                      torch::optim::Optimizer* optimizer);
 
-// Rebuilds the model a checkpoint holds and loads its EMA weights (for sampling and evaluation).
+// Rebuilds the model a checkpoint holds and loads its EMA weights, frozen (requires_grad false),
+// for sampling and evaluation.
 // `path` is a checkpoint file or a run folder holding checkpoint.pt.
 PlanModel load_model(const std::string& path, const std::string& expected_family);
 

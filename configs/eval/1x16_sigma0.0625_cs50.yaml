@@ -8,8 +8,17 @@ team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 50}
 recovery: {rule: probability}
 cast: {depth: 2, rollouts: 5000, root: uniform}  # the paper's CAST settings
+planner:  # D-AS / CD-AS: shipped checkpoints of this setting
+  trajectory: checkpoints/1x16_sigma0.0625_trajectory
+  return: checkpoints/1x16_sigma0.0625_return
+  distance: checkpoints/1x16_sigma0.0625_distance
+  samples: 200
+  steps: 16
+  alpha: 10.0
+  lambda: 0.1  # cdas only: return traded per metre of travel
+  guidance: posterior
 eval:
   trials: 20
   max_measurements: 20
-  policies: [eig, ts, cast, random]
+  policies: [cdas, das, eig, cast]
   out_dir: runs/eval/1x16_sigma0.0625_cs50

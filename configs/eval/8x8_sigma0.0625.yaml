@@ -8,8 +8,17 @@ team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
 recovery: {rule: probability}
 cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
+planner:  # D-AS / CD-AS: shipped checkpoints of this setting
+  trajectory: checkpoints/8x8_sigma0.0625_trajectory
+  return: checkpoints/8x8_sigma0.0625_return
+  distance: checkpoints/8x8_sigma0.0625_distance
+  samples: 100
+  steps: 32
+  alpha: 10.0
+  lambda: 0.1  # cdas only: return traded per metre of travel
+  guidance: posterior
 eval:
   trials: 10
   max_measurements: 40
-  policies: [eig, ts, cast, random]
+  policies: [das, cdas, eig, ts, cast, random]
   out_dir: runs/eval/8x8_sigma0.0625

@@ -65,15 +65,7 @@ double EigPolicy::score(const AgentView& view, int action) {
 
 int EigPolicy::decide(const AgentView& view, Rng& rng) {
   refresh(view.belief);
-  ArgmaxTies best(rng);
-  const int count = view.actions.size();
-  const double* gain = gain_.data();
-  for (int a = 0; a < count; ++a) {
-    double s = 0;
-    for (int c : view.actions.cells(a)) s += gain[c];
-    best.offer(a, s);
-  }
-  return best.best();
+  return argmax_cell_sum(view.actions, gain_.data(), rng);
 }
 
 void register_eig_policy(PolicyRegistry& registry) {

@@ -95,4 +95,8 @@ class ArgmaxTies {
   int ties_ = 0;
 };
 
+// The action maximising the sum of per-cell values over its sensed cells (EIG and TS scores are
+// of this form), with uniform random tie-breaking. One pass, no allocation.
+int argmax_cell_sum(const ActionTable& actions, const double* cell_value, Rng& rng);
+
 }  // namespace cdas

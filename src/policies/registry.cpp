@@ -4,6 +4,16 @@
 
 namespace cdas {
 
+int argmax_cell_sum(const ActionTable& actions, const double* cell_value, Rng& rng) {
+  ArgmaxTies best(rng);
+  for (int a = 0; a < actions.size(); ++a) {
+    double s = 0;
+    for (int c : actions.cells(a)) s += cell_value[c];
+    best.offer(a, s);
+  }
+  return best.best();
+}
+
 void PolicyRegistry::add(const std::string& name, std::string summary, PolicyFactory factory, bool parallel_trials) {
   if (entries_.count(name)) throw std::logic_error("policy '" + name + "' registered twice");
   entries_[name] = Entry{std::move(summary), std::move(factory), parallel_trials};

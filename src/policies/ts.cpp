@@ -32,14 +32,7 @@ int TsPolicy::decide(const AgentView& view, Rng& rng) {
   cell_score_.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i)
     cell_score_[static_cast<size_t>(i)] = cell_score(sample_[static_cast<size_t>(i)], b.mean()[i], b.var()[i], s2);
-  ArgmaxTies best(rng);
-  const double* cs = cell_score_.data();
-  for (int a = 0; a < view.actions.size(); ++a) {
-    double s = 0;
-    for (int c : view.actions.cells(a)) s += cs[c];
-    best.offer(a, s);
-  }
-  return best.best();
+  return argmax_cell_sum(view.actions, cell_score_.data(), rng);
 }
 
 void register_ts_policy(PolicyRegistry& registry) {

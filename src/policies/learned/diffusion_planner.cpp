@@ -130,13 +130,14 @@ void register_learned_policies(PolicyRegistry& registry) {
         cost_aware ? "cost-aware diffusion active search: guided plans, score nu - lambda * travel (planner.*)"
                    : "diffusion active search: guided plans scored by nu (planner.*, lambda = 0)",
         [cache, cost_aware](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
-          torch::set_num_threads(ctx.config.resolved_threads());
+          // One LibTorch thread per trial, trials in parallel on `threads` workers: the networks
+          // are small, and on 2 cores two intra-op threads ran the U-Net 3.5x slower than one.
+          torch::set_num_threads(1);
           auto models = cache->get(ctx.config, cost_aware);
           return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions,
                                                           sampler_options(ctx.config, cost_aware, models->trajectory),
                                                           ctx.config.cost.cell_size_m);
-        },
-        /*parallel_trials=*/false);
+        });
   }
 }
 

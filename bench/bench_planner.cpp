@@ -1,0 +1,92 @@
+// Planner throughput (Google Benchmark) with the shipped checkpoints: the trajectory model's
+// forward, the guidance gradient, and whole decisions. Run: build/bin/bench_planner
+#include <ATen/CPUGeneratorImpl.h>
+#include <benchmark/benchmark.h>
+
+#include "policies/learned/diffusion_planner.h"
+#include "trainers/checkpoint.h"
+
+#ifndef CDAS_SOURCE_DIR
+#define CDAS_SOURCE_DIR "."
+#endif
+
+using namespace cdas;
+
+namespace {
+
+std::string ckpt(const std::string& name) { return std::string(CDAS_SOURCE_DIR) + "/checkpoints/" + name; }
+
+const char* setting(int64_t grid) { return grid == 1 ? "1x16_sigma0.0625" : "8x8_sigma0.0625"; }
+
+void BM_TrajectoryForward(benchmark::State& state) {
+  torch::set_num_threads(static_cast<int>(state.range(2)));
+  PlanModel m = load_model(ckpt(std::string(setting(state.range(0))) + "_trajectory"), "trajectory");
+  const auto& s = m.spec;
+  const int64_t N = state.range(1);
+  torch::NoGradGuard g;
+  auto states = torch::rand({N, 2, s.rows, s.cols}), x = torch::randn({N, s.horizon, s.rows, s.cols});
+  auto t = torch::full({N}, 10.0f);
+  for (auto _ : state) benchmark::DoNotOptimize(m.forward(states, x, t));
+  const double flops = forward_flops_per_sample(m) * static_cast<double>(N);
+  state.counters["GFLOP/s"] = benchmark::Counter(flops * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+  state.counters["MFLOP/sample"] = forward_flops_per_sample(m) / 1e6;
+}
+
+void BM_GuidanceGradient(benchmark::State& state) {
+  torch::set_num_threads(static_cast<int>(state.range(2)));
+  const std::string name = setting(state.range(0));
+  PlanModel traj = load_model(ckpt(name + "_trajectory"), "trajectory");
+  PlanModel value = load_model(ckpt(name + "_return"), "return");
+  const auto& s = traj.spec;
+  const int64_t N = state.range(1);
+  SamplerOptions o;
+  o.samples = static_cast<int>(N);
+  GuidedSampler sampler(traj, value, std::nullopt, o);
+  torch::NoGradGuard g;
+  auto states = torch::rand({N, 2, s.rows, s.cols}), x = torch::randn({N, s.horizon, s.rows, s.cols});
+  for (auto _ : state) benchmark::DoNotOptimize(sampler.guidance_gradient(states, x));
+  state.counters["MFLOP/sample(fwd)"] = forward_flops_per_sample(value) / 1e6;
+}
+
+void BM_Decision(benchmark::State& state) {
+  torch::set_num_threads(static_cast<int>(state.range(3)));
+  const std::string name = setting(state.range(0));
+  auto models = std::make_shared<PlannerModels>();
+  models->trajectory = load_model(ckpt(name + "_trajectory"), "trajectory");
+  models->value = load_model(ckpt(name + "_return"), "return");
+  const auto& s = models->trajectory.spec;
+  const ActionTable actions(Grid{s.rows, s.cols}, s.fov_depth);
+  SamplerOptions o;
+  o.samples = static_cast<int>(state.range(1));
+  o.steps = static_cast<int>(state.range(2));
+  DiffusionPlannerPolicy p(models, actions, o, 1.0);
+  const KalmanBelief b(s.rows * s.cols, s.sigma);
+  const CostModel cost;
+  Rng rng(1);
+  for (auto _ : state) {
+    const AgentView v{actions, b, cost, 0, 1, 0, 0.0, 0};
+    benchmark::DoNotOptimize(p.decide(v, rng));
+  }
+  const auto& t = p.timing();
+  const double total = t.trajectory_s + t.guidance_s + t.other_s;
+  state.counters["trajectory_share"] = total > 0 ? t.trajectory_s / total : 0;
+  state.counters["guidance_share"] = total > 0 ? t.guidance_s / total : 0;
+}
+
+void BM_Gemm(benchmark::State& state) {
+  torch::set_num_threads(static_cast<int>(state.range(0)));
+  auto a = torch::randn({1024, 1024}), b = torch::randn({1024, 1024});
+  for (auto _ : state) benchmark::DoNotOptimize(torch::matmul(a, b));
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * 1024 * 1024 * 1024 * static_cast<double>(state.iterations()) / 1e9,
+                                                 benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+// args: grid (1 = 1x16, 8 = 8x8), N, threads
+BENCHMARK(BM_Gemm)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TrajectoryForward)->Args({1, 1000, 1})->Args({1, 1000, 2})->Args({8, 100, 1})->Args({8, 100, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GuidanceGradient)->Args({1, 1000, 1})->Args({1, 1000, 2})->Args({8, 100, 1})->Args({8, 100, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+// args: grid, N, steps, threads
+BENCHMARK(BM_Decision)->Args({1, 1000, 16, 1})->Args({1, 1000, 16, 2})->Args({8, 100, 32, 1})->Args({8, 100, 32, 2})->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK_MAIN();
