@@ -76,7 +76,7 @@ if(CDAS_WITH_TORCH)
     src/diffusion/decode.cpp
     src/diffusion/guided_sampler.cpp
     src/policies/learned/diffusion_planner.cpp)
-  target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES})
+  target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
 endif()
 
 if(CDAS_BUILD_APPS)

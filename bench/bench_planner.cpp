@@ -19,7 +19,7 @@ std::string ckpt(const std::string& name) { return std::string(CDAS_SOURCE_DIR) 
 const char* setting(int64_t grid) { return grid == 1 ? "1x16_sigma0.0625" : "8x8_sigma0.0625"; }
 
 void BM_TrajectoryForward(benchmark::State& state) {
-  torch::set_num_threads(static_cast<int>(state.range(2)));
+  set_compute_threads(static_cast<int>(state.range(2)));
   PlanModel m = load_model(ckpt(std::string(setting(state.range(0))) + "_trajectory"), "trajectory");
   const auto& s = m.spec;
   const int64_t N = state.range(1);
@@ -33,7 +33,7 @@ void BM_TrajectoryForward(benchmark::State& state) {
 }
 
 void BM_GuidanceGradient(benchmark::State& state) {
-  torch::set_num_threads(static_cast<int>(state.range(2)));
+  set_compute_threads(static_cast<int>(state.range(2)));
   const std::string name = setting(state.range(0));
   PlanModel traj = load_model(ckpt(name + "_trajectory"), "trajectory");
   PlanModel value = load_model(ckpt(name + "_return"), "return");
@@ -49,7 +49,7 @@ void BM_GuidanceGradient(benchmark::State& state) {
 }
 
 void BM_Decision(benchmark::State& state) {
-  torch::set_num_threads(static_cast<int>(state.range(3)));
+  set_compute_threads(static_cast<int>(state.range(3)));
   const std::string name = setting(state.range(0));
   auto models = std::make_shared<PlannerModels>();
   models->trajectory = load_model(ckpt(name + "_trajectory"), "trajectory");
@@ -74,7 +74,7 @@ void BM_Decision(benchmark::State& state) {
 }
 
 void BM_Gemm(benchmark::State& state) {
-  torch::set_num_threads(static_cast<int>(state.range(0)));
+  set_compute_threads(static_cast<int>(state.range(0)));
   auto a = torch::randn({1024, 1024}), b = torch::randn({1024, 1024});
   for (auto _ : state) benchmark::DoNotOptimize(torch::matmul(a, b));
   state.counters["GFLOP/s"] = benchmark::Counter(2.0 * 1024 * 1024 * 1024 * static_cast<double>(state.iterations()) / 1e9,

@@ -1,5 +1,7 @@
 #include "models/factory.h"
 
+#include <dlfcn.h>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -89,6 +91,12 @@ GatOptions gat_options(const ModelSpec& s) {
       .use_state(s.family != "distance");
 }
 }  // namespace
+
+void set_compute_threads(int threads) {
+  torch::set_num_threads(threads);
+  using SetThreads = void (*)(int);
+  if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(threads);
+}
 
 PlanModel make_model(const ModelSpec& spec) {
   PlanModel m;

@@ -44,6 +44,10 @@ struct PlanModel {
 
 PlanModel make_model(const ModelSpec& spec);
 
+// Sets LibTorch's intra-op threads and, when the BLAS is OpenBLAS, its own thread pool (whose
+// idle threads otherwise spin in sched_yield next to single-threaded workers).
+void set_compute_threads(int threads);
+
 // Forward FLOPs per sample: 2 x the multiply-adds of convolutions, linear layers and attention
 // products, from the weight shapes and the positions each layer runs at (element-wise operations
 // such as GroupNorm and Mish are not counted).

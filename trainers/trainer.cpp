@@ -115,7 +115,7 @@ void truncate_metrics(const std::string& path, std::int64_t step) {
 }  // namespace
 
 TrainSummary train_model(const Config& c, const TrainOptions& o) {
-  torch::set_num_threads(c.resolved_threads());
+  set_compute_threads(c.resolved_threads());
   const torch::Device device = choose_device(c.device);
   const auto seed = static_cast<std::uint64_t>(c.seed);
   auto file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));

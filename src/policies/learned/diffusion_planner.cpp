@@ -132,7 +132,7 @@ void register_learned_policies(PolicyRegistry& registry) {
         [cache, cost_aware](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
           // One LibTorch thread per trial, trials in parallel on `threads` workers: the networks
           // are small, and on 2 cores two intra-op threads ran the U-Net 3.5x slower than one.
-          torch::set_num_threads(1);
+          set_compute_threads(1);
           auto models = cache->get(ctx.config, cost_aware);
           return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions,
                                                           sampler_options(ctx.config, cost_aware, models->trajectory),
