@@ -45,7 +45,8 @@ struct PlanModel {
 PlanModel make_model(const ModelSpec& spec);
 
 // Sets LibTorch's intra-op threads and, when the BLAS is OpenBLAS, its own thread pool (whose
-// idle threads otherwise spin in sched_yield next to single-threaded workers).
+// idle threads otherwise spin in sched_yield next to single-threaded workers); also tunes glibc's
+// allocator to reuse large tensor buffers instead of mapping them anew on every call.
 void set_compute_threads(int threads);
 
 // Forward FLOPs per sample: 2 x the multiply-adds of convolutions, linear layers and attention
