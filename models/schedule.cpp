@@ -47,6 +47,14 @@ void NoiseSchedule::derive() {
     coef1[i] = betas[i] * std::sqrt(abp) / (1.0 - ab);
     coef2[i] = (1.0 - abp) * std::sqrt(1.0 - betas[i]) / (1.0 - ab);
   }
+  // Forward-noising factors, built once (q_sample runs every training step).
+  std::vector<float> a(T), b(T);
+  for (size_t i = 0; i < T; ++i) {
+    a[i] = static_cast<float>(std::sqrt(alphas_cumprod[i]));
+    b[i] = static_cast<float>(std::sqrt(1.0 - alphas_cumprod[i]));
+  }
+  sqrt_alphas_cumprod_ = torch::tensor(a);
+  sqrt_one_minus_alphas_cumprod_ = torch::tensor(b);
 }
 
 NoiseSchedule NoiseSchedule::respaced(int k) const {
@@ -73,13 +81,8 @@ NoiseSchedule NoiseSchedule::respaced(int k) const {
 }
 
 torch::Tensor NoiseSchedule::q_sample(const torch::Tensor& x0, const torch::Tensor& t, const torch::Tensor& noise) const {
-  std::vector<float> a(alphas_cumprod.size()), b(alphas_cumprod.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    a[i] = static_cast<float>(std::sqrt(alphas_cumprod[i]));
-    b[i] = static_cast<float>(std::sqrt(1.0 - alphas_cumprod[i]));
-  }
-  auto ta = torch::tensor(a).to(x0.device()).index_select(0, t.to(x0.device()));
-  auto tb = torch::tensor(b).to(x0.device()).index_select(0, t.to(x0.device()));
+  auto ta = sqrt_alphas_cumprod_.to(x0.device()).index_select(0, t.to(x0.device()));
+  auto tb = sqrt_one_minus_alphas_cumprod_.to(x0.device()).index_select(0, t.to(x0.device()));
   std::vector<int64_t> shape(static_cast<size_t>(x0.dim()), 1);
   shape[0] = x0.size(0);
   return ta.view(shape) * x0 + tb.view(shape) * noise;

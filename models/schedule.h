@@ -36,6 +36,7 @@ class NoiseSchedule {
  private:
   NoiseSchedule() = default;
   void derive();
+  torch::Tensor sqrt_alphas_cumprod_, sqrt_one_minus_alphas_cumprod_;
 };
 
 }  // namespace cdas

@@ -67,9 +67,10 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   const Grid& g = view.actions.grid();
   auto state = torch::empty({2, g.rows, g.cols});
   const auto& b = view.belief;
+  float* s = state.data_ptr<float>();
   for (int i = 0; i < g.cells(); ++i) {
-    state[0].view(-1)[i] = static_cast<float>(b.mean()[i]);
-    state[1].view(-1)[i] = static_cast<float>(b.var()[i]);
+    s[i] = static_cast<float>(b.mean()[i]);
+    s[g.cells() + i] = static_cast<float>(b.var()[i]);
   }
   at::Generator gen = at::detail::createCPUGenerator(rng.next_u64());
   const torch::Tensor plans = sampler_.sample(state, gen, &timing_);
