@@ -68,6 +68,8 @@ if(CDAS_WITH_TORCH)
     models/gat.cpp
     models/schedule.cpp
     models/factory.cpp
+    models/safetensors.cpp
+    models/bundle.cpp
     trainers/checkpoint.cpp
     trainers/trajectory.cpp
     trainers/return.cpp

@@ -15,6 +15,10 @@
 #include "datasets/generate.h"
 #include "eval/evaluate.h"
 #include "trainers/trainer.h"
+#ifdef CDAS_WITH_TORCH
+#include "models/bundle.h"
+#include "trainers/checkpoint.h"
+#endif
 #include "policies/policy.h"
 #ifdef CDAS_WITH_TORCH
 #include "policies/learned/learned.h"
@@ -118,6 +122,17 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
   return 0;
 }
 
+#ifdef CDAS_WITH_TORCH
+int run_export(const std::string& checkpoint, const std::string& out) {
+  cdas::export_bundle(checkpoint, out);
+  const double err = cdas::bundle_reference_error(out);
+  spdlog::info("exported {} to {} (model.json, model.safetensors, tables.safetensors, reference.safetensors); "
+               "reloaded, reference output reproduced to {:.2g}",
+               checkpoint, out, err);
+  return 0;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,6 +173,11 @@ int main(int argc, char** argv) {
   train->add_flag("--resume", resume, "continue from train.out/checkpoint.pt");
   train->add_option("--stop-after", stop_after, "stop at this step (with a checkpoint), keeping the schedule of train.steps");
 
+  std::string export_ckpt, export_out;
+  auto* exporter = app.add_subcommand("export", "write a checkpoint's model as a self-contained inference bundle (safetensors + JSON)");
+  exporter->add_option("--checkpoint", export_ckpt, "checkpoint file or run folder")->required();
+  exporter->add_option("-o,--out", export_out, "bundle folder to write")->required();
+
   auto* policies = app.add_subcommand("policies", "list the registered policies");
 
   CommonOptions show_opts;
@@ -165,7 +185,7 @@ int main(int argc, char** argv) {
   add_common(show, show_opts);
 
   // -v/-q are accepted before or after the subcommand.
-  for (auto* sub : {evaluate, show, policies, generate, merge, train}) {
+  for (auto* sub : {evaluate, show, policies, generate, merge, train, exporter}) {
     sub->add_flag("-v,--verbose", verbose, "more log output");
     sub->add_flag("-q,--quiet", quiet, "only warnings and errors");
   }
@@ -181,6 +201,14 @@ int main(int argc, char** argv) {
     if (*generate) return run_generate(gen_opts, shard, gen_out);
     if (*merge) return run_merge(merge_inputs, merge_out);
     if (*train) return run_train(train_opts, resume, stop_after);
+    if (*exporter) {
+#ifdef CDAS_WITH_TORCH
+      return run_export(export_ckpt, export_out);
+#else
+      spdlog::error("export needs the LibTorch build (CDAS_WITH_TORCH)");
+      return 1;
+#endif
+    }
     if (*show) {
       std::cout << cdas::load_config(show_opts.config_path, show_opts.overrides).to_yaml();
       return 0;

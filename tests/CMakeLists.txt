@@ -29,7 +29,11 @@ if(TARGET cdas)
 endif()
 
 if(TARGET cdas_learn)
-  add_executable(test_learn test_windows.cpp test_models.cpp test_planner.cpp)
+  add_executable(test_learn test_windows.cpp test_models.cpp test_planner.cpp test_bundle.cpp)
   target_link_libraries(test_learn PRIVATE cdas_learn GTest::gtest_main)
   gtest_discover_tests(test_learn DISCOVERY_TIMEOUT 120)
+  # numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.
+  add_test(NAME BundleReadableWithNumpy
+           COMMAND sh -c "$<TARGET_FILE:test_learn> --gtest_filter=Bundle.WritesABundleForThePythonCheck && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bundle.py bundle_py bundle_py.expected.json"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/files.h"
+#include "models/bundle.h"
 
 namespace cdas {
 
@@ -149,6 +150,7 @@ void load_checkpoint(const std::string& p, const std::string& expected_family, P
 }
 
 PlanModel load_model(const std::string& p, const std::string& expected_family) {
+  if (is_bundle(p)) return load_bundle(p, expected_family);
   const std::string path = checkpoint_file(p);
   const CheckpointMeta meta = read_checkpoint_meta(path);
   if (!expected_family.empty() && meta.spec.family != expected_family)
@@ -164,6 +166,16 @@ PlanModel load_model(const std::string& p, const std::string& expected_family) {
   // Inference only: gradients flow to the plans (guidance), never to the weights.
   for (auto& p : model.module->parameters()) p.requires_grad_(false);
   return model;
+}
+
+}  // namespace cdas
+
+namespace cdas {
+
+void export_bundle(const std::string& checkpoint, const std::string& out) {
+  const CheckpointMeta meta = read_checkpoint_meta(checkpoint);
+  const PlanModel model = load_model(checkpoint, "");
+  write_bundle(out, model, BundleSource{checkpoint_file(checkpoint), meta.step, meta.dataset_json});
 }
 
 }  // namespace cdas

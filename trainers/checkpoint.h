@@ -32,9 +32,12 @@ void load_checkpoint(const std::string& path, const std::string& expected_family
 
 // Rebuilds the model a checkpoint holds and loads its EMA weights, frozen (requires_grad false),
 // for sampling and evaluation.
-// `path` is a checkpoint file or a run folder holding checkpoint.pt.
+// `path` is a checkpoint file, a run folder holding checkpoint.pt, or an exported bundle folder.
 PlanModel load_model(const std::string& path, const std::string& expected_family);
 
 std::string checkpoint_file(const std::string& path_or_dir);
+
+// `cdas export`: the checkpoint's EMA model as an inference bundle (models/bundle.h) at `out`.
+void export_bundle(const std::string& checkpoint, const std::string& out);
 
 }  // namespace cdas

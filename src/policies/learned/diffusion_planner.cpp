@@ -24,11 +24,11 @@ std::shared_ptr<const PlannerModels> load_planner_models(const Config& c, bool c
   auto models = std::make_shared<PlannerModels>();
   auto check = [&](const PlanModel& m, const std::string& key, const std::string& path) {
     if (m.spec.rows != c.grid.rows || m.spec.cols != c.grid.cols)
-      throw ConfigError(c.source + ": key '" + key + "': checkpoint '" + path + "' is for a " +
+      throw ConfigError(c.source + ": key '" + key + "': model '" + path + "' is for a " +
                         std::to_string(m.spec.rows) + "x" + std::to_string(m.spec.cols) + " grid, the config has " +
                         std::to_string(c.grid.rows) + "x" + std::to_string(c.grid.cols));
     if (m.spec.fov_depth != c.sensing.fov_depth)
-      throw ConfigError(c.source + ": key '" + key + "': checkpoint '" + path + "' was trained with fov_depth " +
+      throw ConfigError(c.source + ": key '" + key + "': model '" + path + "' was trained with fov_depth " +
                         std::to_string(m.spec.fov_depth));
     if (std::abs(m.spec.sigma - c.sensing.sigma) > 1e-12)
       spdlog::warn("{}: checkpoint '{}' was trained at sigma {}, the config has sigma {}", key, path, m.spec.sigma,

@@ -1,0 +1,40 @@
+// Inference bundles (`cdas export`): a folder that holds everything a consumer needs to run one
+// trained model without LibTorch's archive format:
+//   model.json            format, architecture (ModelSpec), output normalisation, source checkpoint
+//   model.safetensors     the EMA weights and buffers, named as the module names them
+//   tables.safetensors    the action table of the grid and the training noise schedule
+//   reference.safetensors a seeded reference input (state, plan, step) and the model's output on it
+// `load_model` accepts a bundle folder wherever it accepts a checkpoint.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "models/factory.h"
+
+namespace cdas {
+
+constexpr const char* kBundleFormat = "cdas.bundle/1";
+
+struct BundleSource {
+  std::string checkpoint;  // where the weights came from ("" = untrained)
+  std::int64_t step = 0;
+  std::string dataset_json = "{}";
+};
+
+// Writes the bundle folder atomically (built beside it, then renamed into place).
+void write_bundle(const std::string& dir, const PlanModel& model, const BundleSource& source,
+                  std::uint64_t reference_seed = 0);
+
+bool is_bundle(const std::string& path);
+
+// Rebuilds the model from model.json and loads model.safetensors, frozen for inference. Throws
+// std::runtime_error naming the bundle for a corrupt file, another family, or a tensor whose
+// name or shape the architecture does not have.
+PlanModel load_bundle(const std::string& dir, const std::string& expected_family);
+
+// Runs the bundle's model on its reference input; returns the largest absolute difference from
+// the stored output.
+double bundle_reference_error(const std::string& dir);
+
+}  // namespace cdas

@@ -1,0 +1,152 @@
+// Export bundles and the safetensors format: round trips, the reference output, corrupt files
+// and mismatched bundles; one test writes a bundle for tests/check_bundle.py (numpy alone).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/config.h"
+#include "core/files.h"
+#include "models/bundle.h"
+#include "models/safetensors.h"
+#include "policies/learned/diffusion_planner.h"
+#include "tiny_models.h"
+#include "trainers/checkpoint.h"
+
+using namespace cdas;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("cdas_test_bundle_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p.string();
+}
+
+PlanModel seeded_model(const ModelSpec& spec) {
+  torch::manual_seed(7);
+  PlanModel m = make_model(spec);
+  m.module->eval();
+  return m;
+}
+
+std::string expect_throw(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no exception";
+  return "";
+}
+
+}  // namespace
+
+TEST(Safetensors, RoundTripKeepsNamesShapesDtypesAndValues) {
+  const auto a = torch::randn({3, 5}), b = torch::arange(7, torch::kInt32), c = torch::rand({2, 1, 4}, torch::kFloat64);
+  const std::string bytes = encode_safetensors({{"w.a", a}, {"b", b}, {"c", c}}, {{"k", "v"}});
+  uint64_t n = 0;
+  for (int i = 0; i < 8; ++i) n |= static_cast<uint64_t>(static_cast<unsigned char>(bytes[static_cast<size_t>(i)])) << (8 * i);
+  EXPECT_EQ(n % 8, 0u);  // data buffer 8-byte aligned
+  const auto f = decode_safetensors(bytes, "mem");
+  ASSERT_EQ(f.tensors.size(), 3u);
+  EXPECT_EQ(f.tensors[0].first, "w.a");
+  EXPECT_TRUE(torch::equal(f.at("w.a"), a));
+  EXPECT_TRUE(torch::equal(f.at("b"), b));
+  EXPECT_EQ(f.at("c").scalar_type(), torch::kFloat64);
+  EXPECT_TRUE(torch::equal(f.at("c"), c));
+  EXPECT_EQ(f.metadata.at("k"), "v");
+}
+
+TEST(Safetensors, CorruptBytesAreNamed) {
+  const std::string good = encode_safetensors({{"x", torch::ones({4})}});
+  EXPECT_NE(expect_throw([&] { decode_safetensors(good.substr(0, good.size() - 3), "f.safetensors"); })
+                .find("f.safetensors: corrupt safetensors file"),
+            std::string::npos);
+  std::string flipped = good;
+  flipped[flipped.size() - 2] ^= 0x40;
+  EXPECT_NE(expect_throw([&] { decode_safetensors(flipped, "f"); }).find("hash"), std::string::npos);
+  EXPECT_NE(expect_throw([&] { decode_safetensors("abc", "f"); }).find("shorter than"), std::string::npos);
+  std::string bad_len = good;
+  bad_len[5] = 0x7f;
+  EXPECT_NE(expect_throw([&] { decode_safetensors(bad_len, "f"); }).find("exceeds the file size"), std::string::npos);
+}
+
+TEST(Bundle, ExportReloadReproducesTheReferenceAndTheModel) {
+  for (const auto& [family, arch] : {std::pair<std::string, std::string>{"trajectory", "unet"}, {"return", "gat"},
+                                     {"return", "unet"}, {"distance", "gat"}}) {
+    const auto spec = test_util::tiny_spec(family, arch, 8, 8, 4);
+    const PlanModel m = seeded_model(spec);
+    const std::string dir = fresh_dir(family + arch);
+    write_bundle(dir, m, BundleSource{"none", 3, "{}"}, 11);
+    EXPECT_TRUE(is_bundle(dir));
+    EXPECT_LT(bundle_reference_error(dir), 1e-6) << family << "/" << arch;
+    const PlanModel back = load_model(dir, family);  // load_model takes bundles too
+    EXPECT_EQ(back.spec, spec);
+    torch::NoGradGuard g;
+    auto s = torch::rand({3, 2, 8, 8}), x = torch::randn({3, 4, 8, 8}), t = torch::full({3}, 5.0f);
+    EXPECT_TRUE(torch::allclose(m.forward(s, x, t), back.forward(s, x, t), 1e-6, 1e-6)) << family << "/" << arch;
+    fs::remove_all(dir);
+  }
+}
+
+TEST(Bundle, CorruptOrMismatchedBundlesSaySo) {
+  const PlanModel m = seeded_model(test_util::tiny_spec("return", "gat", 8, 8, 4));
+  const std::string dir = fresh_dir("corrupt");
+  write_bundle(dir, m, BundleSource{});
+  EXPECT_NE(expect_throw([&] { load_model(dir, "trajectory"); }).find("holds a 'return' model, expected a 'trajectory'"),
+            std::string::npos);
+  // Another grid: the planner refuses it and names both grids.
+  const std::string traj = fresh_dir("traj8x8");
+  write_bundle(traj, seeded_model(test_util::tiny_spec("trajectory", "unet", 8, 8, 4)), BundleSource{});
+  Config c;
+  c.grid.rows = 1;
+  c.grid.cols = 16;
+  c.planner.trajectory = traj;
+  const std::string grid_msg = expect_throw([&] { load_planner_models(c, false); });
+  EXPECT_NE(grid_msg.find("'" + traj + "' is for a 8x8 grid, the config has 1x16"), std::string::npos) << grid_msg;
+  fs::remove_all(traj);
+  // Truncated weights.
+  const std::string w = (fs::path(dir) / "model.safetensors").string();
+  const std::string bytes = read_file(w);
+  write_file_atomic(w, bytes.substr(0, bytes.size() / 2));
+  const std::string msg = expect_throw([&] { load_model(dir, ""); });
+  EXPECT_NE(msg.find("model.safetensors: corrupt safetensors file"), std::string::npos) << msg;
+  // A bundle of another architecture: weights of a wider model.
+  write_file_atomic(w, encode_safetensors({{"input.weight", torch::zeros({3, 3})}}));
+  EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("bundle '" + dir + "'"), std::string::npos);
+  write_file_atomic((fs::path(dir) / "model.json").string(), "{not json");
+  EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("model.json is not valid JSON"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// Writes bundle_py/ and bundle_py.expected.json in the working directory: the C++ side's names,
+// shapes, sums and first values, which tests/check_bundle.py compares with what numpy reads.
+TEST(Bundle, WritesABundleForThePythonCheck) {
+  const PlanModel m = seeded_model(test_util::tiny_spec("return", "gat", 8, 8, 4));
+  write_bundle("bundle_py", m, BundleSource{"tiny", 0, "{}"}, 5);
+  nlohmann::ordered_json expected;
+  auto describe = [&](const std::string& file, const std::string& name, torch::Tensor t) {
+    t = t.detach().to(torch::kFloat64).contiguous().flatten();
+    std::vector<double> head;
+    for (int64_t i = 0; i < std::min<int64_t>(4, t.numel()); ++i) head.push_back(t[i].item<double>());
+    expected[file][name] = {{"shape", std::vector<int64_t>()}, {"sum", t.sum().item<double>()}, {"head", head}};
+  };
+  for (const auto& p : m.module->named_parameters(true)) {
+    describe("model.safetensors", p.key(), p.value());
+    expected["model.safetensors"][p.key()]["shape"] = p.value().sizes().vec();
+  }
+  for (const auto& b : m.module->named_buffers(true)) {
+    describe("model.safetensors", b.key(), b.value());
+    expected["model.safetensors"][b.key()]["shape"] = b.value().sizes().vec();
+  }
+  const auto ref = read_safetensors("bundle_py/reference.safetensors");
+  for (const auto& [name, t] : ref.tensors) {
+    describe("reference.safetensors", name, t);
+    expected["reference.safetensors"][name]["shape"] = t.sizes().vec();
+  }
+  write_file_atomic("bundle_py.expected.json", expected.dump(1));
+  ASSERT_TRUE(fs::exists("bundle_py/model.json"));
+}
