@@ -31,7 +31,8 @@ add_library(cdas_core STATIC
   src/core/config.cpp
   src/core/files.cpp
   src/core/logging.cpp
-  src/core/progress.cpp)
+  src/core/progress.cpp
+  src/bench/report.cpp)
 target_include_directories(cdas_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_link_libraries(cdas_core PUBLIC yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
 
@@ -77,7 +78,8 @@ if(CDAS_WITH_TORCH)
     trainers/trainer.cpp
     src/diffusion/decode.cpp
     src/diffusion/guided_sampler.cpp
-    src/policies/learned/diffusion_planner.cpp)
+    src/policies/learned/diffusion_planner.cpp
+    src/bench/decision_bench.cpp)
   target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
 endif()
 

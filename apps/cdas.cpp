@@ -16,6 +16,7 @@
 #include "eval/evaluate.h"
 #include "trainers/trainer.h"
 #ifdef CDAS_WITH_TORCH
+#include "bench/decision_bench.h"
 #include "models/bundle.h"
 #include "trainers/checkpoint.h"
 #endif
@@ -131,6 +132,80 @@ int run_export(const std::string& checkpoint, const std::string& out) {
                checkpoint, out, err);
   return 0;
 }
+
+struct BenchArgs {
+  CommonOptions common;
+  std::string tests = "gemm,decision", policies, grids = "1x16,8x8", samples, steps, rollouts, threads, format = "md",
+              out, checkpoints = "checkpoints";
+  int reps = 5;
+  bool no_warmup = false;
+};
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s + ",") {
+    if (c == ',') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else if (c != ' ') {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+std::vector<int> split_ints(const std::string& s, const std::string& option) {
+  std::vector<int> out;
+  for (const auto& item : split_list(s)) {
+    size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || v < 1)
+      throw cdas::ConfigError(option + ": expected comma-separated positive integers, got '" + item + "'");
+    out.push_back(v);
+  }
+  return out;
+}
+
+int run_bench(const BenchArgs& a) {
+  const cdas::Config config = cdas::load_config(a.common.config_path, a.common.overrides);
+  if (a.format != "md" && a.format != "csv" && a.format != "json")
+    throw cdas::ConfigError("-o/--output: expected md, csv or json, got '" + a.format + "'");
+  cdas::BenchOptions o;
+  o.tests = split_list(a.tests);
+  o.policies = split_list(a.policies);
+  o.grids = split_list(a.grids);
+  o.samples = split_ints(a.samples, "--samples");
+  o.steps = split_ints(a.steps, "--steps");
+  o.rollouts = split_ints(a.rollouts, "--rollouts");
+  o.threads = split_ints(a.threads, "--threads");
+  o.reps = a.reps;
+  o.warmup = a.no_warmup ? 0 : 1;
+  o.checkpoints = a.checkpoints;
+  const auto registry = make_registry();
+  cdas::BenchReport report;
+  try {
+    for (const auto& g : o.grids) {
+      int r = 0, c = 0;
+      cdas::parse_grid(g, r, c);
+    }
+    report = cdas::run_bench(config, registry, o);
+  } catch (const std::invalid_argument& e) {
+    throw cdas::ConfigError(e.what());
+  }
+  const std::string text = cdas::render_report(report, a.format);
+  std::cout << text;
+  if (!a.out.empty()) {
+    cdas::write_file_atomic(a.out, text);
+    spdlog::info("bench: wrote {}", a.out);
+  }
+  return 0;
+}
 #endif
 
 }  // namespace
@@ -178,6 +253,22 @@ int main(int argc, char** argv) {
   exporter->add_option("--checkpoint", export_ckpt, "checkpoint file or run folder")->required();
   exporter->add_option("-o,--out", export_out, "bundle folder to write")->required();
 
+  BenchArgs bench_args;
+  auto* bench = app.add_subcommand("bench", "per-decision time of the policies, the sampler's GFLOP/s and a GEMM peak (llama-bench style)");
+  add_common(bench, bench_args.common);
+  bench->add_option("--tests", bench_args.tests, "comma-separated: gemm, decision")->capture_default_str();
+  bench->add_option("-p,--policies", bench_args.policies, "comma-separated policies (default: all registered)");
+  bench->add_option("-g,--grid", bench_args.grids, "comma-separated grids, e.g. 1x16,8x8,16x16,32x32")->capture_default_str();
+  bench->add_option("-n,--samples", bench_args.samples, "planner N_diff values (default: the paper's per grid)");
+  bench->add_option("--steps", bench_args.steps, "planner sampling steps (default: 32)");
+  bench->add_option("--rollouts", bench_args.rollouts, "CAST rollouts (default: the paper's per grid)");
+  bench->add_option("-t,--threads", bench_args.threads, "thread counts (default: all cores)");
+  bench->add_option("-r,--reps", bench_args.reps, "timed repetitions")->capture_default_str()->check(CLI::PositiveNumber);
+  bench->add_flag("--no-warmup", bench_args.no_warmup, "skip the untimed warm-up decision");
+  bench->add_option("-o,--output", bench_args.format, "md, csv or json")->capture_default_str();
+  bench->add_option("--out", bench_args.out, "also write the report to this file");
+  bench->add_option("--checkpoints", bench_args.checkpoints, "folder of <grid>_sigma<sigma>_<family> checkpoints")->capture_default_str();
+
   auto* policies = app.add_subcommand("policies", "list the registered policies");
 
   CommonOptions show_opts;
@@ -185,7 +276,7 @@ int main(int argc, char** argv) {
   add_common(show, show_opts);
 
   // -v/-q are accepted before or after the subcommand.
-  for (auto* sub : {evaluate, show, policies, generate, merge, train, exporter}) {
+  for (auto* sub : {evaluate, show, policies, generate, merge, train, exporter, bench}) {
     sub->add_flag("-v,--verbose", verbose, "more log output");
     sub->add_flag("-q,--quiet", quiet, "only warnings and errors");
   }
@@ -201,6 +292,14 @@ int main(int argc, char** argv) {
     if (*generate) return run_generate(gen_opts, shard, gen_out);
     if (*merge) return run_merge(merge_inputs, merge_out);
     if (*train) return run_train(train_opts, resume, stop_after);
+    if (*bench) {
+#ifdef CDAS_WITH_TORCH
+      return run_bench(bench_args);
+#else
+      spdlog::error("bench needs the LibTorch build (CDAS_WITH_TORCH)");
+      return 1;
+#endif
+    }
     if (*exporter) {
 #ifdef CDAS_WITH_TORCH
       return run_export(export_ckpt, export_out);

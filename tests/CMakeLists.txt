@@ -8,7 +8,8 @@ add_executable(test_sim
   test_policies.cpp
   test_team.cpp
   test_evaluate.cpp
-  test_cast.cpp)
+  test_cast.cpp
+  test_bench.cpp)
 target_link_libraries(test_sim PRIVATE cdas_sim GTest::gtest_main)
 if(TARGET cdas)
   target_compile_definitions(test_sim PRIVATE CDAS_BIN="$<TARGET_FILE:cdas>"

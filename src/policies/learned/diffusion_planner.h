@@ -35,7 +35,9 @@ class DiffusionPlannerPolicy final : public Policy {
     int best = -1;
   };
   const Decision& last() const { return last_; }
-  const SamplerTiming& timing() const { return timing_; }
+  const SamplerTiming& timing() const { return timing_; }  // summed over decisions
+  const GuidedSampler& sampler() const { return sampler_; }
+  const PlannerModels& models() const { return *models_; }
 
  private:
   std::shared_ptr<const PlannerModels> models_;

@@ -1,0 +1,296 @@
+#include "bench/decision_bench.h"
+
+#include <dlfcn.h>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+#include <torch/version.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include "core/config.h"
+#include "models/bundle.h"
+#include "policies/learned/diffusion_planner.h"
+#include "policies/policy.h"
+#include "trainers/checkpoint.h"
+
+namespace cdas {
+
+namespace fs = std::filesystem;
+
+void parse_grid(const std::string& text, int& rows, int& cols) {
+  const auto x = text.find('x');
+  try {
+    size_t used = 0;
+    if (x == std::string::npos) throw std::invalid_argument("");
+    rows = std::stoi(text.substr(0, x), &used);
+    if (used != x) throw std::invalid_argument("");
+    cols = std::stoi(text.substr(x + 1), &used);
+    if (used != text.size() - x - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--grid: expected ROWSxCOLS such as 8x8, got '" + text + "'");
+  }
+  if (rows < 1 || cols < 2) throw std::invalid_argument("--grid: '" + text + "' is too small (at least 1x2)");
+}
+
+namespace {
+
+struct PaperSetting {
+  int samples, steps, rollouts;
+  double cast_s, cdas_s;  // the paper's per-decision seconds (CAST on a CPU, CD-AS on a GPU)
+};
+
+std::optional<PaperSetting> paper_setting(int rows, int cols) {
+  if (rows == 1 && cols == 16) return PaperSetting{10000, 32, 5000, 120.40, 78.68};
+  if (rows == 8 && cols == 8) return PaperSetting{100, 32, 25000, 405.47, 132.75};
+  return std::nullopt;
+}
+
+// Every row has every column, in one order (null where a column does not apply).
+nlohmann::ordered_json make_row(const std::string& test, const std::string& policy, const std::string& grid,
+                                const std::string& setting, int threads) {
+  nlohmann::ordered_json r;
+  r["test"] = test;
+  r["policy"] = policy;
+  r["grid"] = grid;
+  r["setting"] = setting;
+  r["threads"] = threads;
+  r["device"] = "cpu";
+  r["weights"] = nullptr;
+  r["reps"] = nullptr;
+  r["ms_mean"] = nullptr;
+  r["ms_std"] = nullptr;
+  r["GFLOP/s"] = nullptr;
+  r["% GEMM peak"] = nullptr;
+  r["paper (s)"] = nullptr;
+  r["speed-up"] = nullptr;
+  return r;
+}
+
+std::string blas_name() {
+  using GetConfig = char* (*)();
+  if (auto f = reinterpret_cast<GetConfig>(dlsym(RTLD_DEFAULT, "openblas_get_config"))) return std::string("OpenBLAS ") + f();
+  return "unknown (not OpenBLAS)";
+}
+
+double gemm_gflops(int threads, int reps, std::vector<double>* samples) {
+  set_compute_threads(threads);
+  torch::NoGradGuard g;
+  const int64_t n = 1024;
+  auto a = torch::randn({n, n}), b = torch::randn({n, n}), c = torch::empty({n, n});
+  *samples = time_calls([&] { torch::mm_out(c, a, b); }, 2, reps, 0.2);
+  return 2.0 * static_cast<double>(n * n * n) / summarize(*samples).min / 1e9;
+}
+
+// The three planner models for a grid: shipped checkpoints when present, else untrained models
+// of the shipped sizes written as bundles into `scratch`.
+struct PlannerPaths {
+  std::string trajectory, value, distance;
+  bool trained = true;
+};
+
+PlannerPaths planner_paths(const std::string& dir, int rows, int cols, double sigma, const std::string& scratch) {
+  const std::string grid = std::to_string(rows) + "x" + std::to_string(cols);
+  auto path = [&](const std::string& g, const std::string& family) {
+    return (fs::path(dir) / fmt::format("{}_sigma{}_{}", g, sigma, family)).string();
+  };
+  PlannerPaths p{path(grid, "trajectory"), path(grid, "return"), path(grid, "distance"), true};
+  if (fs::exists(p.trajectory) && fs::exists(p.value) && fs::exists(p.distance)) return p;
+  const std::string like = rows == 1 ? "1x16" : "8x8";
+  p.trained = false;
+  for (const std::string family : {"trajectory", "return", "distance"}) {
+    const std::string tmpl = path(like, family);
+    if (!fs::exists(tmpl))
+      throw std::runtime_error("bench: no checkpoint '" + path(grid, family) + "', and no '" + tmpl +
+                               "' to take an untrained model's sizes from (--checkpoints)");
+    ModelSpec spec = read_checkpoint_meta(tmpl).spec;
+    spec.rows = rows;
+    spec.cols = cols;
+    torch::manual_seed(0);
+    const std::string out = (fs::path(scratch) / (grid + "_" + family)).string();
+    write_bundle(out, make_model(spec), BundleSource{"untrained, sizes of " + tmpl, 0, "{}"});
+    (family == "trajectory" ? p.trajectory : family == "return" ? p.value : p.distance) = out;
+  }
+  return p;
+}
+
+}  // namespace
+
+BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const BenchOptions& o) {
+  BenchReport report;
+  report.machine = describe_cpu();
+  report.machine["libtorch"] = TORCH_VERSION;
+  report.machine["blas"] = blas_name();
+  report.machine["mkldnn"] = at::hasMKLDNN() ? "yes" : "no";
+#ifdef NDEBUG
+  report.machine["build"] = "Release";
+#else
+  report.machine["build"] = "Debug";
+#endif
+  report.machine["cuda"] = torch::cuda::is_available() ? "available" : "not available";
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::vector<int> threads = o.threads.empty() ? std::vector<int>{cores} : o.threads;
+  auto has_test = [&](const std::string& t) { return std::find(o.tests.begin(), o.tests.end(), t) != o.tests.end(); };
+  for (const auto& t : o.tests)
+    if (t != "gemm" && t != "decision") throw std::invalid_argument("--tests: expected gemm or decision, got '" + t + "'");
+  std::vector<std::string> policies = o.policies.empty() ? registry.names() : o.policies;
+  for (const auto& p : policies)
+    if (!registry.contains(p)) throw std::invalid_argument("--policies: no policy '" + p + "' (see `cdas policies`)");
+
+  // The peak the sampler is compared with: fp32 1024^3 GEMM at each thread count, in this run.
+  std::map<int, double> peak;
+  for (int t : threads) {
+    std::vector<double> s;
+    peak[t] = gemm_gflops(t, std::max(3, o.reps), &s);
+    if (has_test("gemm")) {
+      const auto st = summarize(s);
+      auto row = make_row("gemm", "", "", "1024^3 fp32 (torch::mm), best rep", t);
+      row["reps"] = st.reps;
+      row["ms_mean"] = st.mean * 1e3;
+      row["ms_std"] = st.stddev * 1e3;
+      row["GFLOP/s"] = peak[t];
+      report.rows.push_back(row);
+      spdlog::info("bench: gemm, {} threads: {:.1f} GFLOP/s", t, peak[t]);
+    }
+  }
+  if (!has_test("decision")) return report;
+
+  const std::string scratch = (fs::temp_directory_path() / ("cdas_bench_" + std::to_string(::getpid()))).string();
+  struct Cleanup {
+    std::string dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{scratch};
+
+  for (const auto& grid_text : o.grids) {
+    int rows = 0, cols = 0;
+    parse_grid(grid_text, rows, cols);
+    const auto paper = paper_setting(rows, cols);
+    Config c = base;
+    c.grid.rows = rows;
+    c.grid.cols = cols;
+    const ActionTable actions(Grid{rows, cols}, c.sensing.fov_depth);
+    const CostModel cost{c.cost.cell_size_m, c.cost.speed_mps, c.cost.sensing_s};
+    // A mid-search belief: three seeded looks that saw nothing.
+    KalmanBelief belief(rows * cols, c.sensing.sigma);
+    Rng setup(static_cast<std::uint64_t>(c.seed) + 17);
+    for (int k = 0; k < 3; ++k) {
+      const int a = static_cast<int>(setup.below(static_cast<std::uint64_t>(actions.size())));
+      for (int cell : actions.cells(a)) belief.observe(cell, c.sensing.sigma * setup.normal());
+    }
+    const int position = actions.action(actions.size() / 2).cell;
+    const AgentView view{actions, belief, cost, 0, 1, position, 0.0, 3};
+
+    std::optional<PlannerPaths> paths;
+    for (const auto& name : policies) {
+      const bool learned = name == "das" || name == "cdas";
+      if (learned && !paths) paths = planner_paths(o.checkpoints, rows, cols, c.sensing.sigma, scratch);
+      struct Setting {
+        int samples = 0, steps = 0, rollouts = 0, threads = 1;
+      };
+      std::vector<Setting> settings;
+      if (learned) {
+        const std::vector<int> ns = o.samples.empty() ? std::vector<int>{paper ? paper->samples : 100} : o.samples;
+        const std::vector<int> ks = o.steps.empty() ? std::vector<int>{32} : o.steps;
+        for (int n : ns)
+          for (int k : ks)
+            for (int t : threads) settings.push_back({n, k, 0, t});
+      } else if (name == "cast") {
+        const std::vector<int> rs = o.rollouts.empty() ? std::vector<int>{paper ? paper->rollouts : 25000} : o.rollouts;
+        for (int r : rs) settings.push_back({0, 0, r, 1});
+      } else {
+        settings.push_back({0, 0, 0, 1});  // one core, no settings
+      }
+      for (const auto& s : settings) {
+        Config pc = c;
+        std::string setting;
+        if (learned) {
+          pc.planner.trajectory = paths->trajectory;
+          pc.planner.return_model = paths->value;
+          pc.planner.distance = paths->distance;
+          pc.planner.horizon = 0;
+          pc.planner.samples = s.samples;
+          pc.planner.steps = s.steps;
+          // cdas at lambda 0 would be das: time it with the distance gradient.
+          if (name == "cdas" && pc.planner.lambda <= 0) pc.planner.lambda = 0.1;
+        } else if (name == "cast") {
+          pc.cast.rollouts = s.rollouts;
+          setting = fmt::format("depth={} rollouts={}", pc.cast.depth, s.rollouts);
+        }
+        auto policy = registry.create(name, PolicyContext{pc, actions});
+        set_compute_threads(s.threads);  // after create: the planner's factory sets one thread
+        auto* planner = dynamic_cast<DiffusionPlannerPolicy*>(policy.get());
+        if (planner)
+          setting = fmt::format("N={} steps={} H={}", s.samples, planner->sampler().schedule().size(),
+                                planner->sampler().horizon());
+        Rng rng(static_cast<std::uint64_t>(c.seed) + 1);
+        spdlog::info("bench: {} on {} {} ({} threads)", name, grid_text, setting, s.threads);
+        const SamplerTiming before = planner ? planner->timing() : SamplerTiming{};
+        long decisions = 0;
+        double all_s = 0;  // every call, warm-up included: the planner's split covers the same calls
+        const auto samples = time_calls(
+            [&] {
+              const auto t0 = std::chrono::steady_clock::now();
+              policy->decide(view, rng);
+              all_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+              ++decisions;
+            },
+            o.warmup, o.reps, learned ? 0.0 : o.min_rep_s);
+        const auto st = summarize(samples);
+        auto row = make_row("decision", name, grid_text, setting, s.threads);
+        row["weights"] = learned ? (paths->trained ? "trained" : "untrained") : "";
+        row["reps"] = st.reps;
+        row["ms_mean"] = st.mean * 1e3;
+        row["ms_std"] = st.stddev * 1e3;
+        std::vector<nlohmann::ordered_json> parts;
+        if (planner) {
+          const auto& m = planner->models();
+          const int steps = planner->sampler().schedule().size();
+          const double N = s.samples;
+          const double f_traj = forward_flops_per_sample(m.trajectory), f_val = forward_flops_per_sample(m.value);
+          const double f_dist = m.distance && pc.planner.lambda > 0 ? forward_flops_per_sample(*m.distance) : 0.0;
+          // A gradient costs about 3 forwards (forward + backward through activations and weights).
+          const double traj = steps * N * f_traj, guide = steps * N * 3.0 * (f_val + f_dist), select = N * f_val;
+          row["GFLOP/s"] = (traj + guide + select) / st.mean / 1e9;
+          row["% GEMM peak"] = 100.0 * row["GFLOP/s"].get<double>() / peak[s.threads];
+          // Split of the decisions made here (all of them, warm-up included, to match all_s).
+          const SamplerTiming& after = planner->timing();
+          const double n_dec = static_cast<double>(decisions);
+          const double traj_s = (after.trajectory_s - before.trajectory_s) / n_dec;
+          const double guide_s = (after.guidance_s - before.guidance_s) / n_dec;
+          const double other_s = all_s / n_dec - traj_s - guide_s;
+          for (const auto& [part, secs, flops] : {std::tuple<std::string, double, double>{"trajectory forward", traj_s, traj},
+                                                 {"guidance gradient", guide_s, guide},
+                                                 {"decode + select + noise", other_s, select}}) {
+            auto r = make_row("decision: " + part, name, grid_text, setting, s.threads);
+            r["weights"] = row["weights"];
+            r["reps"] = decisions;
+            r["ms_mean"] = secs * 1e3;
+            r["GFLOP/s"] = secs > 0 ? flops / secs / 1e9 : 0.0;
+            r["% GEMM peak"] = 100.0 * r["GFLOP/s"].get<double>() / peak[s.threads];
+            parts.push_back(r);
+          }
+        }
+        const bool at_paper = paper && ((name == "cast" && s.rollouts == paper->rollouts && pc.cast.depth == 2) ||
+                                        (name == "cdas" && s.samples == paper->samples && s.steps == paper->steps));
+        if (at_paper) {
+          const double paper_s = name == "cast" ? paper->cast_s : paper->cdas_s;
+          row["paper (s)"] = paper_s;
+          row["speed-up"] = paper_s / st.mean;
+        }
+        report.rows.push_back(row);
+        for (auto& r : parts) report.rows.push_back(r);
+        spdlog::info("bench: {} on {}: {:.3f} ms +- {:.3f}", name, grid_text, st.mean * 1e3, st.stddev * 1e3);
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace cdas

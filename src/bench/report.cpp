@@ -1,0 +1,161 @@
+#include "bench/report.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace cdas {
+
+RepStats summarize(const std::vector<double>& x) {
+  RepStats s;
+  s.reps = static_cast<int>(x.size());
+  if (x.empty()) return s;
+  double sum = 0;
+  for (double v : x) sum += v;
+  s.mean = sum / static_cast<double>(x.size());
+  double ss = 0;
+  for (double v : x) ss += (v - s.mean) * (v - s.mean);
+  s.stddev = x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : 0.0;
+  std::vector<double> sorted = x;
+  std::sort(sorted.begin(), sorted.end());
+  s.min = sorted.front();
+  const size_t m = sorted.size() / 2;
+  s.median = sorted.size() % 2 ? sorted[m] : 0.5 * (sorted[m - 1] + sorted[m]);
+  return s;
+}
+
+std::vector<double> time_calls(const std::function<void()>& fn, int warmup, int reps, double min_rep_s) {
+  using clock = std::chrono::steady_clock;
+  for (int i = 0; i < warmup; ++i) fn();
+  // Calls per repetition: from one timed call, enough to last min_rep_s.
+  long calls = 1;
+  {
+    const auto t0 = clock::now();
+    fn();
+    const double one = std::chrono::duration<double>(clock::now() - t0).count();
+    if (one < min_rep_s) calls = std::max(1L, static_cast<long>(std::ceil(min_rep_s / std::max(one, 1e-9))));
+  }
+  std::vector<double> out;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = clock::now();
+    for (long c = 0; c < calls; ++c) fn();
+    out.push_back(std::chrono::duration<double>(clock::now() - t0).count() / static_cast<double>(calls));
+  }
+  return out;
+}
+
+nlohmann::ordered_json describe_cpu() {
+  nlohmann::ordered_json j;
+  std::string model = "unknown";
+  std::ifstream f("/proc/cpuinfo");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  j["cpu"] = model;
+  j["cores"] = std::thread::hardware_concurrency();
+  return j;
+}
+
+namespace {
+
+std::string fmt_g3(double d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", d);
+  return buf;
+}
+
+std::string cell(const nlohmann::ordered_json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) {
+    const double d = v.get<double>();
+    if (d != 0 && std::abs(d) < 1) return fmt_g3(d);
+    std::ostringstream o;
+    o.setf(std::ios::fixed);
+    o.precision(std::abs(d) >= 100 ? 1 : 2);
+    o << d;
+    return o.str();
+  }
+  return v.dump();
+}
+
+std::vector<std::string> columns(const BenchReport& r) {
+  std::vector<std::string> cols;
+  for (const auto& row : r.rows)
+    for (auto it = row.begin(); it != row.end(); ++it)
+      if (std::find(cols.begin(), cols.end(), it.key()) == cols.end()) cols.push_back(it.key());
+  return cols;
+}
+
+std::string csv_escape(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string render_report(const BenchReport& r, const std::string& format) {
+  std::ostringstream o;
+  const auto cols = columns(r);
+  auto value = [](const nlohmann::ordered_json& row, const std::string& c) {
+    return row.contains(c) ? cell(row.at(c)) : std::string();
+  };
+  if (format == "json") {
+    nlohmann::ordered_json j;
+    j["machine"] = r.machine;
+    j["rows"] = r.rows;
+    return j.dump(2) + "\n";
+  }
+  if (format == "csv") {
+    for (auto it = r.machine.begin(); it != r.machine.end(); ++it) o << "# " << it.key() << ": " << cell(it.value()) << "\n";
+    for (size_t i = 0; i < cols.size(); ++i) o << (i ? "," : "") << csv_escape(cols[i]);
+    o << "\n";
+    for (const auto& row : r.rows) {
+      for (size_t i = 0; i < cols.size(); ++i) o << (i ? "," : "") << csv_escape(value(row, cols[i]));
+      o << "\n";
+    }
+    return o.str();
+  }
+  if (format == "md") {
+    // X_mean and X_std become one column "X" showing "mean ± std".
+    auto ends = [](const std::string& s, const std::string& suffix) {
+      return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    std::vector<std::string> shown;
+    for (const auto& c : cols) {
+      if (ends(c, "_std") && std::find(cols.begin(), cols.end(), c.substr(0, c.size() - 4) + "_mean") != cols.end()) continue;
+      shown.push_back(c);
+    }
+    for (auto it = r.machine.begin(); it != r.machine.end(); ++it) o << "- " << it.key() << ": " << cell(it.value()) << "\n";
+    o << "\n|";
+    for (const auto& c : shown) o << " " << (ends(c, "_mean") ? c.substr(0, c.size() - 5) : c) << " |";
+    o << "\n|";
+    for (size_t i = 0; i < shown.size(); ++i) o << "---|";
+    o << "\n";
+    for (const auto& row : r.rows) {
+      o << "|";
+      for (const auto& c : shown) {
+        std::string v = value(row, c);
+        if (ends(c, "_mean") && !v.empty()) {
+          const std::string sd = value(row, c.substr(0, c.size() - 5) + "_std");
+          if (!sd.empty()) v += " ± " + sd;
+        }
+        o << " " << v << " |";
+      }
+      o << "\n";
+    }
+    return o.str();
+  }
+  throw std::invalid_argument("bench output format: expected md, csv or json, got '" + format + "'");
+}
+
+}  // namespace cdas

@@ -1,0 +1,36 @@
+// Benchmark reports in the manner of llama-bench: timed repetitions summarised as mean +- stddev,
+// one row per measured setting, rendered as a markdown table, CSV or JSON, with the machine
+// (CPU, cores, libraries) in the header. No LibTorch here: the runners fill the rows.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace cdas {
+
+struct RepStats {
+  double mean = 0, stddev = 0, min = 0, median = 0;
+  int reps = 0;
+};
+// Sample standard deviation (n - 1); 0 for a single repetition.
+RepStats summarize(const std::vector<double>& samples);
+
+// Seconds per call of `fn`: `warmup` untimed calls, then `reps` timed repetitions. A repetition
+// runs `fn` as many times as it takes to last `min_rep_s` (at least once) and reports the mean.
+std::vector<double> time_calls(const std::function<void()>& fn, int warmup, int reps, double min_rep_s);
+
+struct BenchReport {
+  nlohmann::ordered_json machine;            // cpu, cores, libtorch, blas, build, ...
+  std::vector<nlohmann::ordered_json> rows;  // one object per measured setting
+};
+
+// The CPU model and logical core count from /proc/cpuinfo; the rest is filled by the caller.
+nlohmann::ordered_json describe_cpu();
+
+// "md" (a markdown table with the machine above it), "csv" (the machine as '#' comments) or
+// "json" ({machine, rows}). Throws std::invalid_argument for another format.
+std::string render_report(const BenchReport& report, const std::string& format);
+
+}  // namespace cdas
