@@ -32,6 +32,33 @@ void BM_TrajectoryForward(benchmark::State& state) {
   state.counters["MFLOP/sample"] = forward_flops_per_sample(m) / 1e6;
 }
 
+// Layout variants of the same forward (measure channels-last and the oneDNN path): range(3) = 0
+// contiguous NCHW with oneDNN on (the default), 1 channels-last weights and inputs, 2 oneDNN off
+// (ATen's own im2col + GEMM convolution).
+void BM_TrajectoryLayout(benchmark::State& state) {
+  set_compute_threads(static_cast<int>(state.range(2)));
+  PlanModel m = load_model(ckpt(std::string(setting(state.range(0))) + "_trajectory"), "trajectory");
+  const auto& s = m.spec;
+  const int64_t N = state.range(1);
+  const int64_t variant = state.range(3);
+  torch::NoGradGuard g;
+  auto states = torch::rand({N, 2, s.rows, s.cols}), x = torch::randn({N, s.horizon, s.rows, s.cols});
+  if (variant == 1) {
+    for (auto& p : m.module->parameters())
+      if (p.dim() == 4) p.set_data(p.contiguous(torch::MemoryFormat::ChannelsLast));
+    states = states.contiguous(torch::MemoryFormat::ChannelsLast);
+    x = x.contiguous(torch::MemoryFormat::ChannelsLast);
+  }
+  const bool mkldnn = at::globalContext().userEnabledMkldnn();
+  if (variant == 2) at::globalContext().setUserEnabledMkldnn(false);
+  auto t = torch::full({N}, 10.0f);
+  for (auto _ : state) benchmark::DoNotOptimize(m.forward(states, x, t));
+  at::globalContext().setUserEnabledMkldnn(mkldnn);
+  state.counters["GFLOP/s"] = benchmark::Counter(forward_flops_per_sample(m) * static_cast<double>(N) *
+                                                     static_cast<double>(state.iterations()) / 1e9,
+                                                 benchmark::Counter::kIsRate);
+}
+
 void BM_GuidanceGradient(benchmark::State& state) {
   set_compute_threads(static_cast<int>(state.range(2)));
   const std::string name = setting(state.range(0));
@@ -86,6 +113,8 @@ void BM_Gemm(benchmark::State& state) {
 // args: grid (1 = 1x16, 8 = 8x8), N, threads
 BENCHMARK(BM_Gemm)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TrajectoryForward)->Args({1, 1000, 1})->Args({1, 1000, 2})->Args({8, 100, 1})->Args({8, 100, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+// args: grid, N, threads, variant (0 default, 1 channels-last, 2 oneDNN off)
+BENCHMARK(BM_TrajectoryLayout)->Args({8, 100, 1, 0})->Args({8, 100, 1, 1})->Args({8, 100, 1, 2})->Args({1, 1000, 1, 0})->Args({1, 1000, 1, 1})->Args({1, 1000, 1, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GuidanceGradient)->Args({1, 1000, 1})->Args({1, 1000, 2})->Args({8, 100, 1})->Args({8, 100, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 // args: grid, N, steps, threads
 BENCHMARK(BM_Decision)->Args({1, 1000, 16, 1})->Args({1, 1000, 16, 2})->Args({8, 100, 32, 1})->Args({8, 100, 32, 2})->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();

@@ -217,14 +217,16 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
           pc.planner.horizon = 0;
           pc.planner.samples = s.samples;
           pc.planner.steps = s.steps;
+          // `threads` for the planner = sampler workers, each with one LibTorch thread (on these
+          // small networks, LibTorch's own intra-op threads gave no gain: see README).
+          pc.planner.workers = s.threads;
           // cdas at lambda 0 would be das: time it with the distance gradient.
           if (name == "cdas" && pc.planner.lambda <= 0) pc.planner.lambda = 0.1;
         } else if (name == "cast") {
           pc.cast.rollouts = s.rollouts;
           setting = fmt::format("depth={} rollouts={}", pc.cast.depth, s.rollouts);
         }
-        auto policy = registry.create(name, PolicyContext{pc, actions});
-        set_compute_threads(s.threads);  // after create: the planner's factory sets one thread
+        auto policy = registry.create(name, PolicyContext{pc, actions});  // the planner's sets one LibTorch thread
         auto* planner = dynamic_cast<DiffusionPlannerPolicy*>(policy.get());
         if (planner)
           setting = fmt::format("N={} steps={} H={}", s.samples, planner->sampler().schedule().size(),

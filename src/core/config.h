@@ -275,6 +275,9 @@ struct PlannerConfig {
   std::string guidance = "posterior";  // posterior (Algorithm 1) | diffuser (steps on x_t) | none
   int n_guide_steps = 2;               // diffuser mode
   int t_stopgrad = 2;                  // diffuser mode: no guidance below this step
+  // Threads that share one decision's plans (each denoises and guides a slice of the batch).
+  // `cdas evaluate` already runs trials in parallel on `threads`: raise this with threads: 1.
+  int workers = 1;
   template <class V>
   void visit(V& v) {
     v.field("trajectory", trajectory, nonempty_string("a checkpoint path"));
@@ -288,6 +291,7 @@ struct PlannerConfig {
     v.field("guidance", guidance, one_of({"posterior", "diffuser", "none"}));
     v.field("n_guide_steps", n_guide_steps, int_range(1, 100));
     v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
+    v.field("workers", workers, int_range(1, 256));
   }
 };
 

@@ -1,6 +1,10 @@
 #include "diffusion/guided_sampler.h"
 
+#include <ATen/Parallel.h>
+
+#include <algorithm>
 #include <chrono>
+#include <future>
 #include <cmath>
 #include <stdexcept>
 
@@ -34,6 +38,24 @@ torch::Tensor GuidedSampler::guidance_gradient(const torch::Tensor& states, cons
   return torch::autograd::grad({objective}, {xi})[0];
 }
 
+void GuidedSampler::for_slices(int64_t n, const std::function<void(int64_t, int64_t)>& fn) const {
+  const int64_t W = std::clamp<int64_t>(opt_.workers, 1, n);
+  if (W == 1) {
+    fn(0, n);
+    return;
+  }
+  const int64_t per = (n + W - 1) / W;
+  std::vector<std::future<void>> rest;
+  for (int64_t b = per; b < n; b += per)
+    rest.push_back(std::async(std::launch::async, [&fn, b, e = std::min(n, b + per)] {
+      at::init_num_threads();  // this thread's OpenMP team size = LibTorch's setting (one)
+      torch::NoGradGuard no_grad;
+      fn(b, e);
+    }));
+  fn(0, std::min(n, per));
+  for (auto& f : rest) f.get();
+}
+
 torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& gen, SamplerTiming* timing) const {
   using clock = std::chrono::steady_clock;
   torch::NoGradGuard no_grad;
@@ -50,18 +72,31 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
     const int t_model = schedule_.timesteps[static_cast<size_t>(i)];
     if (guided && opt_.guidance == GuidanceMode::kDiffuser && t_model >= opt_.t_stopgrad) {
       const auto g0 = clock::now();
-      for (int k = 0; k < opt_.n_guide_steps; ++k) x = x + opt_.alpha * var * guidance_gradient(states, x);
+      auto next = torch::empty_like(x);
+      for_slices(N, [&](int64_t b, int64_t e) {
+        auto xs = x.narrow(0, b, e - b), ss = states.narrow(0, b, e - b);
+        for (int k = 0; k < opt_.n_guide_steps; ++k) xs = xs + opt_.alpha * var * guidance_gradient(ss, xs);
+        next.narrow(0, b, e - b).copy_(xs);
+      });
+      x = next;
       guide_s += std::chrono::duration<double>(clock::now() - g0).count();
     }
     const auto t0 = clock::now();
-    auto tt = torch::full({N}, static_cast<float>(t_model), x.options());
-    auto x0 = trajectory_.forward(states, x, tt);
-    if (opt_.clip) x0 = x0.clamp(-1.0, 1.0);
-    auto mean = schedule_.posterior_mean(x0, x, i);
+    auto mean = torch::empty_like(x);
+    const auto tt = torch::full({N}, static_cast<float>(t_model), x.options());
+    for_slices(N, [&](int64_t b, int64_t e) {
+      auto xs = x.narrow(0, b, e - b);
+      auto x0 = trajectory_.forward(states.narrow(0, b, e - b), xs, tt.narrow(0, b, e - b));
+      if (opt_.clip) x0 = x0.clamp(-1.0, 1.0);
+      mean.narrow(0, b, e - b).copy_(schedule_.posterior_mean(x0, xs, i));
+    });
     traj_s += std::chrono::duration<double>(clock::now() - t0).count();
     if (guided && opt_.guidance == GuidanceMode::kPosterior) {
       const auto g0 = clock::now();
-      mean = mean + opt_.alpha * var * guidance_gradient(states, x);
+      for_slices(N, [&](int64_t b, int64_t e) {
+        auto ms = mean.narrow(0, b, e - b);
+        ms.add_(guidance_gradient(states.narrow(0, b, e - b), x.narrow(0, b, e - b)), opt_.alpha * var);
+      });
       guide_s += std::chrono::duration<double>(clock::now() - g0).count();
     }
     if (i > 0) {

@@ -27,6 +27,7 @@ struct SamplerOptions {
   int n_guide_steps = 2;
   int t_stopgrad = 2;
   bool clip = true;
+  int workers = 1;  // threads that each take a contiguous slice of the N plans (one LibTorch thread each)
 };
 
 struct SamplerTiming {
@@ -48,6 +49,9 @@ class GuidedSampler {
   torch::Tensor guidance_gradient(const torch::Tensor& states, const torch::Tensor& x) const;
 
  private:
+  // Runs fn(begin, end) on `workers` contiguous slices of [0, n): the plans are independent, so
+  // slicing changes no result; each slice's guidance gradient is still one autograd call.
+  void for_slices(int64_t n, const std::function<void(int64_t, int64_t)>& fn) const;
   PlanModel trajectory_;
   std::optional<PlanModel> value_, distance_;
   SamplerOptions opt_;

@@ -100,6 +100,7 @@ SamplerOptions sampler_options(const Config& c, bool cost_aware, const PlanModel
   o.n_guide_steps = c.planner.n_guide_steps;
   o.t_stopgrad = c.planner.t_stopgrad;
   o.clip = trajectory.spec.clip;
+  o.workers = c.planner.workers;
   if (c.planner.steps > trajectory.spec.diffusion_steps)
     throw ConfigError(c.source + ": key 'planner.steps': " + std::to_string(c.planner.steps) +
                       " sampling steps, but the trajectory model was trained with " +
