@@ -156,3 +156,23 @@ TEST(Selection, PicksTheBestScore) {
   EXPECT_EQ(select_best({0.1, 0.7, -2.0, 0.7}), 1);
   EXPECT_EQ(select_best({-5.0}), 0);
 }
+
+TEST(Sampler, WorkersSplitTheBatchWithoutChangingThePlans) {
+  for (auto [rows, cols, H] : {std::tuple{1, 16, 6}, std::tuple{8, 8, 4}}) {
+    auto models = tiny_models(rows, cols, H);
+    SamplerOptions o;
+    o.samples = 9;  // slices of 5 and 4
+    o.steps = 6;
+    o.lambda = 0.3;
+    auto state = torch::rand({2, rows, cols});
+    auto run = [&](int workers) {
+      o.workers = workers;
+      GuidedSampler sampler(models->trajectory, models->value, models->distance, o);
+      at::Generator g = at::detail::createCPUGenerator(7);
+      return sampler.sample(state, g);
+    };
+    const auto one = run(1), two = run(2), again = run(2);
+    EXPECT_TRUE(torch::equal(two, again));  // same seed, same plans, run after run
+    EXPECT_TRUE(torch::allclose(one, two, 1e-4, 1e-4)) << (one - two).abs().max().item<float>();
+  }
+}
