@@ -93,6 +93,15 @@ GatOptions gat_options(const ModelSpec& s) {
 }
 }  // namespace
 
+torch::Device resolve_device(const std::string& name) {
+  if (name == "cuda") {
+    if (!torch::cuda::is_available()) throw ConfigError("key 'device': cuda was asked for but CUDA is not available");
+    return torch::kCUDA;
+  }
+  if (name == "auto" && torch::cuda::is_available()) return torch::kCUDA;
+  return torch::kCPU;
+}
+
 void set_compute_threads(int threads) {
   // Keep freed tensor memory in the heap: with glibc's defaults every multi-megabyte activation is
   // mmap'd, page-faulted in zeroed and unmapped again on each call (measured: the 8x8 guidance

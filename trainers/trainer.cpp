@@ -40,15 +40,6 @@ std::string fnv1a(const std::string& s) {
   return buf;
 }
 
-torch::Device choose_device(const std::string& name) {
-  if (name == "cuda") {
-    if (!torch::cuda::is_available()) throw ConfigError("key 'device': cuda was asked for but CUDA is not available");
-    return torch::kCUDA;
-  }
-  if (name == "auto" && torch::cuda::is_available()) return torch::kCUDA;
-  return torch::kCPU;
-}
-
 PlanWindow to_device(PlanWindow b, torch::Device d) {
   for (torch::Tensor* t : {&b.state, &b.plan, &b.rewards, &b.ret, &b.distance, &b.first_leg, &b.position, &b.actions})
     *t = t->to(d);
@@ -116,7 +107,7 @@ void truncate_metrics(const std::string& path, std::int64_t step) {
 
 TrainSummary train_model(const Config& c, const TrainOptions& o) {
   set_compute_threads(c.resolved_threads());
-  const torch::Device device = choose_device(c.device);
+  const torch::Device device = resolve_device(c.device);
   const auto seed = static_cast<std::uint64_t>(c.seed);
   auto file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));
   const EpisodeFileInfo& info = file->info();

@@ -52,6 +52,13 @@ std::shared_ptr<const PlannerModels> load_planner_models(const Config& c, bool c
     models->distance = load_model(c.planner.distance, "distance");
     check(*models->distance, "planner.distance", c.planner.distance);
   }
+  // device: auto takes CUDA when present; the CPU is the fallback.
+  const torch::Device device = resolve_device(c.device);
+  if (!device.is_cpu()) {
+    models->trajectory.module->to(device);
+    models->value.module->to(device);
+    if (models->distance) models->distance->module->to(device);
+  }
   return models;
 }
 
@@ -72,13 +79,16 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
     s[i] = static_cast<float>(b.mean()[i]);
     s[g.cells() + i] = static_cast<float>(b.var()[i]);
   }
+  // Noise always comes from a CPU generator (the same plans on any device, up to rounding).
   at::Generator gen = at::detail::createCPUGenerator(rng.next_u64());
-  const torch::Tensor plans = sampler_.sample(state, gen, &timing_);
+  const torch::Device device = models_->trajectory.module->parameters().front().device();
+  if (!device.is_cpu()) state = state.to(device);
+  const torch::Tensor plans = sampler_.sample(state, gen, &timing_).cpu().contiguous();
   const int N = static_cast<int>(plans.size(0)), H = static_cast<int>(plans.size(1));
   decoder_.decode(plans, view.position, last_.actions, last_.travel_cells);
-  auto frames = decoder_.frames_of(last_.actions, N, H);
+  auto frames = decoder_.frames_of(last_.actions, N, H).to(device);
   auto states = state.unsqueeze(0).expand({N, 2, g.rows, g.cols}).contiguous();
-  auto value = models_->value.forward(states, frames, torch::zeros({N})).contiguous();
+  auto value = models_->value.forward(states, frames, torch::zeros({N}, frames.options())).cpu().contiguous();
   const float* v = value.data_ptr<float>();
   const double lambda = sampler_.options().lambda;
   last_.scores.resize(static_cast<size_t>(N));
