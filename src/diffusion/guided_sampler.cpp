@@ -85,6 +85,7 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
     auto mean = torch::empty_like(x);
     const auto tt = torch::full({N}, static_cast<float>(t_model), x.options());
     for_slices(N, [&](int64_t b, int64_t e) {
+      c10::InferenceMode inference;  // no autograd bookkeeping at all: x0 never needs a gradient
       auto xs = x.narrow(0, b, e - b);
       auto x0 = trajectory_.forward(states.narrow(0, b, e - b), xs, tt.narrow(0, b, e - b));
       if (opt_.clip) x0 = x0.clamp(-1.0, 1.0);
