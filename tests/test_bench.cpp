@@ -26,7 +26,11 @@ TEST(BenchReport, TimeCallsRunsWarmupAndRepetitions) {
   int calls = 0;
   const auto t = time_calls([&] { ++calls; }, 2, 3, 0.0);
   EXPECT_EQ(t.size(), 3u);
-  EXPECT_EQ(calls, 2 + 1 + 3);  // warm-up, one calibration call, one call per repetition
+  EXPECT_EQ(calls, 2 + 3);  // warm-up, then one call per repetition
+  calls = 0;
+  const auto fast = time_calls([&] { ++calls; }, 0, 2, 1e-3);
+  EXPECT_EQ(fast.size(), 2u);
+  EXPECT_GT(calls, 3);  // one calibration call, then repetitions of several calls each
 }
 
 TEST(BenchReport, RendersMarkdownCsvAndJson) {

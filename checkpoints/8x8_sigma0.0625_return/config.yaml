@@ -54,8 +54,8 @@ model:
     groups: 8
   gat:
     dim: 32
-    heads: 4
-    layers: 2
+    heads: 2
+    layers: 1
 diffusion:
   steps: 64
   schedule: "cosine"
@@ -89,6 +89,7 @@ planner:
   guidance: "posterior"
   n_guide_steps: 2
   t_stopgrad: 2
+  workers: 1
 eval:
   trials: 20
   max_measurements: 16

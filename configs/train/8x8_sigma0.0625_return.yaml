@@ -1,4 +1,4 @@
-# Shipped checkpoint checkpoints/8x8_sigma0.0625_return (return model, gat) trained on configs/data/8x8_sigma0.0625.yaml.
+# Shipped checkpoint checkpoints/8x8_sigma0.0625_return (2 heads, 1 layer: a quarter of the attention work of the first model, _gat4x2; return model, gat) trained on configs/data/8x8_sigma0.0625.yaml.
 # Reproduce: cdas generate --config configs/data/8x8_sigma0.0625.yaml && cdas train --config configs/train/8x8_sigma0.0625_return.yaml
 seed: 1
 threads: 0
@@ -8,7 +8,7 @@ diffusion: {steps: 64, schedule: cosine, clip: true}
 model:
   return_arch: gat
   unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
-  gat: {dim: 32, heads: 4, layers: 2}
+  gat: {dim: 32, heads: 2, layers: 1}
 train:
   model: return
   data: datasets/8x8_sigma0.0625.h5

@@ -34,7 +34,7 @@ std::vector<double> time_calls(const std::function<void()>& fn, int warmup, int 
   for (int i = 0; i < warmup; ++i) fn();
   // Calls per repetition: from one timed call, enough to last min_rep_s.
   long calls = 1;
-  {
+  if (min_rep_s > 0) {
     const auto t0 = clock::now();
     fn();
     const double one = std::chrono::duration<double>(clock::now() - t0).count();

@@ -18,7 +18,8 @@ struct RepStats {
 RepStats summarize(const std::vector<double>& samples);
 
 // Seconds per call of `fn`: `warmup` untimed calls, then `reps` timed repetitions. A repetition
-// runs `fn` as many times as it takes to last `min_rep_s` (at least once) and reports the mean.
+// runs `fn` as many times as it takes to last `min_rep_s` (at least once; found from one extra
+// untimed call) and reports the mean; with min_rep_s <= 0 a repetition is one call.
 std::vector<double> time_calls(const std::function<void()>& fn, int warmup, int reps, double min_rep_s);
 
 struct BenchReport {
