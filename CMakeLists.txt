@@ -32,6 +32,7 @@ add_library(cdas_core STATIC
   src/core/files.cpp
   src/core/logging.cpp
   src/core/progress.cpp
+  src/core/stats.cpp
   src/bench/report.cpp)
 target_include_directories(cdas_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_link_libraries(cdas_core PUBLIC yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)

@@ -32,7 +32,9 @@ demo: build
 	$(CDAS) evaluate --config $(DEMO_1D) --set eval.out_dir=runs/demo/1x16_sigma0.0625
 	$(CDAS) evaluate --config $(DEMO_2D) --set eval.out_dir=runs/demo/8x8_sigma0.0625 --set eval.policies=[eig,ts,cast,random]
 
+# Per-decision table at the paper's settings (cdas bench), then the micro-benchmarks.
 bench: build
+	$(CDAS) bench --out runs/bench/paper.md
 	$(BUILD_DIR)/bin/bench_sim --benchmark_min_time=0.5
 	$(BUILD_DIR)/bin/bench_planner
 

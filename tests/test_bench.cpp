@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/report.h"
+#include "cli.h"
 #include "core/files.h"
 
 using namespace cdas;
@@ -18,7 +19,7 @@ TEST(BenchReport, SummaryStatisticsAgainstClosedForms) {
   EXPECT_NEAR(s.stddev, std::sqrt(5.0 / 3.0), 1e-12);  // sample standard deviation
   EXPECT_DOUBLE_EQ(s.median, 2.5);
   EXPECT_DOUBLE_EQ(s.min, 1.0);
-  EXPECT_EQ(s.reps, 4);
+  EXPECT_EQ(s.count, 4);
   EXPECT_DOUBLE_EQ(summarize({7.0}).stddev, 0.0);
 }
 
@@ -59,11 +60,7 @@ TEST(BenchReport, RendersMarkdownCsvAndJson) {
 
 #ifdef CDAS_BIN
 namespace {
-int run_bench(const std::string& args, const fs::path& out) {
-  const std::string cmd = std::string(CDAS_BIN) + " bench " + args + " > '" + out.string() + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+int run_bench(const std::string& args, const fs::path& out) { return test_util::run_cli("bench " + args, out); }
 }  // namespace
 
 TEST(BenchCli, BadArgumentsExitWithTwoAndSayWhich) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli.h"
 #include "core/config.h"
 #include "core/files.h"
 #include "eval/evaluate.h"
@@ -69,13 +70,7 @@ TEST(Evaluate, LowNoiseOneDimensionRecoversOnceTheTargetIsSeen) {
 }
 
 #ifdef CDAS_BIN
-namespace {
-int run_cli(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string(CDAS_BIN) + " " + args + " > '" + log.string() + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-}  // namespace
+using test_util::run_cli;
 
 TEST(Cli, ConfigErrorsExitWithTwoAndNameTheKey) {
   const fs::path dir = temp_dir("cli_err");

@@ -149,7 +149,7 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
     if (has_test("gemm")) {
       const auto st = summarize(s);
       auto row = make_row("gemm", "", "", "1024^3 fp32 (torch::mm), best rep", t);
-      row["reps"] = st.reps;
+      row["reps"] = st.count;
       row["ms_mean"] = st.mean * 1e3;
       row["ms_std"] = st.stddev * 1e3;
       row["GFLOP/s"] = peak[t];
@@ -247,7 +247,7 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
         const auto st = summarize(samples);
         auto row = make_row("decision", name, grid_text, setting, s.threads);
         row["weights"] = learned ? (paths->trained ? "trained" : "untrained") : "";
-        row["reps"] = st.reps;
+        row["reps"] = st.count;
         row["ms_mean"] = st.mean * 1e3;
         row["ms_std"] = st.stddev * 1e3;
         std::vector<nlohmann::ordered_json> parts;

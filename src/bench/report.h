@@ -8,14 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "core/stats.h"
+
 namespace cdas {
 
-struct RepStats {
-  double mean = 0, stddev = 0, min = 0, median = 0;
-  int reps = 0;
-};
-// Sample standard deviation (n - 1); 0 for a single repetition.
-RepStats summarize(const std::vector<double>& samples);
 
 // Seconds per call of `fn`: `warmup` untimed calls, then `reps` timed repetitions. A repetition
 // runs `fn` as many times as it takes to last `min_rep_s` (at least once; found from one extra

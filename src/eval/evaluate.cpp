@@ -17,23 +17,14 @@
 #include "core/files.h"
 #include "core/progress.h"
 #include "core/rng.h"
+#include "core/stats.h"
 #include "sim/team.h"
 
 namespace cdas {
 
 Stat mean_and_se(const std::vector<double>& values) {
-  Stat s;
-  s.count = static_cast<int>(values.size());
-  if (values.empty()) return s;
-  double sum = 0;
-  for (double v : values) sum += v;
-  s.mean = sum / s.count;
-  if (s.count >= 2) {
-    double ss = 0;
-    for (double v : values) ss += (v - s.mean) * (v - s.mean);
-    s.se = std::sqrt(ss / (s.count - 1)) / std::sqrt(static_cast<double>(s.count));
-  }
-  return s;
+  const SampleStats s = summarize(values);
+  return {s.mean, s.se(), s.count};
 }
 
 namespace {
