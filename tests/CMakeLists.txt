@@ -35,6 +35,6 @@ if(TARGET cdas_learn)
   gtest_discover_tests(test_learn DISCOVERY_TIMEOUT 120)
   # numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.
   add_test(NAME BundleReadableWithNumpy
-           COMMAND sh -c "$<TARGET_FILE:test_learn> --gtest_filter=Bundle.WritesABundleForThePythonCheck && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bundle.py bundle_py bundle_py.expected.json"
+           COMMAND sh -c "CDAS_PY_CHECK_DIR=${CMAKE_CURRENT_BINARY_DIR}/py_check $<TARGET_FILE:test_learn> --gtest_filter=Bundle.WritesABundleForThePythonCheck && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bundle.py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py.expected.json"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()

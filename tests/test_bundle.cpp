@@ -2,6 +2,7 @@
 // and mismatched bundles; one test writes a bundle for tests/check_bundle.py (numpy alone).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -122,11 +123,16 @@ TEST(Bundle, CorruptOrMismatchedBundlesSaySo) {
   fs::remove_all(dir);
 }
 
-// Writes bundle_py/ and bundle_py.expected.json in the working directory: the C++ side's names,
-// shapes, sums and first values, which tests/check_bundle.py compares with what numpy reads.
+// Writes DIR/bundle_py/ and DIR/bundle_py.expected.json (DIR = $CDAS_PY_CHECK_DIR, else the
+// test temp dir): the C++ side's names, shapes, sums and first values, which
+// tests/check_bundle.py compares with what numpy reads.
 TEST(Bundle, WritesABundleForThePythonCheck) {
+  const char* env = std::getenv("CDAS_PY_CHECK_DIR");
+  const fs::path root = env != nullptr ? fs::path(env) : fs::path(testing::TempDir());
+  fs::create_directories(root);
+  const std::string bundle = (root / "bundle_py").string();
   const PlanModel m = seeded_model(test_util::tiny_spec("return", "gat", 8, 8, 4));
-  write_bundle("bundle_py", m, BundleSource{"tiny", 0, "{}"}, 5);
+  write_bundle(bundle, m, BundleSource{"tiny", 0, "{}"}, 5);
   nlohmann::ordered_json expected;
   auto describe = [&](const std::string& file, const std::string& name, torch::Tensor t) {
     t = t.detach().to(torch::kFloat64).contiguous().flatten();
@@ -142,11 +148,11 @@ TEST(Bundle, WritesABundleForThePythonCheck) {
     describe("model.safetensors", b.key(), b.value());
     expected["model.safetensors"][b.key()]["shape"] = b.value().sizes().vec();
   }
-  const auto ref = read_safetensors("bundle_py/reference.safetensors");
+  const auto ref = read_safetensors(bundle + "/reference.safetensors");
   for (const auto& [name, t] : ref.tensors) {
     describe("reference.safetensors", name, t);
     expected["reference.safetensors"][name]["shape"] = t.sizes().vec();
   }
-  write_file_atomic("bundle_py.expected.json", expected.dump(1));
-  ASSERT_TRUE(fs::exists("bundle_py/model.json"));
+  write_file_atomic((root / "bundle_py.expected.json").string(), expected.dump(1));
+  ASSERT_TRUE(fs::exists(bundle + "/model.json"));
 }
