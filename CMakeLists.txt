@@ -68,6 +68,7 @@ if(CDAS_WITH_TORCH)
     models/layers.cpp
     models/unet.cpp
     models/gat.cpp
+    models/iql.cpp
     models/schedule.cpp
     models/factory.cpp
     models/safetensors.cpp
@@ -76,11 +77,19 @@ if(CDAS_WITH_TORCH)
     trainers/trajectory.cpp
     trainers/return.cpp
     trainers/distance.cpp
+    trainers/iql.cpp
+    trainers/diffuser.cpp
     trainers/trainer.cpp
     src/diffusion/decode.cpp
     src/diffusion/guided_sampler.cpp
+    src/diffusion/joint_frames.cpp
+    src/policies/learned/learned.cpp
     src/policies/learned/diffusion_planner.cpp
-    src/bench/decision_bench.cpp)
+    src/policies/learned/iql.cpp
+    src/policies/learned/diffusion_policy.cpp
+    src/policies/learned/diffuser.cpp
+    src/bench/decision_bench.cpp
+    src/explain/optimism_bias.cpp)
   target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
 endif()
 

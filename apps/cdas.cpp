@@ -17,6 +17,7 @@
 #include "trainers/trainer.h"
 #ifdef CDAS_WITH_TORCH
 #include "bench/decision_bench.h"
+#include "explain/optimism_bias.h"
 #include "models/bundle.h"
 #include "trainers/checkpoint.h"
 #endif
@@ -243,7 +244,7 @@ int main(int argc, char** argv) {
   CommonOptions train_opts;
   bool resume = false;
   long long stop_after = -1;
-  auto* train = app.add_subcommand("train", "train a model family (train.model: trajectory | return | distance)");
+  auto* train = app.add_subcommand("train", "train a model family (train.model: trajectory | return | distance | iql | diffuser | diffuser_value)");
   add_common(train, train_opts);
   train->add_flag("--resume", resume, "continue from train.out/checkpoint.pt");
   train->add_option("--stop-after", stop_after, "stop at this step (with a checkpoint), keeping the schedule of train.steps");
@@ -269,6 +270,17 @@ int main(int argc, char** argv) {
   bench->add_option("--out", bench_args.out, "also write the report to this file");
   bench->add_option("--checkpoints", bench_args.checkpoints, "folder of <grid>_sigma<sigma>_<family> checkpoints")->capture_default_str();
 
+  CommonOptions explain_opts;
+  cdas::OptimismBiasOptions bias_opts;
+  auto* explain = app.add_subcommand("explain", "figures that explain a policy's behaviour");
+  explain->require_subcommand(1);
+  auto* bias = explain->add_subcommand(
+      "optimism-bias", "replay one trial of the diffuser policy: generated beliefs against the real ones (PNG + JSON)");
+  add_common(bias, explain_opts);
+  bias->add_option("--trial", bias_opts.trial, "evaluation trial to replay")->capture_default_str();
+  bias->add_option("--decisions", bias_opts.decisions, "decisions to draw")->capture_default_str()->check(CLI::PositiveNumber);
+  bias->add_option("--out", bias_opts.out_dir, "output folder (default: eval.out_dir)");
+
   auto* policies = app.add_subcommand("policies", "list the registered policies");
 
   CommonOptions show_opts;
@@ -276,7 +288,7 @@ int main(int argc, char** argv) {
   add_common(show, show_opts);
 
   // -v/-q are accepted before or after the subcommand.
-  for (auto* sub : {evaluate, show, policies, generate, merge, train, exporter, bench}) {
+  for (auto* sub : {evaluate, show, policies, generate, merge, train, exporter, bench, bias}) {
     sub->add_flag("-v,--verbose", verbose, "more log output");
     sub->add_flag("-q,--quiet", quiet, "only warnings and errors");
   }
@@ -297,6 +309,20 @@ int main(int argc, char** argv) {
       return run_bench(bench_args);
 #else
       spdlog::error("bench needs the LibTorch build (CDAS_WITH_TORCH)");
+      return 1;
+#endif
+    }
+    if (*bias) {
+#ifdef CDAS_WITH_TORCH
+      const cdas::Config config = cdas::load_config(explain_opts.config_path, explain_opts.overrides);
+      const auto s = cdas::explain_optimism_bias(config, bias_opts, scripts_dir());
+      std::printf("optimism bias over %d frames of %d decisions: belief mean at the target generated %.3f, real %.3f; "
+                  "peak mean generated %.3f, real %.3f\n",
+                  s.frames, s.decisions, s.generated_target_mean, s.real_target_mean, s.generated_peak, s.real_peak);
+      spdlog::info("wrote {}{}", s.json, s.png.empty() ? std::string() : " and " + s.png);
+      return 0;
+#else
+      spdlog::error("explain needs the LibTorch build (CDAS_WITH_TORCH)");
       return 1;
 #endif
     }

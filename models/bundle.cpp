@@ -68,7 +68,7 @@ Reference reference_input(const ModelSpec& s, std::uint64_t seed) {
   Reference r;
   r.state = torch::rand({B, 2, s.rows, s.cols}, gen, torch::TensorOptions().dtype(torch::kFloat32));
   r.state.select(1, 1).mul_(static_cast<float>(s.sigma * s.sigma));  // variances on the scale of sigma^2
-  r.plan = torch::rand({B, s.horizon, s.rows, s.cols}, gen, torch::TensorOptions().dtype(torch::kFloat32)) * 2 - 1;
+  r.plan = torch::rand({B, s.horizon * s.frame_channels, s.rows, s.cols}, gen, torch::TensorOptions().dtype(torch::kFloat32)) * 2 - 1;
   r.step = torch::linspace(0, s.diffusion_steps - 1, B).round();
   return r;
 }
@@ -100,10 +100,20 @@ void write_bundle(const std::string& dir, const PlanModel& model, const BundleSo
                             {"applied", "output = network * target_std + target_mean (inside the model)"}};
     else
       j["normalisation"] = nullptr;
+    const bool joint = s.frame_channels == 3;
     j["inputs"] = {{"state", "[B, 2, rows, cols] float32: belief mean, belief variance"},
-                   {"plan", "[B, horizon, rows, cols] float32: action masks scaled to [-1, 1]"},
-                   {"step", "[B] float32: diffusion step (0 = clean)"}};
-    j["output"] = s.family == "trajectory" ? "[B, horizon, rows, cols]: predicted clean plan x0" : "[B]: scalar score";
+                   {"plan", s.family == "iql" ? "unused"
+                            : joint ? "[B, 3 * horizon, rows, cols] float32: per frame h, channels 3h..3h+2 = 2 mean - 1, "
+                                      "2 var / sigma^2 - 1, action mask in [-1, 1]"
+                                    : "[B, horizon, rows, cols] float32: action masks scaled to [-1, 1]"},
+                   {"step", s.family == "iql" ? "unused" : "[B] float32: diffusion step (0 = clean)"}};
+    if (s.family == "iql")
+      j["output"] = "[B, actions]: actor logits over the action table";
+    else if (s.family == "trajectory" || s.family == "diffuser")
+      j["output"] = std::string(joint ? "[B, 3 * horizon, rows, cols]" : "[B, horizon, rows, cols]") +
+                    (s.prediction == "epsilon" ? ": predicted noise epsilon" : ": predicted clean plan x0");
+    else
+      j["output"] = "[B]: scalar score";
     j["source"] = {{"checkpoint", source.checkpoint}, {"step", source.step},
                    {"dataset", nlohmann::json::parse(source.dataset_json.empty() ? "{}" : source.dataset_json)}};
     j["files"] = {{"weights", "model.safetensors"}, {"tables", "tables.safetensors"}, {"reference", "reference.safetensors"}};

@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "models/gat.h"
+#include "models/iql.h"
 #include "models/unet.h"
+#include "sim/actions.h"
 
 namespace cdas {
 
@@ -24,6 +26,10 @@ std::string ModelSpec::to_json() const {
   j["diffusion_steps"] = diffusion_steps;
   j["schedule"] = schedule;
   j["clip"] = clip;
+  j["prediction"] = prediction;
+  j["actions"] = actions;
+  j["frame_channels"] = frame_channels;
+  j["mlp"] = mlp;
   j["unet"] = {{"width", unet.width}, {"multipliers", unet.multipliers}, {"time_dim", unet.time_dim},
                {"state_dim", unet.state_dim}, {"groups", unet.groups}};
   j["gat"] = {{"dim", gat.dim}, {"heads", gat.heads}, {"layers", gat.layers}};
@@ -43,6 +49,11 @@ ModelSpec ModelSpec::from_json(const std::string& text) {
   s.diffusion_steps = j.at("diffusion_steps");
   s.schedule = j.at("schedule");
   s.clip = j.at("clip");
+  // Added with the learned baselines; older checkpoints predate them.
+  s.prediction = j.value("prediction", std::string("x0"));
+  s.actions = j.value("actions", 0);
+  s.frame_channels = j.value("frame_channels", 1);
+  s.mlp = j.value("mlp", std::vector<int>{});
   s.unet.width = j.at("unet").at("width");
   s.unet.multipliers = j.at("unet").at("multipliers").get<std::vector<int>>();
   s.unet.time_dim = j.at("unet").at("time_dim");
@@ -57,7 +68,10 @@ ModelSpec ModelSpec::from_json(const std::string& text) {
 ModelSpec spec_from_config(const Config& c, int rows, int cols, double sigma) {
   ModelSpec s;
   s.family = c.train.model;
-  s.arch = c.train.model == "trajectory" ? "unet" : c.train.model == "distance" ? "gat" : c.model.return_arch;
+  s.arch = c.train.model == "distance" ? "gat"
+           : c.train.model == "iql"    ? "mlp"
+           : c.train.model == "return" ? c.model.return_arch
+                                       : "unet";  // trajectory, diffuser, diffuser_value
   s.horizon = c.windows.horizon;
   s.rows = rows;
   s.cols = cols;
@@ -66,6 +80,12 @@ ModelSpec spec_from_config(const Config& c, int rows, int cols, double sigma) {
   s.diffusion_steps = c.diffusion.steps;
   s.schedule = c.diffusion.schedule;
   s.clip = c.diffusion.clip;
+  if (c.train.model == "trajectory") s.prediction = c.diffusion.prediction;
+  if (c.train.model == "diffuser" || c.train.model == "diffuser_value") s.frame_channels = 3;
+  if (c.train.model == "iql") {
+    s.actions = ActionTable(Grid{rows, cols}, c.sensing.fov_depth).size();
+    s.mlp = c.iql.hidden;
+  }
   s.unet = c.model.unet;
   s.gat = c.model.gat;
   return s;
@@ -80,7 +100,8 @@ UNet2dOptions unet_options(const ModelSpec& s) {
       .time_dim(s.unet.time_dim)
       .state_dim(s.unet.state_dim)
       .groups(s.unet.groups)
-      .sigma(s.sigma);
+      .sigma(s.sigma)
+      .frame_channels(s.frame_channels);
 }
 GatOptions gat_options(const ModelSpec& s) {
   return GatOptions(s.horizon, s.rows, s.cols)
@@ -117,14 +138,14 @@ void set_compute_threads(int threads) {
 PlanModel make_model(const ModelSpec& spec) {
   PlanModel m;
   m.spec = spec;
-  if (spec.family == "trajectory") {
+  if (spec.family == "trajectory" || spec.family == "diffuser") {
     if (spec.arch != "unet") throw std::invalid_argument("trajectory model: arch must be unet, got '" + spec.arch + "'");
     UNet2d net(unet_options(spec));
     m.module = net.ptr();
     m.forward = [net](const torch::Tensor& s, const torch::Tensor& x, const torch::Tensor& t) mutable {
       return net->forward(s, x, t);
     };
-  } else if (spec.arch == "unet" && spec.family == "return") {
+  } else if (spec.arch == "unet" && (spec.family == "return" || spec.family == "diffuser_value")) {
     UNetReturn net(UNetReturnOptions(unet_options(spec)));
     m.module = net.ptr();
     m.target_mean = net->target_mean;
@@ -142,6 +163,15 @@ PlanModel make_model(const ModelSpec& spec) {
     m.target_std = net->target_std;
     m.forward = [net](const torch::Tensor& s, const torch::Tensor& x, const torch::Tensor& t) mutable {
       return net->forward(s, x, t);
+    };
+  } else if (spec.family == "iql" && spec.arch == "mlp") {
+    std::vector<int64_t> hidden(spec.mlp.begin(), spec.mlp.end());
+    IqlNetworks net(IqlNetworksOptions(static_cast<int64_t>(spec.rows) * spec.cols, spec.actions)
+                        .hidden(hidden)
+                        .sigma(spec.sigma));
+    m.module = net.ptr();
+    m.forward = [net](const torch::Tensor& s, const torch::Tensor&, const torch::Tensor&) mutable {
+      return net->forward(s);
     };
   } else {
     throw std::invalid_argument("no model for family '" + spec.family + "' with arch '" + spec.arch + "'");
@@ -231,6 +261,10 @@ double forward_flops_per_sample(const PlanModel& model) {
     flops += 2.0 * static_cast<double>(gat->input->weight.numel()) * static_cast<double>(n);
     visit(*gat->layers, n);
     flops += 2.0 * static_cast<double>(gat->head1->weight.numel() + gat->head2->weight.numel());
+    return flops;
+  }
+  if (auto* iql = dynamic_cast<IqlNetworksImpl*>(model.module.get())) {
+    visit(*iql->actor, 1);  // what a decision runs: the actor once per state
     return flops;
   }
   visit(*model.module, n);

@@ -14,13 +14,18 @@
 namespace cdas {
 
 struct ModelSpec {
-  std::string family = "trajectory";  // trajectory | return | distance
-  std::string arch = "unet";          // unet | gat
+  // trajectory | return | distance | iql | diffuser (joint state-action frames) | diffuser_value
+  std::string family = "trajectory";
+  std::string arch = "unet";          // unet | gat | mlp (iql)
   int horizon = 8, rows = 1, cols = 16, fov_depth = 3;
   double sigma = 0.0625;
   int diffusion_steps = 64;
   std::string schedule = "cosine";
   bool clip = true;
+  std::string prediction = "x0";  // trajectory: x0 | epsilon
+  int actions = 0;                // iql: size of the action table
+  int frame_channels = 1;         // channels per plan frame: 3 for the diffuser families
+  std::vector<int> mlp;           // iql: hidden widths
   UNetConfig unet;
   GatConfig gat;
 
@@ -33,7 +38,8 @@ struct ModelSpec {
 ModelSpec spec_from_config(const Config& config, int rows, int cols, double sigma);
 
 // A built network: its module (for parameters, buffers and serialisation) and a forward over
-// (state [B,2,R,C], plan [B,H,R,C], step [B]) -> [B,H,R,C] (trajectory) or [B] (return, distance).
+// (state [B,2,R,C], plan [B,H,R,C], step [B]) -> [B,H,R,C] (trajectory) or [B] (return, distance);
+// iql: actor logits [B, A] from the state alone (plan and step are ignored).
 struct PlanModel {
   ModelSpec spec;
   std::shared_ptr<torch::nn::Module> module;

@@ -67,7 +67,7 @@ void UNet2dImpl::reset() {
   auto block = [&](int64_t in, int64_t out) {
     return ResidualBlock(ResidualBlockOptions(in, out, cond).groups(options.groups()).one_row(row));
   };
-  int64_t in = options.horizon();
+  int64_t in = options.horizon() * options.frame_channels();
   for (int64_t i = 0; i < L; ++i) {
     down_blocks->push_back(block(in, ch[size_t(i)]));
     down_blocks->push_back(block(ch[size_t(i)], ch[size_t(i)]));
@@ -85,7 +85,7 @@ void UNet2dImpl::reset() {
   const auto p = row ? std::vector<int64_t>{0, 1} : std::vector<int64_t>{1, 1};
   final_conv = register_module("final_conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(ch[0], ch[0], k).padding(p)));
   final_norm = register_module("final_norm", torch::nn::GroupNorm(group_count(ch[0], options.groups()), ch[0]));
-  out_conv = register_module("out_conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(ch[0], options.horizon(), 1)));
+  out_conv = register_module("out_conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(ch[0], options.horizon() * options.frame_channels(), 1)));
 }
 
 torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t) {
@@ -123,7 +123,7 @@ void UNetReturnImpl::reset() {
   state_encoder = register_module("state_encoder", StateEncoder(u.rows() * u.cols(), u.state_dim(), u.sigma()));
   blocks = register_module("blocks", torch::nn::ModuleList());
   samples = register_module("samples", torch::nn::ModuleList());
-  int64_t in = u.horizon();
+  int64_t in = u.horizon() * u.frame_channels();
   const auto L = static_cast<int64_t>(u.multipliers().size());
   int64_t last = in;
   for (int64_t i = 0; i < L; ++i) {

@@ -23,6 +23,8 @@ struct UNet2dOptions {
   TORCH_ARG(int64_t, state_dim) = 64;
   TORCH_ARG(int64_t, groups) = 8;
   TORCH_ARG(double, sigma) = 0.0625;  // the belief's variance is fed as var / sigma^2
+  // Channels per plan frame: 1 (action masks) or 3 (Diffuser's joint mean, variance, action).
+  TORCH_ARG(int64_t, frame_channels) = 1;
 };
 
 // Throws std::invalid_argument when the grid cannot be halved (levels - 1) times.
@@ -44,7 +46,8 @@ class UNet2dImpl : public torch::nn::Cloneable<UNet2dImpl> {
  public:
   explicit UNet2dImpl(const UNet2dOptions& options);
   void reset() override;
-  // state [B,2,R,C], x [B,H,R,C], t [B] (diffusion step, float) -> x0 prediction [B,H,R,C]
+  // state [B,2,R,C], x [B,H*F,R,C], t [B] (diffusion step, float) -> prediction [B,H*F,R,C]
+  // (F = frame_channels)
   torch::Tensor forward(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t);
   UNet2dOptions options;
   TimeEmbedding time{nullptr};

@@ -30,7 +30,7 @@ if(TARGET cdas)
 endif()
 
 if(TARGET cdas_learn)
-  add_executable(test_learn test_windows.cpp test_models.cpp test_planner.cpp test_bundle.cpp)
+  add_executable(test_learn test_windows.cpp test_models.cpp test_planner.cpp test_bundle.cpp test_baselines.cpp)
   target_link_libraries(test_learn PRIVATE cdas_learn GTest::gtest_main)
   gtest_discover_tests(test_learn DISCOVERY_TIMEOUT 120)
   # numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.

@@ -1,5 +1,6 @@
-// What differs between the model families in training: the loss on a batch of windows and the
-// output normalisation. One file per family: trajectory.cpp, return.cpp, distance.cpp.
+// What differs between the model families in training: the loss on a batch of windows, the
+// output normalisation and, where a family needs it (IQL's three sequential updates), the
+// optimiser step itself. One file per family: trajectory.cpp, return.cpp, distance.cpp, iql.cpp, diffuser.cpp.
 #pragma once
 
 #include <ATen/core/Generator.h>
@@ -20,19 +21,38 @@ class ModelFamily {
   // Sets the output normalisation (scalar models) from the training windows.
   virtual void fit_targets(PlanModel& /*model*/, const WindowIndex& /*train*/) const {}
   // The training loss on a batch (already on the model's device); `gen` drives all randomness.
+  // Also the validation loss.
   virtual torch::Tensor loss(PlanModel& model, const PlanWindow& batch, at::Generator& gen) const = 0;
+  // Whether batches need the states along each window (PlanWindow::states).
+  virtual bool with_states() const { return false; }
+  // The optimiser's parameter groups: by default one group of every trainable parameter.
+  virtual std::vector<torch::optim::OptimizerParamGroup> param_groups(PlanModel& model) const;
+  // One optimisation step at learning rate `lr` (already set on every group); returns the loss
+  // for the log. Default: zero_grad, loss, backward, clip the global norm to `grad_clip` (0 = off), step.
+  virtual torch::Tensor train_step(PlanModel& model, const PlanWindow& batch, at::Generator& gen,
+                                   torch::optim::Optimizer& optimizer, double grad_clip) const;
 };
 
 std::unique_ptr<ModelFamily> make_trajectory_family(const Config& config);
 std::unique_ptr<ModelFamily> make_return_family(const Config& config);
 std::unique_ptr<ModelFamily> make_distance_family(const Config& config);
+std::unique_ptr<ModelFamily> make_iql_family(const Config& config);
+std::unique_ptr<ModelFamily> make_diffuser_family(const Config& config, bool value);
 std::unique_ptr<ModelFamily> make_family(const Config& config);
+
+// IQL's pieces (trainers/iql.cpp): the expectile loss mean(|tau - 1[u < 0]| u^2) and the
+// advantage weights min(exp(beta * advantage), cap).
+torch::Tensor iql_expectile_loss(const torch::Tensor& u, double tau);
+torch::Tensor iql_advantage_weights(const torch::Tensor& advantage, double beta, double cap);
 
 // Mean and standard deviation of a scalar target over (up to 20000 evenly spaced) windows.
 std::pair<double, double> target_stats(const WindowIndex& windows, bool distance);
 void set_target_normalisation(PlanModel& model, double mean, double std);
 
 // Noised plans for a batch: t uniform over the schedule, x_t = q_sample(x0, t, noise).
-std::pair<torch::Tensor, torch::Tensor> noised(const NoiseSchedule& schedule, const torch::Tensor& x0, at::Generator& gen);
+struct Noised {
+  torch::Tensor xt, t, noise;
+};
+Noised noised(const NoiseSchedule& schedule, const torch::Tensor& x0, at::Generator& gen);
 
 }  // namespace cdas

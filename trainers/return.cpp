@@ -42,9 +42,9 @@ class ReturnFamily final : public ModelFamily {
   torch::Tensor loss(PlanModel& model, const PlanWindow& b, at::Generator& gen) const override {
     torch::Tensor x = b.plan, t = torch::zeros({b.plan.size(0)}, b.plan.options());
     if (noise_) {
-      auto [xt, ti] = noised(schedule_, b.plan, gen);
-      x = xt;
-      t = ti.to(torch::kFloat32);
+      const Noised n = noised(schedule_, b.plan, gen);
+      x = n.xt;
+      t = n.t.to(torch::kFloat32);
     }
     auto pred = model.forward(b.state, x, t);
     return torch::mse_loss(pred / model.target_std, b.ret / model.target_std);

@@ -3,6 +3,7 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -84,6 +85,15 @@ void copy_weights(PlanModel& to, const PlanModel& from) {
   for (size_t i = 0; i < tb.size(); ++i) tb[i].copy_(fb[i]);
 }
 
+// The EMA decay after optimiser step `step` (0-based): fixed, or with train.ema_power > 0 Diffusion
+// Policy's warm-up 1 - (1 + k)^-power, k = step - 1 (0 for the first two steps), capped at ema_decay.
+double ema_decay(const TrainConfig& t, std::int64_t step) {
+  if (t.ema_power <= 0) return t.ema_decay;
+  const double k = static_cast<double>(std::max<std::int64_t>(0, step - 1));
+  if (k <= 0) return 0.0;
+  return std::clamp(1.0 - std::pow(1.0 + k, -t.ema_power), 0.0, t.ema_decay);
+}
+
 void ema_update(PlanModel& ema, const PlanModel& model, double decay) {
   torch::NoGradGuard g;
   auto ep = ema.module->parameters(true), mp = model.module->parameters(true);
@@ -133,8 +143,9 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
   family->fit_targets(model, *train_windows);
   copy_weights(ema, model);
 
-  torch::optim::AdamW optimizer(model.module->parameters(),
-                                torch::optim::AdamWOptions(c.train.lr).weight_decay(c.train.weight_decay));
+  torch::optim::AdamW optimizer(family->param_groups(model), torch::optim::AdamWOptions(c.train.lr)
+                                                                 .weight_decay(c.train.weight_decay)
+                                                                 .betas({c.train.beta1, c.train.beta2}));
 
   nlohmann::ordered_json dataset;
   dataset["path"] = c.train.data;
@@ -193,7 +204,7 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
       const std::size_t b1 = std::min(val_subset.size(), b0 + static_cast<std::size_t>(c.train.batch));
       std::vector<std::size_t> idx(val_subset.begin() + static_cast<std::ptrdiff_t>(b0), val_subset.begin() + static_cast<std::ptrdiff_t>(b1));
       at::Generator gen = at::detail::createCPUGenerator(derive_seed(seed, {kValStream, b0}));
-      const PlanWindow batch = to_device(val_windows->batch(idx, false), device);
+      const PlanWindow batch = to_device(val_windows->batch(idx, family->with_states()), device);
       total += family->loss(ema, batch, gen).item<double>() * static_cast<double>(idx.size());
       count += idx.size();
     }
@@ -213,14 +224,11 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
   while (step < end) {
     const double lr = learning_rate(c.train, step);
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
-    const PlanWindow batch = to_device(train_windows->batch(order.batch(step, c.train.batch), false), device);
+    const PlanWindow batch =
+        to_device(train_windows->batch(order.batch(step, c.train.batch), family->with_states()), device);
     at::Generator gen = at::detail::createCPUGenerator(derive_seed(seed, {kNoiseStream, static_cast<std::uint64_t>(step)}));
-    optimizer.zero_grad();
-    torch::Tensor loss = family->loss(model, batch, gen);
-    loss.backward();
-    if (c.train.grad_clip > 0) torch::nn::utils::clip_grad_norm_(model.module->parameters(), c.train.grad_clip);
-    optimizer.step();
-    ema_update(ema, model, c.train.ema_decay);
+    const torch::Tensor loss = family->train_step(model, batch, gen, optimizer, c.train.grad_clip);
+    ema_update(ema, model, ema_decay(c.train, step));
     ++step;
     loss_sum += loss.item<double>();
     ++loss_count;

@@ -1,13 +1,32 @@
 // rho_theta: predicts the clean plan from a noised one, ||tau - rho(s, tau_t, t)||^2, t uniform.
+// With diffusion.prediction: epsilon (Diffusion Policy) it predicts the noise instead,
+// ||eps - eps_theta(s, tau_t, t)||^2.
 #include "trainers/family.h"
 
 namespace cdas {
 
-std::pair<torch::Tensor, torch::Tensor> noised(const NoiseSchedule& schedule, const torch::Tensor& x0, at::Generator& gen) {
+Noised noised(const NoiseSchedule& schedule, const torch::Tensor& x0, at::Generator& gen) {
   auto t = torch::randint(0, schedule.size(), {x0.size(0)}, gen, torch::TensorOptions().dtype(torch::kInt64));
-  auto noise = torch::randn(x0.sizes(), gen, torch::TensorOptions().dtype(torch::kFloat32));
+  auto noise = torch::randn(x0.sizes(), gen, torch::TensorOptions().dtype(torch::kFloat32)).to(x0.device());
   t = t.to(x0.device());
-  return {schedule.q_sample(x0, t, noise.to(x0.device())), t};
+  return {schedule.q_sample(x0, t, noise), t, noise};
+}
+
+std::vector<torch::optim::OptimizerParamGroup> ModelFamily::param_groups(PlanModel& model) const {
+  std::vector<torch::Tensor> params;
+  for (const auto& p : model.module->parameters())
+    if (p.requires_grad()) params.push_back(p);
+  return {torch::optim::OptimizerParamGroup(params)};
+}
+
+torch::Tensor ModelFamily::train_step(PlanModel& model, const PlanWindow& batch, at::Generator& gen,
+                                      torch::optim::Optimizer& optimizer, double grad_clip) const {
+  optimizer.zero_grad();
+  torch::Tensor l = loss(model, batch, gen);
+  l.backward();
+  if (grad_clip > 0) torch::nn::utils::clip_grad_norm_(model.module->parameters(), grad_clip);
+  optimizer.step();
+  return l.detach();
 }
 
 namespace {
@@ -15,15 +34,17 @@ namespace {
 class TrajectoryFamily final : public ModelFamily {
  public:
   explicit TrajectoryFamily(const Config& c)
-      : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)) {}
+      : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)),
+        epsilon_(c.diffusion.prediction == "epsilon") {}
   torch::Tensor loss(PlanModel& model, const PlanWindow& b, at::Generator& gen) const override {
-    auto [xt, t] = noised(schedule_, b.plan, gen);
-    auto x0 = model.forward(b.state, xt, t.to(torch::kFloat32));
-    return torch::mse_loss(x0, b.plan);
+    const Noised n = noised(schedule_, b.plan, gen);
+    auto out = model.forward(b.state, n.xt, n.t.to(torch::kFloat32));
+    return torch::mse_loss(out, epsilon_ ? n.noise : b.plan);
   }
 
  private:
   NoiseSchedule schedule_;
+  bool epsilon_;
 };
 
 }  // namespace
@@ -33,6 +54,9 @@ std::unique_ptr<ModelFamily> make_trajectory_family(const Config& c) { return st
 std::unique_ptr<ModelFamily> make_family(const Config& c) {
   if (c.train.model == "trajectory") return make_trajectory_family(c);
   if (c.train.model == "return") return make_return_family(c);
+  if (c.train.model == "iql") return make_iql_family(c);
+  if (c.train.model == "diffuser") return make_diffuser_family(c, false);
+  if (c.train.model == "diffuser_value") return make_diffuser_family(c, true);
   return make_distance_family(c);
 }
 

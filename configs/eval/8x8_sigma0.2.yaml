@@ -17,8 +17,19 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   alpha: 10.0
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
+# The learned baselines, each trained on this setting's EIG episodes (configs/train/8x8_sigma0.2_*.yaml).
+iql: {checkpoint: checkpoints/8x8_sigma0.2_iql, sample: false}
+diffusion_policy: {checkpoint: checkpoints/8x8_sigma0.2_diffusion_policy, steps: 100, n_action_steps: 1}
+diffuser:
+  trajectory: checkpoints/8x8_sigma0.2_diffuser
+  value: checkpoints/8x8_sigma0.2_diffuser_value
+  samples: 64
+  steps: 32
+  scale: 10.0
+  n_guide_steps: 2
+  t_stopgrad: 2
 eval:
   trials: 10
   max_measurements: 60
-  policies: [das, cdas, eig, ts, cast, random]
+  policies: [das, cdas, eig, ts, cast, iql, diffusion_policy, diffuser, random]
   out_dir: runs/eval/8x8_sigma0.2

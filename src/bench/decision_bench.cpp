@@ -86,36 +86,59 @@ double gemm_gflops(int threads, int reps, std::vector<double>* samples) {
   return 2.0 * static_cast<double>(n * n * n) / summarize(*samples).min / 1e9;
 }
 
-// The three planner models for a grid: shipped checkpoints when present, else untrained models
-// of the shipped sizes written as bundles into `scratch`.
+// A model of `family` for a grid: the shipped checkpoint <dir>/<grid>_sigma<sigma>_<family> when
+// present, else an untrained model of a shipped checkpoint's sizes (the same grid kind, else
+// 8x8 at sigma 1/16), written as a bundle into `scratch`; `trained` is cleared then.
+std::string bench_model(const std::string& dir, int rows, int cols, double sigma, const std::string& family,
+                        const std::string& scratch, bool& trained) {
+  const std::string grid = std::to_string(rows) + "x" + std::to_string(cols);
+  auto path = [&](const std::string& g, double sg) {
+    return (fs::path(dir) / fmt::format("{}_sigma{}_{}", g, sg, family)).string();
+  };
+  const std::string own = path(grid, sigma);
+  if (fs::exists(own)) return own;
+  trained = false;
+  for (const std::string& tmpl : {path(rows == 1 ? "1x16" : "8x8", sigma), path("8x8", 0.0625)}) {
+    if (!fs::exists(tmpl)) continue;
+    ModelSpec spec = read_checkpoint_meta(tmpl).spec;
+    spec.rows = rows;
+    spec.cols = cols;
+    if (spec.family == "iql") spec.actions = ActionTable(Grid{rows, cols}, spec.fov_depth).size();
+    torch::manual_seed(0);
+    const std::string out = (fs::path(scratch) / (grid + "_" + family)).string();
+    write_bundle(out, make_model(spec), BundleSource{"untrained, sizes of " + tmpl, 0, "{}"});
+    return out;
+  }
+  throw std::runtime_error("bench: no checkpoint '" + own + "', and no shipped '" + family +
+                           "' checkpoint to take an untrained model's sizes from (--checkpoints)");
+}
+
+// The three planner models for a grid.
 struct PlannerPaths {
   std::string trajectory, value, distance;
   bool trained = true;
 };
 
 PlannerPaths planner_paths(const std::string& dir, int rows, int cols, double sigma, const std::string& scratch) {
-  const std::string grid = std::to_string(rows) + "x" + std::to_string(cols);
-  auto path = [&](const std::string& g, const std::string& family) {
-    return (fs::path(dir) / fmt::format("{}_sigma{}_{}", g, sigma, family)).string();
-  };
-  PlannerPaths p{path(grid, "trajectory"), path(grid, "return"), path(grid, "distance"), true};
-  if (fs::exists(p.trajectory) && fs::exists(p.value) && fs::exists(p.distance)) return p;
-  const std::string like = rows == 1 ? "1x16" : "8x8";
-  p.trained = false;
-  for (const std::string family : {"trajectory", "return", "distance"}) {
-    const std::string tmpl = path(like, family);
-    if (!fs::exists(tmpl))
-      throw std::runtime_error("bench: no checkpoint '" + path(grid, family) + "', and no '" + tmpl +
-                               "' to take an untrained model's sizes from (--checkpoints)");
-    ModelSpec spec = read_checkpoint_meta(tmpl).spec;
-    spec.rows = rows;
-    spec.cols = cols;
-    torch::manual_seed(0);
-    const std::string out = (fs::path(scratch) / (grid + "_" + family)).string();
-    write_bundle(out, make_model(spec), BundleSource{"untrained, sizes of " + tmpl, 0, "{}"});
-    (family == "trajectory" ? p.trajectory : family == "return" ? p.value : p.distance) = out;
-  }
+  PlannerPaths p;
+  p.trajectory = bench_model(dir, rows, cols, sigma, "trajectory", scratch, p.trained);
+  p.value = bench_model(dir, rows, cols, sigma, "return", scratch, p.trained);
+  p.distance = bench_model(dir, rows, cols, sigma, "distance", scratch, p.trained);
   return p;
+}
+
+// Points a learned baseline's checkpoint keys at the grid's models; returns whether all are trained.
+bool baseline_models(Config& c, const std::string& name, const std::string& dir, double sigma, const std::string& scratch) {
+  bool trained = true;
+  const int r = c.grid.rows, k = c.grid.cols;
+  if (name == "iql") c.iql.checkpoint = bench_model(dir, r, k, sigma, "iql", scratch, trained);
+  if (name == "diffusion_policy")
+    c.diffusion_policy.checkpoint = bench_model(dir, r, k, sigma, "diffusion_policy", scratch, trained);
+  if (name == "diffuser") {
+    c.diffuser.trajectory = bench_model(dir, r, k, sigma, "diffuser", scratch, trained);
+    c.diffuser.value = bench_model(dir, r, k, sigma, "diffuser_value", scratch, trained);
+  }
+  return trained;
 }
 
 }  // namespace
@@ -190,6 +213,7 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
     std::optional<PlannerPaths> paths;
     for (const auto& name : policies) {
       const bool learned = name == "das" || name == "cdas";
+      const bool baseline = name == "iql" || name == "diffusion_policy" || name == "diffuser";
       if (learned && !paths) paths = planner_paths(o.checkpoints, rows, cols, c.sensing.sigma, scratch);
       struct Setting {
         int samples = 0, steps = 0, rollouts = 0, threads = 1;
@@ -210,6 +234,7 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
       for (const auto& s : settings) {
         Config pc = c;
         std::string setting;
+        bool baseline_trained = true;
         if (learned) {
           pc.planner.trajectory = paths->trajectory;
           pc.planner.return_model = paths->value;
@@ -225,6 +250,14 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
         } else if (name == "cast") {
           pc.cast.rollouts = s.rollouts;
           setting = fmt::format("depth={} rollouts={}", pc.cast.depth, s.rollouts);
+        } else if (baseline) {
+          baseline_trained = baseline_models(pc, name, o.checkpoints, c.sensing.sigma, scratch);
+          if (name == "diffusion_policy")
+            setting = fmt::format("N=1 steps={} n_action_steps=1", pc.diffusion_policy.steps);
+          if (name == "diffuser") setting = fmt::format("N={} steps={} guide={}", pc.diffuser.samples, pc.diffuser.steps,
+                                                        pc.diffuser.n_guide_steps);
+          // Time a fresh plan at every decision.
+          pc.diffusion_policy.n_action_steps = 1;
         }
         auto policy = registry.create(name, PolicyContext{pc, actions});  // the planner's sets one LibTorch thread
         auto* planner = dynamic_cast<DiffusionPlannerPolicy*>(policy.get());
@@ -246,7 +279,9 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
             o.warmup, o.reps, learned ? 0.0 : o.min_rep_s);
         const auto st = summarize(samples);
         auto row = make_row("decision", name, grid_text, setting, s.threads);
-        row["weights"] = learned ? (paths->trained ? "trained" : "untrained") : "";
+        row["weights"] = learned    ? (paths->trained ? "trained" : "untrained")
+                         : baseline ? (baseline_trained ? "trained" : "untrained")
+                                    : "";
         row["reps"] = st.count;
         row["ms_mean"] = st.mean * 1e3;
         row["ms_std"] = st.stddev * 1e3;

@@ -281,11 +281,11 @@ Constraint<std::vector<std::string>> nonempty_list() {
   return {[](const std::vector<std::string>& v) { return !v.empty(); }, "a non-empty list of names, e.g. [eig, ts]"};
 }
 
-Constraint<std::vector<int>> positive_int_list() {
-  return {[](const std::vector<int>& v) {
-            return !v.empty() && std::all_of(v.begin(), v.end(), [](int x) { return x >= 1 && x <= 64; });
+Constraint<std::vector<int>> positive_int_list(int hi, const std::string& example) {
+  return {[hi](const std::vector<int>& v) {
+            return !v.empty() && std::all_of(v.begin(), v.end(), [hi](int x) { return x >= 1 && x <= hi; });
           },
-          "a non-empty list of integers in [1, 64], e.g. [1, 2]"};
+          "a non-empty list of integers in [1, " + std::to_string(hi) + "], e.g. " + example};
 }
 
 Constraint<std::string> nonempty_string(const std::string& what) {

@@ -34,7 +34,7 @@ Constraint<std::string> one_of(std::vector<std::string> choices);
 Constraint<bool> any_bool();
 Constraint<std::vector<std::string>> nonempty_list();
 Constraint<std::string> nonempty_string(const std::string& what);
-Constraint<std::vector<int>> positive_int_list();
+Constraint<std::vector<int>> positive_int_list(int hi = 64, const std::string& example = "[1, 2]");
 
 struct GridConfig {
   int rows = 1;
@@ -205,11 +205,15 @@ struct DiffusionConfig {
   int steps = 64;                    // T_diff, training steps of the noise schedule
   std::string schedule = "cosine";   // cosine (s = 0.008) | linear
   bool clip = true;                  // clamp predicted x0 to [-1, 1]
+  // What the denoiser outputs: x0 (the clean plan; the paper's rho and Diffuser) or epsilon (the
+  // noise; Diffusion Policy).
+  std::string prediction = "x0";
   template <class V>
   void visit(V& v) {
     v.field("steps", steps, int_range(1, 10000));
     v.field("schedule", schedule, one_of({"cosine", "linear"}));
     v.field("clip", clip, any_bool());
+    v.field("prediction", prediction, one_of({"x0", "epsilon"}));
   }
 };
 
@@ -226,7 +230,10 @@ struct ModelConfig {
 };
 
 struct TrainConfig {
-  std::string model = "trajectory";  // trajectory (rho) | return (nu) | distance (d)
+  // trajectory (rho; also Diffusion Policy with diffusion.prediction: epsilon) | return (nu) |
+  // distance (d) | iql (twin Q, V and a softmax actor on transitions) | diffuser (joint
+  // state-action frames, Janner et al.) | diffuser_value (its return model on noised joint plans)
+  std::string model = "trajectory";
   std::string data = "datasets/episodes.h5";
   std::string out = "checkpoints/run";
   int steps = 2000;
@@ -236,7 +243,10 @@ struct TrainConfig {
   int warmup = 100;             // linear warm-up steps, then cosine decay to lr * lr_min_ratio
   double lr_min_ratio = 0.05;
   double grad_clip = 1.0;       // max global gradient norm (0 = off)
-  double ema_decay = 0.995;
+  double ema_decay = 0.995;     // with ema_power > 0: the most the warm-up decay reaches
+  // > 0: Diffusion Policy's EMA warm-up, decay = 1 - (1 + k)^-ema_power at optimiser step k + 1.
+  double ema_power = 0.0;
+  double beta1 = 0.9, beta2 = 0.999;  // AdamW moment decays
   int log_every = 50;
   int val_every = 250;
   int val_windows = 2048;       // validation windows evaluated (a fixed seeded subset)
@@ -244,7 +254,7 @@ struct TrainConfig {
   bool noise_return = false;    // train nu on noised plans (paper: clean plans work better)
   template <class V>
   void visit(V& v) {
-    v.field("model", model, one_of({"trajectory", "return", "distance"}));
+    v.field("model", model, one_of({"trajectory", "return", "distance", "iql", "diffuser", "diffuser_value"}));
     v.field("data", data, nonempty_string("a path to an episode file"));
     v.field("out", out, nonempty_string("a checkpoint folder"));
     v.field("steps", steps, int_range(1, 100000000));
@@ -255,6 +265,9 @@ struct TrainConfig {
     v.field("lr_min_ratio", lr_min_ratio, real_range(0.0, 1.0));
     v.field("grad_clip", grad_clip, real_range(0.0, 1e9));
     v.field("ema_decay", ema_decay, real_range(0.0, 1.0));
+    v.field("ema_power", ema_power, real_range(0.0, 100.0));
+    v.field("beta1", beta1, real_range(0.0, 1.0));
+    v.field("beta2", beta2, real_range(0.0, 1.0));
     v.field("log_every", log_every, int_range(1, 100000000));
     v.field("val_every", val_every, int_range(1, 100000000));
     v.field("val_windows", val_windows, int_range(1, 100000000));
@@ -295,6 +308,62 @@ struct PlannerConfig {
   }
 };
 
+// IQL (Kostrikov et al.) with discrete actions: training constants and the policy (key iql.*).
+struct IqlConfig {
+  std::string checkpoint = "checkpoints/8x8_sigma0.0625_iql";  // for the iql policy
+  std::vector<int> hidden = {256, 256};  // MLP widths of Q1, Q2, V and the actor
+  double expectile = 0.7;    // tau of the expectile loss on Q - V
+  double temperature = 3.0;  // beta: advantage weight exp(beta * (Q - V))
+  double max_weight = 100.0; // cap on the advantage weight
+  double polyak = 0.005;     // target critics move this far toward the critics per step
+  bool sample = false;       // policy: false = argmax of the actor, true = sample from it
+  template <class V>
+  void visit(V& v) {
+    v.field("checkpoint", checkpoint, nonempty_string("a checkpoint path"));
+    v.field("hidden", hidden, positive_int_list(65536, "[256, 256]"));
+    v.field("expectile", expectile, real_range(0.0, 1.0, /*lo_open=*/true));
+    v.field("temperature", temperature, real_range(0.0, 1e6));
+    v.field("max_weight", max_weight, real_range(0.0, 1e12, /*lo_open=*/true));
+    v.field("polyak", polyak, real_range(0.0, 1.0));
+    v.field("sample", sample, any_bool());
+  }
+};
+
+// Diffusion Policy (Chi et al.): a behaviour-cloned plan denoiser, no guidance (key diffusion_policy.*).
+struct DiffusionPolicyConfig {
+  std::string checkpoint = "checkpoints/8x8_sigma0.0625_diffusion_policy";
+  int steps = 100;           // sampling steps (the checkpoint's training steps or fewer, respaced)
+  int n_action_steps = 1;    // decoded actions executed before the next plan
+  template <class V>
+  void visit(V& v) {
+    v.field("checkpoint", checkpoint, nonempty_string("a checkpoint path"));
+    v.field("steps", steps, int_range(1, 10000));
+    v.field("n_action_steps", n_action_steps, int_range(1, 1024));
+  }
+};
+
+// Diffuser (Janner et al.): joint state-action plans guided by a value model on noised plans,
+// with the guidance of its code (gradient steps on x_t before the mean) (key diffuser.*).
+struct DiffuserConfig {
+  std::string trajectory = "checkpoints/8x8_sigma0.0625_diffuser";   // train.model: diffuser
+  std::string value = "checkpoints/8x8_sigma0.0625_diffuser_value";  // train.model: diffuser_value
+  int samples = 64;          // plans per decision (Diffuser's batch_size 64)
+  int steps = 32;            // sampling steps (respaced)
+  double scale = 10.0;       // guidance scale (Diffuser: 0.1 on returns in the hundreds; ours are O(1))
+  int n_guide_steps = 2;
+  int t_stopgrad = 2;        // no guidance below this step
+  template <class V>
+  void visit(V& v) {
+    v.field("trajectory", trajectory, nonempty_string("a checkpoint path"));
+    v.field("value", value, nonempty_string("a checkpoint path"));
+    v.field("samples", samples, int_range(1, 10000000));
+    v.field("steps", steps, int_range(1, 10000));
+    v.field("scale", scale, real_range(0.0, 1e9));
+    v.field("n_guide_steps", n_guide_steps, int_range(1, 100));
+    v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
+  }
+};
+
 struct EvalConfig {
   int trials = 20;
   int max_measurements = 16;
@@ -331,6 +400,9 @@ struct Config {
   DiffusionConfig diffusion;
   TrainConfig train;
   PlannerConfig planner;
+  IqlConfig iql;
+  DiffusionPolicyConfig diffusion_policy;
+  DiffuserConfig diffuser;
   EvalConfig eval;
 
   // Where the values came from, for error messages ("configs/x.yaml" or "defaults").
@@ -357,6 +429,9 @@ struct Config {
     v.section("diffusion", diffusion);
     v.section("train", train);
     v.section("planner", planner);
+    v.section("iql", iql);
+    v.section("diffusion_policy", diffusion_policy);
+    v.section("diffuser", diffuser);
     v.section("eval", eval);
   }
 

@@ -29,11 +29,12 @@ GuidedSampler::GuidedSampler(PlanModel trajectory, std::optional<PlanModel> valu
     throw std::invalid_argument("guided sampling needs a return model (planner.return)");
 }
 
-torch::Tensor GuidedSampler::guidance_gradient(const torch::Tensor& states, const torch::Tensor& x) const {
+torch::Tensor GuidedSampler::guidance_gradient(const torch::Tensor& states, const torch::Tensor& x, float t) const {
   torch::AutoGradMode enable(true);
   auto xi = x.detach().requires_grad_(true);
   auto zero = torch::zeros({x.size(0)}, x.options());
-  auto objective = value_->forward(states, xi, zero).sum();
+  auto step = t == 0 ? zero : torch::full({x.size(0)}, t, x.options());
+  auto objective = value_->forward(states, xi, step).sum();
   if (distance_ && opt_.lambda > 0) objective = objective - opt_.lambda * distance_->forward(states, xi, zero).sum();
   return torch::autograd::grad({objective}, {xi})[0];
 }
@@ -56,7 +57,8 @@ void GuidedSampler::for_slices(int64_t n, const std::function<void(int64_t, int6
   for (auto& f : rest) f.get();
 }
 
-torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& gen, SamplerTiming* timing) const {
+torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& gen, SamplerTiming* timing,
+                                    const SampleCondition& condition) const {
   using clock = std::chrono::steady_clock;
   torch::NoGradGuard no_grad;
   const auto& s = trajectory_.spec;
@@ -64,8 +66,12 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
   const auto device = state.device();
   const auto t_begin = clock::now();
   auto states = state.unsqueeze(0).expand({N, 2, s.rows, s.cols}).contiguous();
-  auto x = torch::randn({N, s.horizon, s.rows, s.cols}, gen, torch::TensorOptions().dtype(torch::kFloat32)).to(device);
+  auto x = torch::randn({N, s.horizon * s.frame_channels, s.rows, s.cols}, gen,
+                        torch::TensorOptions().dtype(torch::kFloat32))
+               .to(device);
+  if (condition) x = condition(x);
   const bool guided = opt_.guidance != GuidanceMode::kNone && opt_.alpha > 0 && value_;
+  const bool epsilon = s.prediction == "epsilon";
   double traj_s = 0, guide_s = 0;
   for (int i = schedule_.size() - 1; i >= 0; --i) {
     const double var = schedule_.posterior_variance[static_cast<size_t>(i)];
@@ -75,7 +81,11 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
       auto next = torch::empty_like(x);
       for_slices(N, [&](int64_t b, int64_t e) {
         auto xs = x.narrow(0, b, e - b), ss = states.narrow(0, b, e - b);
-        for (int k = 0; k < opt_.n_guide_steps; ++k) xs = xs + opt_.alpha * var * guidance_gradient(ss, xs);
+        const float tv = opt_.value_at_step ? static_cast<float>(t_model) : 0.0f;
+        for (int k = 0; k < opt_.n_guide_steps; ++k) {
+          xs = xs + opt_.alpha * var * guidance_gradient(ss, xs, tv);
+          if (condition) xs = condition(xs);
+        }
         next.narrow(0, b, e - b).copy_(xs);
       });
       x = next;
@@ -88,6 +98,10 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
       c10::InferenceMode inference;  // no autograd bookkeeping at all: x0 never needs a gradient
       auto xs = x.narrow(0, b, e - b);
       auto x0 = trajectory_.forward(states.narrow(0, b, e - b), xs, tt.narrow(0, b, e - b));
+      if (epsilon) {  // the network predicts the noise: x0 = (x_t - sqrt(1 - abar) eps) / sqrt(abar)
+        const double abar = schedule_.alphas_cumprod[static_cast<size_t>(i)];
+        x0 = (xs - std::sqrt(1.0 - abar) * x0) / std::sqrt(abar);
+      }
       if (opt_.clip) x0 = x0.clamp(-1.0, 1.0);
       mean.narrow(0, b, e - b).copy_(schedule_.posterior_mean(x0, xs, i));
     });
@@ -96,7 +110,8 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
       const auto g0 = clock::now();
       for_slices(N, [&](int64_t b, int64_t e) {
         auto ms = mean.narrow(0, b, e - b);
-        ms.add_(guidance_gradient(states.narrow(0, b, e - b), x.narrow(0, b, e - b)), opt_.alpha * var);
+        const float tv = opt_.value_at_step ? static_cast<float>(t_model) : 0.0f;
+        ms.add_(guidance_gradient(states.narrow(0, b, e - b), x.narrow(0, b, e - b), tv), opt_.alpha * var);
       });
       guide_s += std::chrono::duration<double>(clock::now() - g0).count();
     }
@@ -106,6 +121,7 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
     } else {
       x = mean;
     }
+    if (condition) x = condition(x);
   }
   if (timing) {
     timing->trajectory_s += traj_s;

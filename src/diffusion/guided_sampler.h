@@ -3,11 +3,15 @@
 // alpha * Sigma_t * grad(nu - lambda d) (one autograd call over the whole batch; nothing else
 // records a graph), and noise with Sigma_t is added except at the last step. The `diffuser`
 // mode instead takes n_guide_steps gradient steps on x_t before the mean (Janner et al.'s code).
+// A trajectory model trained to predict the noise (diffusion.prediction: epsilon, Diffusion
+// Policy) has its x0 recovered from x_t and the predicted noise; without guidance this is plain
+// DDPM ancestral sampling.
 #pragma once
 
 #include <ATen/core/Generator.h>
 #include <torch/torch.h>
 
+#include <functional>
 #include <optional>
 
 #include "models/factory.h"
@@ -28,7 +32,14 @@ struct SamplerOptions {
   int t_stopgrad = 2;
   bool clip = true;
   int workers = 1;  // threads that each take a contiguous slice of the N plans (one LibTorch thread each)
+  // The return model sees the plan's diffusion step (Diffuser's value model, trained on noised
+  // plans) instead of step 0 (nu, trained on clean plans).
+  bool value_at_step = false;
 };
+
+// Conditioning applied to the whole batch x after the initial draw and after every change of x
+// (Diffuser's inpainting of the current state); returns the conditioned x.
+using SampleCondition = std::function<torch::Tensor(torch::Tensor)>;
 
 struct SamplerTiming {
   double trajectory_s = 0, guidance_s = 0, other_s = 0;
@@ -43,10 +54,12 @@ class GuidedSampler {
   const SamplerOptions& options() const { return opt_; }
   const NoiseSchedule& schedule() const { return schedule_; }
   int horizon() const { return trajectory_.spec.horizon; }
-  // state [2, R, C] -> plans [N, H, R, C]
-  torch::Tensor sample(const torch::Tensor& state, at::Generator& gen, SamplerTiming* timing = nullptr) const;
-  // grad of the guidance objective at x (one autograd call); exposed for tests.
-  torch::Tensor guidance_gradient(const torch::Tensor& states, const torch::Tensor& x) const;
+  // state [2, R, C] -> plans [N, H * F, R, C] (F = the trajectory model's frame channels)
+  torch::Tensor sample(const torch::Tensor& state, at::Generator& gen, SamplerTiming* timing = nullptr,
+                       const SampleCondition& condition = nullptr) const;
+  // grad of the guidance objective at x (one autograd call), the return model at step `t`;
+  // exposed for tests.
+  torch::Tensor guidance_gradient(const torch::Tensor& states, const torch::Tensor& x, float t = 0) const;
 
  private:
   // Runs fn(begin, end) on `workers` contiguous slices of [0, n): the plans are independent, so

@@ -23,16 +23,7 @@ int select_best(const std::vector<double>& scores) {
 std::shared_ptr<const PlannerModels> load_planner_models(const Config& c, bool cost_aware) {
   auto models = std::make_shared<PlannerModels>();
   auto check = [&](const PlanModel& m, const std::string& key, const std::string& path) {
-    if (m.spec.rows != c.grid.rows || m.spec.cols != c.grid.cols)
-      throw ConfigError(c.source + ": key '" + key + "': model '" + path + "' is for a " +
-                        std::to_string(m.spec.rows) + "x" + std::to_string(m.spec.cols) + " grid, the config has " +
-                        std::to_string(c.grid.rows) + "x" + std::to_string(c.grid.cols));
-    if (m.spec.fov_depth != c.sensing.fov_depth)
-      throw ConfigError(c.source + ": key '" + key + "': model '" + path + "' was trained with fov_depth " +
-                        std::to_string(m.spec.fov_depth));
-    if (std::abs(m.spec.sigma - c.sensing.sigma) > 1e-12)
-      spdlog::warn("{}: checkpoint '{}' was trained at sigma {}, the config has sigma {}", key, path, m.spec.sigma,
-                   c.sensing.sigma);
+    check_model_world(c, m, key, path);
   };
   models->trajectory = load_model(c.planner.trajectory, "trajectory");
   check(models->trajectory, "planner.trajectory", c.planner.trajectory);
@@ -72,13 +63,7 @@ DiffusionPlannerPolicy::DiffusionPlannerPolicy(std::shared_ptr<const PlannerMode
 int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   torch::NoGradGuard no_grad;
   const Grid& g = view.actions.grid();
-  auto state = torch::empty({2, g.rows, g.cols});
-  const auto& b = view.belief;
-  float* s = state.data_ptr<float>();
-  for (int i = 0; i < g.cells(); ++i) {
-    s[i] = static_cast<float>(b.mean()[i]);
-    s[g.cells() + i] = static_cast<float>(b.var()[i]);
-  }
+  auto state = belief_state(view.belief, g);
   // Noise always comes from a CPU generator (the same plans on any device, up to rounding).
   at::Generator gen = at::detail::createCPUGenerator(rng.next_u64());
   const torch::Device device = models_->trajectory.module->parameters().front().device();
@@ -134,7 +119,7 @@ struct ModelCache {
 
 }  // namespace
 
-void register_learned_policies(PolicyRegistry& registry) {
+void register_diffusion_planner_policies(PolicyRegistry& registry) {
   auto cache = std::make_shared<ModelCache>();
   for (bool cost_aware : {false, true}) {
     registry.add(

@@ -1,0 +1,50 @@
+// Diffuser (Janner et al. 2022) on joint state-action plans (diffusion/joint_frames.h):
+//   diffuser:       x0-prediction loss ||tau - f(s, tau_t, t)||^2 over the whole joint plan, the
+//                   current belief inpainted into frame 0 of the noised input and of the output
+//                   (as in Diffuser's p_losses), t uniform;
+//   diffuser_value: its value model, ||R - V(s, tau_t, t)||^2 on noised joint plans (Diffuser's
+//                   ValueDiffusion), normalised by the return's variance.
+#include "diffusion/joint_frames.h"
+#include "trainers/family.h"
+
+namespace cdas {
+
+namespace {
+
+class DiffuserFamily final : public ModelFamily {
+ public:
+  DiffuserFamily(const Config& c, bool value)
+      : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)), value_(value) {}
+  bool with_states() const override { return true; }
+  void fit_targets(PlanModel& model, const WindowIndex& train) const override {
+    if (!value_) return;
+    const auto [mean, std] = target_stats(train, false);
+    set_target_normalisation(model, mean, std);
+  }
+  torch::Tensor loss(PlanModel& model, const PlanWindow& b, at::Generator& gen) const override {
+    const double sigma = model.spec.sigma;
+    const torch::Tensor x0 = joint_frames(b.states, b.plan, sigma);
+    const Noised n = noised(schedule_, x0, gen);
+    const torch::Tensor xt = inpaint_state(n.xt.clone(), b.state, sigma);
+    const torch::Tensor t = n.t.to(torch::kFloat32);
+    if (value_) {
+      auto pred = model.forward(b.state, xt, t);
+      return torch::mse_loss(pred / model.target_std, b.ret / model.target_std);
+    }
+    auto out = model.forward(b.state, xt, t);
+    out = inpaint_state(out.clone(), b.state, sigma);
+    return torch::mse_loss(out, x0);
+  }
+
+ private:
+  NoiseSchedule schedule_;
+  bool value_;
+};
+
+}  // namespace
+
+std::unique_ptr<ModelFamily> make_diffuser_family(const Config& c, bool value) {
+  return std::make_unique<DiffuserFamily>(c, value);
+}
+
+}  // namespace cdas
