@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "models/layers.h"
+
 namespace cdas {
 
 namespace {
@@ -49,10 +51,7 @@ void IqlNetworksImpl::reset() {
 }
 
 torch::Tensor IqlNetworksImpl::features(const torch::Tensor& state) const {
-  const int64_t B = state.size(0);
-  auto mean = state.select(1, 0).reshape({B, -1});
-  auto var = state.select(1, 1).reshape({B, -1}) / (options.sigma() * options.sigma());
-  return torch::cat({mean, var}, 1);
+  return scaled_belief(state, options.sigma());
 }
 
 std::pair<torch::Tensor, torch::Tensor> IqlNetworksImpl::q(const torch::Tensor& f, bool target) {

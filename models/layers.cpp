@@ -61,4 +61,9 @@ torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x, const torch::Te
   return h + (skip ? skip(x) : x);
 }
 
+torch::Tensor scaled_belief(const torch::Tensor& state, double sigma) {
+  auto s = state.reshape({state.size(0), 2, -1});
+  return torch::cat({s.select(1, 0), s.select(1, 1) / (sigma * sigma)}, 1);
+}
+
 }  // namespace cdas

@@ -66,6 +66,10 @@ class ResidualBlockImpl : public torch::nn::Cloneable<ResidualBlockImpl> {
 };
 TORCH_MODULE(ResidualBlock);
 
+// The belief as network input: state [B, 2, R, C] -> [B, 2 R C] = [mean; var / sigma^2] (mean in
+// [0, 1], variance in (0, 1]).
+torch::Tensor scaled_belief(const torch::Tensor& state, double sigma);
+
 // Largest divisor of `channels` that is <= `groups` (GroupNorm needs a divisor).
 int64_t group_count(int64_t channels, int64_t groups);
 

@@ -41,10 +41,7 @@ void StateEncoderImpl::reset() {
 }
 
 torch::Tensor StateEncoderImpl::forward(const torch::Tensor& state) {
-  // mean in [0, 1]; var / sigma^2 in (0, 1]
-  auto s = state.reshape({state.size(0), 2, cells});
-  auto x = torch::cat({s.select(1, 0), s.select(1, 1) / (sigma * sigma)}, 1);
-  return fc2(torch::mish(fc1(x)));
+  return fc2(torch::mish(fc1(scaled_belief(state, sigma))));
 }
 
 UNet2dImpl::UNet2dImpl(const UNet2dOptions& o) : options(o) { reset(); }

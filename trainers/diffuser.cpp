@@ -25,14 +25,15 @@ class DiffuserFamily final : public ModelFamily {
     const double sigma = model.spec.sigma;
     const torch::Tensor x0 = joint_frames(b.states, b.plan, sigma);
     const Noised n = noised(schedule_, x0, gen);
-    const torch::Tensor xt = inpaint_state(n.xt.clone(), b.state, sigma);
+    const torch::Tensor s0 = normalised_state(b.state, sigma);  // frame 0's state channels
+    const torch::Tensor xt = inpaint_normalised(n.xt.clone(), s0);
     const torch::Tensor t = n.t.to(torch::kFloat32);
     if (value_) {
       auto pred = model.forward(b.state, xt, t);
       return torch::mse_loss(pred / model.target_std, b.ret / model.target_std);
     }
     auto out = model.forward(b.state, xt, t);
-    out = inpaint_state(out.clone(), b.state, sigma);
+    out = inpaint_normalised(out.clone(), s0);
     return torch::mse_loss(out, x0);
   }
 

@@ -17,8 +17,13 @@ torch::Tensor joint_frames(const torch::Tensor& states, const torch::Tensor& pla
 torch::Tensor joint_actions(const torch::Tensor& x);
 // x [B, 3H, R, C] -> the generated belief means, back in belief units [B, H, R, C]
 torch::Tensor joint_means(const torch::Tensor& x);
-// Overwrites frame 0's mean and variance channels of x [B, 3H, R, C] (in place) with state
-// [B, 2, R, C] (raw), normalised as above; returns x.
+// A raw state [..., 2, R, C] normalised as above.
+torch::Tensor normalised_state(const torch::Tensor& state, double sigma);
+// Overwrites frame 0's mean and variance channels of x [B, 3H, R, C] (in place) with an already
+// normalised state ([2, R, C] or [B, 2, R, C]); returns x. Compute the normalised state once
+// when inpainting repeatedly (every sampling step).
+torch::Tensor inpaint_normalised(torch::Tensor x, const torch::Tensor& normalised);
+// The same from a raw state [B, 2, R, C].
 torch::Tensor inpaint_state(torch::Tensor x, const torch::Tensor& state, double sigma);
 
 }  // namespace cdas

@@ -57,7 +57,8 @@ OptimismBiasSummary explain_optimism_bias(const Config& c, const OptimismBiasOpt
   set_compute_threads(c.resolved_threads());
   const Grid grid{c.grid.rows, c.grid.cols};
   const ActionTable actions(grid, c.sensing.fov_depth);
-  auto [trajectory, value] = load_diffuser_models(c);
+  SharedModels store;
+  auto [trajectory, value] = load_diffuser_models(c, store);
   DiffuserPolicy policy(trajectory, value, actions, diffuser_sampler_options(c, *trajectory));
   const TeamSettings settings = TeamSettings::from_config(c);
   const TeamSimulator sim(actions, settings);

@@ -23,7 +23,8 @@ int DiffuserPolicy::decide(const AgentView& view, Rng& rng) {
   const torch::Device device = trajectory_->module->parameters().front().device();
   auto state = belief_state(view.belief, g).to(device);
   at::Generator gen = at::detail::createCPUGenerator(rng.next_u64());
-  const SampleCondition inpaint = [&](torch::Tensor x) { return inpaint_state(std::move(x), state, sigma); };
+  const torch::Tensor s0 = normalised_state(state, sigma);  // inpainted after every sampling step
+  const SampleCondition inpaint = [&](torch::Tensor x) { return inpaint_normalised(std::move(x), s0); };
   const torch::Tensor plans = sampler_.sample(state, gen, nullptr, inpaint);
   const int64_t N = plans.size(0);
   auto states = state.unsqueeze(0).expand({N, 2, g.rows, g.cols}).contiguous();
@@ -37,8 +38,8 @@ int DiffuserPolicy::decide(const AgentView& view, Rng& rng) {
   return last_.actions.front();
 }
 
-std::pair<std::shared_ptr<const PlanModel>, std::shared_ptr<const PlanModel>> load_diffuser_models(const Config& c) {
-  static SharedModels store;
+std::pair<std::shared_ptr<const PlanModel>, std::shared_ptr<const PlanModel>> load_diffuser_models(const Config& c,
+                                                                                                  SharedModels& store) {
   auto trajectory = store.get(c, "diffuser.trajectory", c.diffuser.trajectory, "diffuser");
   auto value = store.get(c, "diffuser.value", c.diffuser.value, "diffuser_value");
   if (value->spec.horizon != trajectory->spec.horizon)
@@ -64,11 +65,12 @@ SamplerOptions diffuser_sampler_options(const Config& c, const PlanModel& trajec
 }
 
 void register_diffuser_policy(PolicyRegistry& registry) {
+  auto store = std::make_shared<SharedModels>();
   registry.add("diffuser",
                "Diffuser: joint state-action plans, belief inpainted, value-guided steps on x_t (diffuser.*)",
-               [](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
+               [store](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
                  set_compute_threads(1);
-                 auto [trajectory, value] = load_diffuser_models(ctx.config);
+                 auto [trajectory, value] = load_diffuser_models(ctx.config, *store);
                  return std::make_unique<DiffuserPolicy>(trajectory, value, ctx.actions,
                                                          diffuser_sampler_options(ctx.config, *trajectory));
                });

@@ -35,8 +35,11 @@ class DiffuserPolicy final : public Policy {
   Decision last_;
 };
 
-// The Diffuser models of a config (diffuser.trajectory, diffuser.value), checked against its world.
-std::pair<std::shared_ptr<const PlanModel>, std::shared_ptr<const PlanModel>> load_diffuser_models(const Config& config);
+class SharedModels;
+// The Diffuser models of a config (diffuser.trajectory, diffuser.value) from `store`, checked
+// against its world.
+std::pair<std::shared_ptr<const PlanModel>, std::shared_ptr<const PlanModel>> load_diffuser_models(const Config& config,
+                                                                                                  SharedModels& store);
 SamplerOptions diffuser_sampler_options(const Config& config, const PlanModel& trajectory);
 
 }  // namespace cdas
