@@ -133,10 +133,7 @@ TEST(Iql, StepUpdatesEachNetworkAndMovesTargetsByThePolyakRate) {
 
 TEST(Iql, TrainedPolicyPicksValidActions) {
   TinyRun run("iql", "iql");
-  run.config.windows.horizon = 2;
-  run.config.iql.hidden = {16};
-  run.config.train.grad_clip = 0;
-  run.config.train.ema_decay = 0;
+  test_util::make_tiny_iql(run.config);
   TrainOptions o;
   o.progress = false;
   const TrainSummary s = train_model(run.config, o);
@@ -160,25 +157,8 @@ TEST(Iql, TrainedPolicyPicksValidActions) {
 TEST(Iql, ResumeEqualsUninterruptedTraining) {
   // The three parameter groups' Adam states and the target critics come back from the checkpoint.
   TinyRun run("iql_resume", "iql");
-  run.config.windows.horizon = 2;
-  run.config.iql.hidden = {16};
-  run.config.train.grad_clip = 0;
-  run.config.train.ema_decay = 0;
-  run.config.train.steps = 20;
-  TrainOptions o;
-  o.progress = false;
-  train_model(run.config, o);
-  const PlanModel whole = load_model(run.config.train.out, "iql");
-  TrainOptions first = o;
-  first.stop_after = 10;
-  train_model(run.config, first);
-  TrainOptions rest = o;
-  rest.resume = true;
-  EXPECT_EQ(train_model(run.config, rest).start_step, 10);
-  const PlanModel resumed = load_model(run.config.train.out, "iql");
-  auto pw = whole.module->named_parameters(true), pr = resumed.module->named_parameters(true);
-  ASSERT_EQ(pw.size(), pr.size());
-  for (const auto& p : pw) EXPECT_TRUE(torch::equal(p.value(), pr[p.key()])) << p.key();
+  test_util::make_tiny_iql(run.config);
+  test_util::expect_resume_equals_uninterrupted(run, "iql", 20, 10);
 }
 
 TEST(DiffusionPolicy, NoisePredictionLossFallsOnATinyRun) {

@@ -162,23 +162,7 @@ TEST(Training, SaveLoadGivesIdenticalOutputs) {
 
 TEST(Training, ResumeEqualsUninterruptedTraining) {
   TinyRun run("resume", "trajectory");
-  run.config.train.steps = 24;
-  TrainOptions o;
-  o.progress = false;
-  train_model(run.config, o);
-  const PlanModel whole = load_model(run.config.train.out, "trajectory");
-  TrainOptions first = o;
-  first.stop_after = 12;
-  EXPECT_EQ(train_model(run.config, first).steps, 12);
-  TrainOptions rest = o;
-  rest.resume = true;
-  const TrainSummary s = train_model(run.config, rest);
-  EXPECT_EQ(s.start_step, 12);
-  EXPECT_EQ(s.steps, 24);
-  const PlanModel resumed = load_model(run.config.train.out, "trajectory");
-  auto pw = whole.module->parameters(), pr = resumed.module->parameters();
-  ASSERT_EQ(pw.size(), pr.size());
-  for (size_t i = 0; i < pw.size(); ++i) EXPECT_TRUE(torch::equal(pw[i], pr[i])) << "parameter " << i;
+  test_util::expect_resume_equals_uninterrupted(run, "trajectory", 24, 12);
 }
 
 TEST(Training, MismatchedCheckpointsGiveNamedErrors) {

@@ -8,9 +8,14 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
 #include "core/config.h"
 #include "datasets/generate.h"
 #include "policies/policy.h"
+#include "trainers/checkpoint.h"
+#include "trainers/trainer.h"
 
 namespace cdas::test_util {
 
@@ -69,5 +74,36 @@ inline std::vector<double> val_losses(const std::string& metrics) {
   return out;
 }
 
+
+// A tiny IQL setting on the same episodes: transitions (H = 2), one hidden layer of 16, no
+// clipping, EMA = the weights.
+inline void make_tiny_iql(Config& c) {
+  c.windows.horizon = 2;
+  c.iql.hidden = {16};
+  c.train.grad_clip = 0;
+  c.train.ema_decay = 0;
+}
+
+// Trains `steps` steps in one go, then `stop` steps, stops and resumes to `steps`, and expects the
+// two runs' parameters to be bitwise equal.
+inline void expect_resume_equals_uninterrupted(TinyRun& run, const std::string& family, int steps, int stop) {
+  run.config.train.steps = steps;
+  TrainOptions o;
+  o.progress = false;
+  train_model(run.config, o);
+  const PlanModel whole = load_model(run.config.train.out, family);
+  TrainOptions first = o;
+  first.stop_after = stop;
+  EXPECT_EQ(train_model(run.config, first).steps, stop);
+  TrainOptions rest = o;
+  rest.resume = true;
+  const TrainSummary s = train_model(run.config, rest);
+  EXPECT_EQ(s.start_step, stop);
+  EXPECT_EQ(s.steps, steps);
+  const PlanModel resumed = load_model(run.config.train.out, family);
+  auto pw = whole.module->named_parameters(true), pr = resumed.module->named_parameters(true);
+  ASSERT_EQ(pw.size(), pr.size());
+  for (const auto& p : pw) EXPECT_TRUE(torch::equal(p.value(), pr[p.key()])) << "parameter " << p.key();
+}
 
 }  // namespace cdas::test_util
