@@ -1,7 +1,15 @@
 #include "models/gat.h"
 
+#include <ATen/Parallel.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
+#include <vector>
+
+#include "models/layers.h"
 
 namespace cdas {
 
@@ -11,6 +19,228 @@ torch::Tensor manhattan_matrix(int64_t rows, int64_t cols) {
   auto r = idx.div(cols, "floor"), c = idx.remainder(cols);
   return (r.unsqueeze(1) - r.unsqueeze(0)).abs() + (c.unsqueeze(1) - c.unsqueeze(0)).abs();
 }
+
+namespace {
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+// One copy per instruction set, picked at load time: the loops below are plain C++ that the
+// compiler vectorises, and the build's default target (x86-64) has no AVX.
+#define CDAS_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define CDAS_VECTOR_CLONES
+#endif
+
+// The projected nodes of one batch element, [n, C] with C = heads*d + 2*heads: the heads' features,
+// then the source scores, then the destination scores.
+struct NodeRows {
+  const float* p;
+  int64_t C, n, d, heads, head;
+  const float* h(int64_t j) const { return p + j * C + head * d; }
+  float src(int64_t i) const { return p[i * C + heads * d + head]; }
+  float dst(int64_t j) const { return p[j * C + heads * d + heads + head]; }
+};
+
+// Eight floats as one value (GCC/Clang vector extension): lowered to whatever the clone's
+// instruction set has. Loads and stores go through memcpy (no alignment assumed).
+typedef float Float8 __attribute__((vector_size(32)));
+__attribute__((always_inline)) inline Float8 load8(const float* p) {
+  Float8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+__attribute__((always_inline)) inline void store8(float* p, Float8 v) { std::memcpy(p, &v, sizeof v); }
+
+// y_r = sum_j w(r, j) v_j for r < rows, w(r, j) = w[r rs + j cs], v_j = v + j vs (D floats, D a
+// multiple of 8), y_r = y + r ys (overwritten). R rows at a time (R * D / 8 accumulators) so that
+// the accumulators stay in registers and each loaded v_j serves R of them.
+template <int D, int R = (D <= 32 ? 4 : 2)>
+__attribute__((always_inline)) inline void weighted_rows(int64_t rows, int64_t n, const float* w, int64_t rs,
+                                                         int64_t cs, const float* v, int64_t vs, float* y,
+                                                         int64_t ys) {
+  constexpr int V = D / 8;
+  int64_t r = 0;
+  for (; r + R <= rows; r += R) {
+    Float8 acc[R][V] = {};
+    const float* w0 = w + r * rs;
+    for (int64_t j = 0; j < n; ++j) {
+      const float* vj = v + j * vs;
+      float a[R];
+      for (int t = 0; t < R; ++t) a[t] = w0[t * rs + j * cs];
+      for (int q = 0; q < V; ++q) {
+        const Float8 x = load8(vj + 8 * q);
+        for (int t = 0; t < R; ++t) acc[t][q] += a[t] * x;
+      }
+    }
+    for (int t = 0; t < R; ++t)
+      for (int q = 0; q < V; ++q) store8(y + (r + t) * ys + 8 * q, acc[t][q]);
+  }
+  if constexpr (R > 1)
+    if (r < rows) weighted_rows<D, 1>(rows - r, n, w + r * rs, rs, cs, v, vs, y + r * ys, ys);
+}
+
+// The same for a head size without a specialisation.
+inline void weighted_rows_any(int64_t d, int64_t rows, int64_t n, const float* w, int64_t rs, int64_t cs,
+                              const float* v, int64_t vs, float* y, int64_t ys) {
+  for (int64_t r = 0; r < rows; ++r) {
+    float* yr = y + r * ys;
+    for (int64_t k = 0; k < d; ++k) yr[k] = 0;
+    for (int64_t j = 0; j < n; ++j) {
+      const float a0 = w[r * rs + j * cs];
+      const float* vj = v + j * vs;
+      for (int64_t k = 0; k < d; ++k) yr[k] += a0 * vj[k];
+    }
+  }
+}
+
+__attribute__((always_inline)) inline void weighted_rows(int64_t d, int64_t rows, int64_t n, const float* w,
+                                                         int64_t rs, int64_t cs, const float* v, int64_t vs,
+                                                         float* y, int64_t ys) {
+  switch (d) {
+    case 8: return weighted_rows<8>(rows, n, w, rs, cs, v, vs, y, ys);
+    case 16: return weighted_rows<16>(rows, n, w, rs, cs, v, vs, y, ys);
+    case 32: return weighted_rows<32>(rows, n, w, rs, cs, v, vs, y, ys);
+    case 64: return weighted_rows<64>(rows, n, w, rs, cs, v, vs, y, ys);
+    default: return weighted_rows_any(d, rows, n, w, rs, cs, v, vs, y, ys);
+  }
+}
+
+// Attention of one head over one batch element. logit_ij = leaky(src_i + dst_j) + bias_ij;
+// because leaky is linear on each side of 0, exp(leaky(src_i + dst_j) - m_i) factors into
+// exp(dst_j - S) or G_i exp(slope (dst_j - S)) (S = max_j dst_j, m_i = leaky(src_i + S) bounds the
+// row), so the n x n weights need 2n exponentials instead of n^2, and every factor is <= 1.
+// eb = exp(bias - max bias). Writes the normalised weights att [n, n] and agg rows [n, out_stride].
+CDAS_VECTOR_CLONES void attention_forward(const NodeRows r, const float* eb, float slope, float* att, float* agg,
+                                          int64_t out_stride, float* scratch) {
+  const int64_t n = r.n;
+  float* dst = scratch;
+  float* F = scratch + n;
+  float* f = scratch + 2 * n;
+  float S = -std::numeric_limits<float>::infinity();
+  for (int64_t j = 0; j < n; ++j) S = std::max(S, dst[j] = r.dst(j));
+  for (int64_t j = 0; j < n; ++j) {
+    F[j] = std::exp(dst[j] - S);
+    f[j] = std::exp(slope * (dst[j] - S));
+  }
+  for (int64_t i = 0; i < n; ++i) {
+    const float si = r.src(i), u = si + S;
+    const float G = u > 0 ? std::exp((slope - 1.0f) * u) : 1.0f;
+    float* a = att + i * n;
+    const float* e = eb + i * n;
+    float Z = 0;
+#pragma omp simd reduction(+ : Z)
+    for (int64_t j = 0; j < n; ++j) {
+      const float w = e[j] * (si + dst[j] > 0 ? F[j] : G * f[j]);
+      a[j] = w;
+      Z += w;
+    }
+    const float inv = 1.0f / Z;
+#pragma omp simd
+    for (int64_t j = 0; j < n; ++j) a[j] *= inv;
+  }
+  weighted_rows(r.d, n, n, att, n, 1, r.h(0), r.C, agg + r.head * r.d, out_stride);
+}
+
+// Its backward for one head and batch element: from the gradient of the agg rows to the
+// gradients of the projected nodes (features, source and destination scores: gp [n, C]) and,
+// when gz is not null, of the logits (gz [n, n], for the distance bias). scratch: (2 + d + n) n floats.
+CDAS_VECTOR_CLONES void attention_backward(const NodeRows r, const float* att, const float* go, int64_t out_stride,
+                                           float slope, float* gp, float* gz, float* scratch) {
+  const int64_t n = r.n, d = r.d, C = r.C;
+  float* dst = scratch;
+  float* gdst = scratch + n;
+  float* ht = scratch + 2 * n;          // h transposed, [d, n]
+  float* ga_all = scratch + (2 + d) * n;  // [n, n]
+  for (int64_t j = 0; j < n; ++j) {
+    dst[j] = r.dst(j);
+    gdst[j] = 0;
+    const float* hj = r.h(j);
+    for (int64_t k = 0; k < d; ++k) ht[k * n + j] = hj[k];
+  }
+  // The features' gradient gh_j = sum_i att_ij g_i, and ga_ij = g_i . h_j for every row at once
+  // (ga = G H^T as rows of weighted h-transposed rows).
+  weighted_rows(d, n, n, att, 1, n, go + r.head * d, out_stride, gp + r.head * d, C);
+  weighted_rows(n, n, d, go + r.head * d, out_stride, 1, ht, n, ga_all, n);
+  for (int64_t i = 0; i < n; ++i) {
+    const float* a = att + i * n;
+    const float si = r.src(i);
+    float* ga = ga_all + i * n;
+    float dot = 0;
+#pragma omp simd reduction(+ : dot)
+    for (int64_t j = 0; j < n; ++j) dot += a[j] * ga[j];
+    float gsrc = 0;
+    float* gzi = gz ? gz + i * n : ga;  // without gz the logits' gradient overwrites ga in place
+#pragma omp simd reduction(+ : gsrc)
+    for (int64_t j = 0; j < n; ++j) {
+      const float z = a[j] * (ga[j] - dot);
+      const float u = si + dst[j] > 0 ? z : slope * z;
+      gsrc += u;
+      gdst[j] += u;
+      gzi[j] = z;
+    }
+    gp[i * C + r.heads * d + r.head] = gsrc;
+  }
+  for (int64_t j = 0; j < n; ++j) gp[j * C + r.heads * d + r.heads + r.head] = gdst[j];
+}
+
+// proj [B, n, C], bias [heads, n, n] -> agg [B, n, heads*d], with its own backward.
+class GraphAttentionFunction : public torch::autograd::Function<GraphAttentionFunction> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& proj_in,
+                               const torch::Tensor& bias_in, int64_t heads, double slope) {
+    const auto proj = proj_in.contiguous();
+    const auto bias = bias_in.contiguous();
+    const int64_t B = proj.size(0), n = proj.size(1), C = proj.size(2), d = (C - 2 * heads) / heads;
+    const auto eb = (bias - std::get<0>(bias.view({heads, -1}).max(1)).view({heads, 1, 1})).exp().contiguous();
+    auto att = torch::empty({B, heads, n, n}, proj.options());
+    auto agg = torch::empty({B, n, heads * d}, proj.options());
+    const float* P = proj.data_ptr<float>();
+    const float* E = eb.data_ptr<float>();
+    float* A = att.data_ptr<float>();
+    float* O = agg.data_ptr<float>();
+    at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
+      std::vector<float> scratch(static_cast<size_t>(3 * n));
+      for (int64_t bh = begin; bh < end; ++bh) {
+        const int64_t b = bh / heads, hd = bh % heads;
+        attention_forward(NodeRows{P + b * n * C, C, n, d, heads, hd}, E + hd * n * n, static_cast<float>(slope),
+                          A + bh * n * n, O + b * n * heads * d, heads * d, scratch.data());
+      }
+    });
+    ctx->save_for_backward({proj, att});
+    ctx->saved_data["heads"] = heads;
+    ctx->saved_data["slope"] = slope;
+    return agg;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const auto& proj = saved[0];
+    const auto& att = saved[1];
+    const int64_t heads = ctx->saved_data["heads"].toInt();
+    const float slope = static_cast<float>(ctx->saved_data["slope"].toDouble());
+    const int64_t B = proj.size(0), n = proj.size(1), C = proj.size(2), d = (C - 2 * heads) / heads;
+    const auto go = grads[0].contiguous();
+    auto gp = torch::empty_like(proj);  // every entry is written
+    torch::Tensor gz;
+    if (ctx->needs_input_grad(1)) gz = torch::empty({B, heads, n, n}, proj.options());
+    const float* P = proj.data_ptr<float>();
+    const float* A = att.data_ptr<float>();
+    const float* G = go.data_ptr<float>();
+    float* GP = gp.data_ptr<float>();
+    float* GZ = gz.defined() ? gz.data_ptr<float>() : nullptr;
+    at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
+      std::vector<float> scratch(static_cast<size_t>((2 + d + n) * n));
+      for (int64_t bh = begin; bh < end; ++bh) {
+        const int64_t b = bh / heads, hd = bh % heads;
+        attention_backward(NodeRows{P + b * n * C, C, n, d, heads, hd}, A + bh * n * n, G + b * n * heads * d,
+                           heads * d, slope, GP + b * n * C, GZ ? GZ + bh * n * n : nullptr, scratch.data());
+      }
+    });
+    return {gp, gz.defined() ? gz.sum(0) : torch::Tensor(), torch::Tensor(), torch::Tensor()};
+  }
+};
+
+}  // namespace
 
 GraphAttentionImpl::GraphAttentionImpl(const GraphAttentionOptions& o) : options(o) { reset(); }
 
@@ -30,18 +260,26 @@ void GraphAttentionImpl::reset() {
 }
 
 torch::Tensor GraphAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& distance) {
-  const int64_t B = x.size(0), n = x.size(1), Hh = options.heads(), d = options.out() / Hh;
-  // One product over all B*n nodes, then heads-first [B, heads, n, d] so that the scores, the
-  // n x n logits and the aggregation are batched products without permuting the n x n tensor
-  // (measured 29% faster for forward + backward than node-first logits; same result).
-  auto h = proj(x.reshape({B * n, options.in()})).view({B, n, Hh, d}).permute({0, 2, 1, 3}).contiguous();
-  auto s_src = torch::matmul(h, att_src.unsqueeze(2));                 // [B, heads, n, 1]
-  auto s_dst = torch::matmul(h, att_dst.unsqueeze(2)).transpose(2, 3);  // [B, heads, 1, n]
-  auto bias = distance_bias.index_select(1, distance.reshape({-1})).view({Hh, n, n});
-  auto att = torch::softmax(torch::leaky_relu(s_src + s_dst, options.negative_slope()) + bias, -1);
-  auto out = torch::matmul(att, h).transpose(1, 2).reshape({B, n, options.out()});  // [B, n, heads*d]
+  const int64_t B = x.size(0), n = x.size(1), Hh = options.heads(), out = options.out(), d = out / Hh;
+  // The node projection and both attention scores in one product over all B*n nodes: the score
+  // a_h . (W_h x) is the row a_h^T W_h of an extended weight.
+  const auto Wh = proj->weight.view({Hh, d, options.in()});
+  const auto weights = torch::cat({proj->weight, (att_src.unsqueeze(2) * Wh).sum(1), (att_dst.unsqueeze(2) * Wh).sum(1)}, 0);
+  const auto nodes = torch::mm(x.reshape({B * n, options.in()}), weights.t()).view({B, n, out + 2 * Hh});
+  const auto bias = distance_bias.index_select(1, distance.reshape({-1})).view({Hh, n, n});
+  torch::Tensor agg;
+  if (x.is_cpu() && x.scalar_type() == torch::kFloat32 && !reference_path) {
+    agg = GraphAttentionFunction::apply(nodes, bias, Hh, options.negative_slope());
+  } else {
+    // Heads-first [B, heads, n, d] so that the n x n logits and the aggregation are batched products.
+    auto h = nodes.narrow(2, 0, out).view({B, n, Hh, d}).permute({0, 2, 1, 3}).contiguous();
+    auto s_src = nodes.narrow(2, out, Hh).permute({0, 2, 1}).contiguous().unsqueeze(3);       // [B, heads, n, 1]
+    auto s_dst = nodes.narrow(2, out + Hh, Hh).permute({0, 2, 1}).contiguous().unsqueeze(2);  // [B, heads, 1, n]
+    auto att = torch::softmax(torch::leaky_relu(s_src + s_dst, options.negative_slope()) + bias, -1);
+    agg = torch::matmul(att, h).transpose(1, 2).reshape({B, n, out});  // [B, n, heads*d]
+  }
   auto skip = residual ? residual(x) : x;
-  return torch::elu(out) + skip;
+  return torch::elu(agg) + skip;
 }
 
 GatScorerImpl::GatScorerImpl(const GatOptions& o) : options(o) { reset(); }
@@ -79,7 +317,7 @@ torch::Tensor GatScorerImpl::forward_nodes(const torch::Tensor& features, const 
   auto h = input(features.reshape({B * n, features.size(2)})).view({B, n, options.dim()});
   for (const auto& layer : *layers) h = layer->as<GraphAttention>()->forward(h, dist);
   auto pooled = torch::cat({h.mean(1), std::get<0>(h.max(1))}, 1);
-  return head2(torch::mish(head1(pooled))).squeeze(1) * target_std + target_mean;
+  return head2(cdas::mish(head1(pooled))).squeeze(1) * target_std + target_mean;
 }
 
 torch::Tensor GatScorerImpl::forward(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t) {

@@ -25,8 +25,11 @@ class GraphAttentionImpl : public torch::nn::Cloneable<GraphAttentionImpl> {
   explicit GraphAttentionImpl(const GraphAttentionOptions& options);
   void reset() override;
   // x [B, n, in], distance [n, n] (int64 in [0, distances)) -> [B, n, out]
+  // On the CPU (float32) the attention runs as one fused kernel with its own backward; elsewhere,
+  // or with reference_path set (tests), as ATen operations. Both compute the same function.
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& distance);
   GraphAttentionOptions options;
+  bool reference_path = false;
   torch::nn::Linear proj{nullptr}, residual{nullptr};
   torch::Tensor att_src, att_dst, distance_bias;
 };

@@ -4,6 +4,45 @@
 
 namespace cdas {
 
+namespace {
+// n = e^x (e^x + 2) with x clamped at 20 (where tanh(softplus(x)) is 1 in float), computed in place.
+torch::Tensor mish_n(const torch::Tensor& x) {
+  auto e = x.clamp_max(20.0).exp_();
+  auto n = e + 2.0;
+  return n.mul_(e);
+}
+
+class MishFunction : public torch::autograd::Function<MishFunction> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x) {
+    ctx->save_for_backward({x});
+    auto n = mish_n(x);
+    auto out = x * n;
+    return out.div_(n.add_(2.0));
+  }
+  // d mish / dx = tanh(sp) + x (1 - tanh^2(sp)) sigmoid(x), with tanh(sp) = n / (n + 2) and
+  // sigmoid(x) = e / (1 + e).
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grad) {
+    const auto x = ctx->get_saved_variables()[0];
+    auto e = x.clamp_max(20.0).exp_();
+    auto n = (e + 2.0).mul_(e);
+    auto tsp = n.div_(n + 2.0);
+    auto sig = e.div_(e + 1.0);
+    auto d = (1.0 - tsp * tsp).mul_(sig).mul_(x).add_(tsp);
+    return {grad[0] * d};
+  }
+};
+}  // namespace
+
+torch::Tensor mish(const torch::Tensor& x) {
+  if (!x.device().is_cpu()) return torch::mish(x);
+  if (torch::GradMode::is_enabled() && x.requires_grad()) return MishFunction::apply(x);
+  auto n = mish_n(x);
+  auto out = x * n;
+  return out.div_(n.add_(2.0));
+}
+
 torch::Tensor sinusoidal_embedding(const torch::Tensor& t, int64_t dim) {
   const int64_t half = dim / 2;
   const double scale = std::log(10000.0) / std::max<int64_t>(1, half - 1);
@@ -22,7 +61,7 @@ void TimeEmbeddingImpl::reset() {
 }
 
 torch::Tensor TimeEmbeddingImpl::forward(const torch::Tensor& t) {
-  return fc2(torch::mish(fc1(sinusoidal_embedding(t, options.dim()))));
+  return fc2(cdas::mish(fc1(sinusoidal_embedding(t, options.dim()))));
 }
 
 FiLMImpl::FiLMImpl(const FiLMOptions& o) : options(o) { reset(); }
@@ -30,7 +69,7 @@ FiLMImpl::FiLMImpl(const FiLMOptions& o) : options(o) { reset(); }
 void FiLMImpl::reset() { proj = register_module("proj", torch::nn::Linear(options.cond_dim(), 2 * options.channels())); }
 
 torch::Tensor FiLMImpl::forward(const torch::Tensor& x, const torch::Tensor& cond) {
-  auto ss = proj(torch::mish(cond)).view({cond.size(0), 2, options.channels(), 1, 1});
+  auto ss = proj(cdas::mish(cond)).view({cond.size(0), 2, options.channels(), 1, 1});
   return ss.select(1, 0) * x + ss.select(1, 1);
 }
 
@@ -55,9 +94,9 @@ void ResidualBlockImpl::reset() {
 }
 
 torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& cond) {
-  auto h = torch::mish(norm1(conv1(x)));
+  auto h = cdas::mish(norm1(conv1(x)));
   h = film(h, cond);
-  h = torch::mish(norm2(conv2(h)));
+  h = cdas::mish(norm2(conv2(h)));
   return h + (skip ? skip(x) : x);
 }
 

@@ -70,6 +70,12 @@ TORCH_MODULE(ResidualBlock);
 // [0, 1], variance in (0, 1]).
 torch::Tensor scaled_belief(const torch::Tensor& state, double sigma);
 
+// Mish, x * tanh(softplus(x)), as x * n / (n + 2) with n = e^x (e^x + 2): one vectorised exp
+// instead of ATen 1.13's CPU kernel (exp, log1p and tanh per element, ~3x slower here, and the
+// largest cost of the U-Net's forward). Same values to float rounding; its own backward.
+// CUDA tensors use torch::mish.
+torch::Tensor mish(const torch::Tensor& x);
+
 // Largest divisor of `channels` that is <= `groups` (GroupNorm needs a divisor).
 int64_t group_count(int64_t channels, int64_t groups);
 

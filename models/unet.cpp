@@ -41,7 +41,7 @@ void StateEncoderImpl::reset() {
 }
 
 torch::Tensor StateEncoderImpl::forward(const torch::Tensor& state) {
-  return fc2(torch::mish(fc1(scaled_belief(state, sigma))));
+  return fc2(cdas::mish(fc1(scaled_belief(state, sigma))));
 }
 
 UNet2dImpl::UNet2dImpl(const UNet2dOptions& o) : options(o) { reset(); }
@@ -105,7 +105,7 @@ torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tenso
     h = up_blocks[size_t(2 * j + 1)]->as<ResidualBlock>()->forward(h, cond);
     if (i > 0) h = up_samples[size_t(j)]->as<torch::nn::ConvTranspose2d>()->forward(h);
   }
-  h = torch::mish(final_norm(final_conv(h)));
+  h = cdas::mish(final_norm(final_conv(h)));
   return out_conv(h);
 }
 
@@ -146,7 +146,7 @@ torch::Tensor UNetReturnImpl::forward(const torch::Tensor& state, const torch::T
     if (i + 1 < L) h = samples[size_t(i)]->as<torch::nn::Conv2d>()->forward(h);
   }
   auto pooled = h.mean({2, 3});
-  auto out = head2(torch::mish(head1(torch::cat({pooled, cond}, 1)))).squeeze(1);
+  auto out = head2(cdas::mish(head1(torch::cat({pooled, cond}, 1)))).squeeze(1);
   return out * target_std + target_mean;
 }
 

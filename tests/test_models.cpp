@@ -11,6 +11,7 @@
 #include "tiny_models.h"
 #include "tiny_run.h"
 #include "models/gat.h"
+#include "models/layers.h"
 #include "models/schedule.h"
 #include "models/unet.h"
 #include "trainers/checkpoint.h"
@@ -87,6 +88,51 @@ TEST(Models, GatIsPermutationEquivariantWithItsDistances) {
     auto c = gat->forward_nodes(permuted, gat->distance);
     EXPECT_FALSE(torch::allclose(a, c, 1e-5, 1e-5));
   }
+}
+
+TEST(Models, FusedGraphAttentionEqualsTheReferenceOperations) {
+  torch::manual_seed(3);
+  // (rows, cols, out, heads): head sizes 16, 8, 32 (specialised kernels) and 6 (the generic loop)
+  for (auto [rows, cols, out, heads] : {std::tuple{8, 8, 32, 2}, std::tuple{1, 16, 32, 4}, std::tuple{4, 4, 32, 1},
+                                        std::tuple{3, 5, 12, 2}}) {
+    GraphAttention layer(GraphAttentionOptions(out, out, heads, rows + cols - 1));
+    const auto dist = manhattan_matrix(rows, cols);
+    for (double scale : {1.0, 30.0}) {  // 30: scores far from 0, where an unshifted exp would overflow
+      auto x = (scale * torch::randn({5, rows * cols, out})).requires_grad_(true);
+      const auto w = torch::randn({5, rows * cols, out});
+      std::vector<torch::Tensor> grads[2], outs;
+      for (bool reference : {false, true}) {
+        layer->reference_path = reference;
+        layer->zero_grad();
+        auto y = layer->forward(x, dist);
+        outs.push_back(y.detach());
+        auto gx = torch::autograd::grad({(y * w).sum()}, {x}, {}, /*retain_graph=*/true)[0];
+        (y * w).sum().backward();
+        grads[reference].push_back(gx);
+        for (const auto& p : layer->parameters()) grads[reference].push_back(p.grad().clone());
+      }
+      const std::string where = std::to_string(rows) + "x" + std::to_string(cols) + " heads " + std::to_string(heads) +
+                                " scale " + std::to_string(scale);
+      EXPECT_TRUE(outs[0].isfinite().all().item<bool>()) << where;
+      EXPECT_TRUE(torch::allclose(outs[0], outs[1], 1e-4, 1e-4 * scale)) << where;
+      for (size_t i = 0; i < grads[0].size(); ++i)
+        EXPECT_TRUE(torch::allclose(grads[0][i], grads[1][i], 1e-3, 1e-3 * scale))
+            << where << " gradient " << i << ": max difference "
+            << (grads[0][i] - grads[1][i]).abs().max().item<float>();
+    }
+  }
+}
+
+TEST(Models, MishMatchesTorchMishAndItsGradient) {
+  auto x = torch::cat({torch::linspace(-30, 30, 601), torch::tensor({-1e4f, -88.0f, 88.0f, 1e4f})}).requires_grad_(true);
+  auto ours = cdas::mish(x);
+  auto ref = torch::mish(x);
+  EXPECT_TRUE(torch::allclose(ours, ref, 1e-6, 1e-6)) << (ours - ref).abs().max().item<float>();
+  auto g_ours = torch::autograd::grad({ours.sum()}, {x})[0];
+  auto g_ref = torch::autograd::grad({ref.sum()}, {x})[0];
+  EXPECT_TRUE(torch::allclose(g_ours, g_ref, 1e-5, 1e-6)) << (g_ours - g_ref).abs().max().item<float>();
+  torch::NoGradGuard no_grad;  // the no-grad path gives the same values
+  EXPECT_TRUE(torch::equal(cdas::mish(x), ours.detach()));
 }
 
 TEST(Schedule, CosineClosedForm) {
