@@ -1,6 +1,11 @@
 #include "models/layers.h"
 
+#include <ATen/Parallel.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace cdas {
 
@@ -68,9 +73,142 @@ FiLMImpl::FiLMImpl(const FiLMOptions& o) : options(o) { reset(); }
 
 void FiLMImpl::reset() { proj = register_module("proj", torch::nn::Linear(options.cond_dim(), 2 * options.channels())); }
 
+torch::Tensor FiLMImpl::scale_shift(const torch::Tensor& cond) {
+  return proj(cdas::mish(cond)).view({cond.size(0), 2, options.channels()});
+}
+
 torch::Tensor FiLMImpl::forward(const torch::Tensor& x, const torch::Tensor& cond) {
-  auto ss = proj(cdas::mish(cond)).view({cond.size(0), 2, options.channels(), 1, 1});
+  auto ss = scale_shift(cond).unsqueeze(3).unsqueeze(4);
   return ss.select(1, 0) * x + ss.select(1, 1);
+}
+
+namespace {
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define CDAS_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define CDAS_VECTOR_CLONES
+#endif
+
+// e^x for x <= 20 (the only range Mish needs it in) as 2^n 2^f, n = round(x log2 e), |f| <= 1/2,
+// 2^f by its degree-6 Taylor polynomial (coefficients ln2^k / k!, relative error < 2e-7): plain
+// arithmetic, so the loops calling it vectorise.
+__attribute__((always_inline)) inline float exp_upto20(float x) {
+  x = x > -87.0f ? x : -87.0f;
+  const float t = x * 1.4426950408889634f;
+  const float n = (t + 12582912.0f) - 12582912.0f;  // round to nearest: 1.5 * 2^23 leaves no fraction bits
+  const float f = t - n;
+  float p = 1.5403530393381609e-4f;
+  p = p * f + 1.3333558146428443e-3f;
+  p = p * f + 9.6181291076284772e-3f;
+  p = p * f + 5.5504108664821580e-2f;
+  p = p * f + 2.4022650695910071e-1f;
+  p = p * f + 6.9314718055994531e-1f;
+  p = p * f + 1.0f;
+  const int32_t bits = (static_cast<int32_t>(n) + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
+
+// One batch element of GroupNorm -> Mish -> (* scale + shift) -> (+ residual): C channels of S
+// spatial values in G groups. S is a template argument for the common sizes so that the inner
+// loops have a fixed length (no remainder loops: the 1 x 16 grid has 2 channels of 16 values per
+// group); S = 0 is the generic version.
+template <int S, bool kResidual>
+__attribute__((always_inline)) inline void norm_mish_sample(const float* x, float* y, const float* res, int64_t C,
+                                                            int64_t G, int64_t spatial, const float* gamma,
+                                                            const float* beta, const float* scale, const float* shift,
+                                                            float eps) {
+  const int64_t sp = S > 0 ? S : spatial, per = C / G, count = per * sp;
+  for (int64_t g = 0; g < G; ++g) {
+    const float* xg = x + g * count;
+    float sum = 0;
+#pragma omp simd reduction(+ : sum)
+    for (int64_t i = 0; i < count; ++i) sum += xg[i];
+    const float mean = sum / static_cast<float>(count);
+    float sq = 0;
+#pragma omp simd reduction(+ : sq)
+    for (int64_t i = 0; i < count; ++i) sq += (xg[i] - mean) * (xg[i] - mean);
+    const float rstd = 1.0f / std::sqrt(sq / static_cast<float>(count) + eps);
+    for (int64_t c = g * per; c < (g + 1) * per; ++c) {
+      const float ac = rstd * gamma[c], bc = beta[c] - mean * ac;
+      const float sc = scale ? scale[c] : 1.0f, sh = shift ? shift[c] : 0.0f;
+      const float* xc = x + c * sp;
+      float* yc = y + c * sp;
+#pragma omp simd
+      for (int64_t i = 0; i < sp; ++i) {
+        const float v = xc[i] * ac + bc;
+        const float e = exp_upto20(v < 20.0f ? v : 20.0f);
+        const float n = e * (e + 2.0f);
+        float out = v * n / (n + 2.0f) * sc + sh;
+        if constexpr (kResidual) out += res[c * sp + i];
+        yc[i] = out;
+      }
+    }
+  }
+}
+
+template <bool kResidual>
+CDAS_VECTOR_CLONES void group_norm_mish_samples(int64_t begin, int64_t end, const float* x, float* y, const float* res,
+                                                int64_t C, int64_t G, int64_t spatial, const float* gamma,
+                                                const float* beta, const float* scale, const float* shift, float eps) {
+  for (int64_t b = begin; b < end; ++b) {
+    const int64_t off = b * C * spatial;
+    const float* r = kResidual ? res + off : nullptr;
+    const float* sc = scale ? scale + b * C : nullptr;
+    const float* sh = shift ? shift + b * C : nullptr;
+    switch (spatial) {
+      case 8: norm_mish_sample<8, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps); break;
+      case 16: norm_mish_sample<16, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps); break;
+      case 64: norm_mish_sample<64, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps); break;
+      default: norm_mish_sample<0, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps);
+    }
+  }
+}
+
+}  // namespace
+
+bool fused_group_norm_applies(const torch::Tensor& x) {
+  return x.device().is_cpu() && x.scalar_type() == torch::kFloat32 && !torch::GradMode::is_enabled();
+}
+
+namespace {
+bool fused_group_norm_fits(const torch::nn::GroupNormImpl& norm) {
+  return norm.options.affine();
+}
+}  // namespace
+
+torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNormImpl& norm, const torch::Tensor& scale,
+                              const torch::Tensor& shift, const torch::Tensor& residual) {
+  if (!fused_group_norm_applies(x) || !fused_group_norm_fits(norm)) {
+    auto h = cdas::mish(torch::group_norm(x, norm.options.num_groups(), norm.weight, norm.bias, norm.options.eps()));
+    if (scale.defined()) h = h * scale.unsqueeze(2).unsqueeze(3) + shift.unsqueeze(2).unsqueeze(3);
+    return residual.defined() ? h + residual : h;
+  }
+  const auto xc = x.contiguous();
+  const int64_t B = xc.size(0), C = xc.size(1), S = xc.numel() / std::max<int64_t>(1, B * C);
+  const int64_t G = norm.options.num_groups();
+  const auto sc = scale.defined() ? scale.contiguous() : scale;
+  const auto sh = shift.defined() ? shift.contiguous() : shift;
+  const auto rs = residual.defined() ? residual.contiguous() : residual;
+  const auto gamma = norm.weight.contiguous(), beta = norm.bias.contiguous();
+  auto y = torch::empty_like(xc);
+  const float* X = xc.data_ptr<float>();
+  const float* R = rs.defined() ? rs.data_ptr<float>() : nullptr;
+  const float* SC = sc.defined() ? sc.data_ptr<float>() : nullptr;
+  const float* SH = sh.defined() ? sh.data_ptr<float>() : nullptr;
+  float* Y = y.data_ptr<float>();
+  const float eps = static_cast<float>(norm.options.eps());
+  const float* gm = gamma.data_ptr<float>();
+  const float* bt = beta.data_ptr<float>();
+  at::parallel_for(0, B, 1, [&](int64_t begin, int64_t end) {
+    if (R)
+      group_norm_mish_samples<true>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, eps);
+    else
+      group_norm_mish_samples<false>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, eps);
+  });
+  return y;
 }
 
 int64_t group_count(int64_t channels, int64_t groups) {
@@ -94,6 +232,11 @@ void ResidualBlockImpl::reset() {
 }
 
 torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& cond) {
+  if (fused_group_norm_applies(x)) {  // inference on the CPU: each norm, Mish, FiLM and the residual in one pass
+    const auto ss = film->scale_shift(cond);
+    auto h = group_norm_mish(conv1(x), *norm1, ss.select(1, 0), ss.select(1, 1), {});
+    return group_norm_mish(conv2(h), *norm2, {}, {}, skip ? skip(x) : x);
+  }
   auto h = cdas::mish(norm1(conv1(x)));
   h = film(h, cond);
   h = cdas::mish(norm2(conv2(h)));

@@ -40,6 +40,7 @@ class FiLMImpl : public torch::nn::Cloneable<FiLMImpl> {
   explicit FiLMImpl(const FiLMOptions& options);
   void reset() override;
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& cond);  // x [B,C,H,W], cond [B,D]
+  torch::Tensor scale_shift(const torch::Tensor& cond);                     // [B, 2, C]: (scale, shift)
   FiLMOptions options;
   torch::nn::Linear proj{nullptr};
 };
@@ -75,6 +76,13 @@ torch::Tensor scaled_belief(const torch::Tensor& state, double sigma);
 // largest cost of the U-Net's forward). Same values to float rounding; its own backward.
 // CUDA tensors use torch::mish.
 torch::Tensor mish(const torch::Tensor& x);
+
+// mish(GroupNorm(x)) * scale + shift + residual (scale/shift [B, C] and residual optional:
+// undefined tensors). Without gradients on the CPU (the planner's trajectory forward) one fused pass
+// per (batch, group) instead of five to eight ATen passes; otherwise the ATen operations.
+torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNormImpl& norm, const torch::Tensor& scale,
+                              const torch::Tensor& shift, const torch::Tensor& residual);
+bool fused_group_norm_applies(const torch::Tensor& x);
 
 // Largest divisor of `channels` that is <= `groups` (GroupNorm needs a divisor).
 int64_t group_count(int64_t channels, int64_t groups);

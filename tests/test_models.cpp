@@ -123,6 +123,32 @@ TEST(Models, FusedGraphAttentionEqualsTheReferenceOperations) {
   }
 }
 
+TEST(Models, FusedGroupNormMishEqualsTheReferenceOperations) {
+  torch::manual_seed(4);
+  // 1x16 and 8x8 reach the fixed-size loops (16, 8 and 64 values per channel), 6x6 the generic one
+  for (auto [rows, cols] : {std::pair{1, 16}, std::pair{8, 8}, std::pair{6, 6}}) {
+    PlanModel m = make_model(small_spec("trajectory", "unet", rows, cols, 5));
+    auto state = torch::rand({4, 2, rows, cols});
+    auto x = 3 * torch::randn({4, 5, rows, cols});
+    auto t = torch::tensor({0.0f, 2.0f, 9.0f, 30.0f});
+    torch::Tensor fused, reference;
+    {
+      torch::NoGradGuard no_grad;
+      fused = m.forward(state, x, t);
+    }
+    reference = m.forward(state, x, t).detach();  // with gradients on: ATen's group norm and Mish
+    EXPECT_TRUE(torch::allclose(fused, reference, 1e-4, 1e-4))
+        << rows << "x" << cols << ": max difference " << (fused - reference).abs().max().item<float>();
+  }
+  torch::nn::GroupNorm norm(torch::nn::GroupNormOptions(4, 8));
+  auto h = 5 * torch::randn({3, 8, 2, 5});
+  auto scale = torch::randn({3, 8}), shift = torch::randn({3, 8}), res = torch::randn({3, 8, 2, 5});
+  auto expected = (torch::mish(torch::group_norm(h, 4, norm->weight, norm->bias, 1e-5)) * scale.view({3, 8, 1, 1}) +
+                   shift.view({3, 8, 1, 1}) + res).detach();
+  torch::NoGradGuard no_grad;
+  EXPECT_TRUE(torch::allclose(group_norm_mish(h, *norm, scale, shift, res), expected, 1e-5, 1e-5));
+}
+
 TEST(Models, MishMatchesTorchMishAndItsGradient) {
   auto x = torch::cat({torch::linspace(-30, 30, 601), torch::tensor({-1e4f, -88.0f, 88.0f, 1e4f})}).requires_grad_(true);
   auto ours = cdas::mish(x);
