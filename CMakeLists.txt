@@ -93,7 +93,8 @@ if(CDAS_WITH_TORCH)
   target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
 endif()
 
-# The fused CPU loops (graph attention, group norm + Mish) carry "omp simd" reductions (vectorised without -ffast-math).
+# The fused CPU loops (graph attention, group norm + Mish; models/vectorize.h) carry "omp simd"
+# reductions, vectorised without -ffast-math.
 if(CDAS_WITH_TORCH)
   set_source_files_properties(models/gat.cpp models/layers.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-Wno-psabi")
 endif()

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "models/layers.h"
+#include "models/vectorize.h"
 
 namespace cdas {
 
@@ -21,14 +22,6 @@ torch::Tensor manhattan_matrix(int64_t rows, int64_t cols) {
 }
 
 namespace {
-
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-// One copy per instruction set, picked at load time: the loops below are plain C++ that the
-// compiler vectorises, and the build's default target (x86-64) has no AVX.
-#define CDAS_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define CDAS_VECTOR_CLONES
-#endif
 
 // The projected nodes of one batch element, [n, C] with C = heads*d + 2*heads: the heads' features,
 // then the source scores, then the destination scores.

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "models/vectorize.h"
+
 namespace cdas {
 
 namespace {
@@ -83,12 +85,6 @@ torch::Tensor FiLMImpl::forward(const torch::Tensor& x, const torch::Tensor& con
 }
 
 namespace {
-
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-#define CDAS_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define CDAS_VECTOR_CLONES
-#endif
 
 // e^x for x <= 20 (the only range Mish needs it in) as 2^n 2^f, n = round(x log2 e), |f| <= 1/2,
 // 2^f by its degree-6 Taylor polynomial (coefficients ln2^k / k!, relative error < 2e-7): plain

@@ -1,0 +1,11 @@
+// For the hand-written CPU loops of the models (fused graph attention, group norm + Mish): plain
+// C++ that the compiler vectorises, built once per instruction set and picked at load time (the
+// build's default target, x86-64, has no AVX). The sources that use it are compiled with
+// -fopenmp-simd, so their "omp simd" reductions vectorise without -ffast-math.
+#pragma once
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define CDAS_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define CDAS_VECTOR_CLONES
+#endif
