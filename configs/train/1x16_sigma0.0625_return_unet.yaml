@@ -1,5 +1,5 @@
-# Shipped checkpoint checkpoints/1x16_sigma0.0625_return (return model, unet) trained on configs/data/1x16_sigma0.0625.yaml.
-# Reproduce: cdas generate --config configs/data/1x16_sigma0.0625.yaml && cdas train --config configs/train/1x16_sigma0.0625_return.yaml
+# Shipped checkpoint checkpoints/1x16_sigma0.0625_return_unet (return model, unet; the first 1x16 return model, kept to reproduce the earlier results) trained on configs/data/1x16_sigma0.0625.yaml.
+# Reproduce: cdas generate --config configs/data/1x16_sigma0.0625.yaml && cdas train --config configs/train/1x16_sigma0.0625_return_unet.yaml
 seed: 1
 threads: 0
 device: cpu
@@ -12,7 +12,7 @@ model:
 train:
   model: return
   data: datasets/1x16_sigma0.0625.h5
-  out: checkpoints/1x16_sigma0.0625_return
+  out: checkpoints/1x16_sigma0.0625_return_unet
   steps: 3000
   batch: 128
   lr: 1.0e-3

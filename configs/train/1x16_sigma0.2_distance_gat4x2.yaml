@@ -1,5 +1,5 @@
-# Shipped checkpoint checkpoints/1x16_sigma0.2_distance (distance model, gat) trained on configs/data/1x16_sigma0.2.yaml.
-# Reproduce: cdas generate --config configs/data/1x16_sigma0.2.yaml && cdas train --config configs/train/1x16_sigma0.2_distance.yaml
+# Shipped checkpoint checkpoints/1x16_sigma0.2_distance_gat4x2 (distance model, GAT 4 heads 2 layers; the first 1x16 distance model, kept to reproduce the earlier results) trained on configs/data/1x16_sigma0.2.yaml.
+# Reproduce: cdas generate --config configs/data/1x16_sigma0.2.yaml && cdas train --config configs/train/1x16_sigma0.2_distance_gat4x2.yaml
 seed: 1
 threads: 0
 device: cpu
@@ -12,7 +12,7 @@ model:
 train:
   model: distance
   data: datasets/1x16_sigma0.2.h5
-  out: checkpoints/1x16_sigma0.2_distance
+  out: checkpoints/1x16_sigma0.2_distance_gat4x2
   steps: 2000
   batch: 128
   lr: 1.0e-3
