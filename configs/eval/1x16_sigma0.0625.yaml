@@ -12,7 +12,7 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   trajectory: checkpoints/1x16_sigma0.0625_trajectory
   return: checkpoints/1x16_sigma0.0625_return
   distance: checkpoints/1x16_sigma0.0625_distance
-  samples: 1000  # N = 1000 with 16 steps is level with EIG; 200 is below it (README sweep)
+  samples: 1000  # every N from 100 to 10,000 is within about one SE in 1x16 (README sweep); 100 with 16 steps is the fast one
   steps: 16
   alpha: 10.0
   lambda: 0.1  # cdas only: return traded per metre of travel
