@@ -19,13 +19,17 @@ torch::Tensor mish_n(const torch::Tensor& x) {
   return n.mul_(e);
 }
 
+torch::Tensor mish_values(const torch::Tensor& x) {
+  auto n = mish_n(x);
+  auto out = x * n;
+  return out.div_(n.add_(2.0));
+}
+
 class MishFunction : public torch::autograd::Function<MishFunction> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x) {
     ctx->save_for_backward({x});
-    auto n = mish_n(x);
-    auto out = x * n;
-    return out.div_(n.add_(2.0));
+    return mish_values(x);
   }
   // d mish / dx = tanh(sp) + x (1 - tanh^2(sp)) sigmoid(x), with tanh(sp) = n / (n + 2) and
   // sigmoid(x) = e / (1 + e).
@@ -45,9 +49,7 @@ class MishFunction : public torch::autograd::Function<MishFunction> {
 torch::Tensor mish(const torch::Tensor& x) {
   if (!x.device().is_cpu()) return torch::mish(x);
   if (torch::GradMode::is_enabled() && x.requires_grad()) return MishFunction::apply(x);
-  auto n = mish_n(x);
-  auto out = x * n;
-  return out.div_(n.add_(2.0));
+  return mish_values(x);
 }
 
 torch::Tensor sinusoidal_embedding(const torch::Tensor& t, int64_t dim) {
@@ -165,19 +167,11 @@ CDAS_VECTOR_CLONES void group_norm_mish_samples(int64_t begin, int64_t end, cons
 
 }  // namespace
 
-bool fused_group_norm_applies(const torch::Tensor& x) {
-  return x.device().is_cpu() && x.scalar_type() == torch::kFloat32 && !torch::GradMode::is_enabled();
-}
-
-namespace {
-bool fused_group_norm_fits(const torch::nn::GroupNormImpl& norm) {
-  return norm.options.affine();
-}
-}  // namespace
-
 torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNormImpl& norm, const torch::Tensor& scale,
                               const torch::Tensor& shift, const torch::Tensor& residual) {
-  if (!fused_group_norm_applies(x) || !fused_group_norm_fits(norm)) {
+  const bool fused = x.device().is_cpu() && x.scalar_type() == torch::kFloat32 && !torch::GradMode::is_enabled() &&
+                     norm.options.affine();
+  if (!fused) {
     auto h = cdas::mish(torch::group_norm(x, norm.options.num_groups(), norm.weight, norm.bias, norm.options.eps()));
     if (scale.defined()) h = h * scale.unsqueeze(2).unsqueeze(3) + shift.unsqueeze(2).unsqueeze(3);
     return residual.defined() ? h + residual : h;
@@ -227,16 +221,12 @@ void ResidualBlockImpl::reset() {
     skip = register_module("skip", torch::nn::Conv2d(torch::nn::Conv2dOptions(options.in(), options.out(), 1)));
 }
 
+// mish(norm1(conv1 x)) * scale + shift (FiLM), then mish(norm2(conv2 h)) + skip, each norm with its
+// Mish, FiLM and residual as one group_norm_mish call (fused in CPU inference).
 torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& cond) {
-  if (fused_group_norm_applies(x)) {  // inference on the CPU: each norm, Mish, FiLM and the residual in one pass
-    const auto ss = film->scale_shift(cond);
-    auto h = group_norm_mish(conv1(x), *norm1, ss.select(1, 0), ss.select(1, 1), {});
-    return group_norm_mish(conv2(h), *norm2, {}, {}, skip ? skip(x) : x);
-  }
-  auto h = cdas::mish(norm1(conv1(x)));
-  h = film(h, cond);
-  h = cdas::mish(norm2(conv2(h)));
-  return h + (skip ? skip(x) : x);
+  const auto ss = film->scale_shift(cond);
+  auto h = group_norm_mish(conv1(x), *norm1, ss.select(1, 0), ss.select(1, 1), {});
+  return group_norm_mish(conv2(h), *norm2, {}, {}, skip ? skip(x) : x);
 }
 
 torch::Tensor scaled_belief(const torch::Tensor& state, double sigma) {

@@ -79,10 +79,10 @@ torch::Tensor mish(const torch::Tensor& x);
 
 // mish(GroupNorm(x)) * scale + shift + residual (scale/shift [B, C] and residual optional:
 // undefined tensors). Without gradients on the CPU (the planner's trajectory forward) one fused pass
-// per (batch, group) instead of five to eight ATen passes; otherwise the ATen operations.
+// per sample instead of five to eight ATen passes; otherwise the ATen operations (the same arithmetic
+// as mish(norm(x)) * scale + shift + residual).
 torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNormImpl& norm, const torch::Tensor& scale,
                               const torch::Tensor& shift, const torch::Tensor& residual);
-bool fused_group_norm_applies(const torch::Tensor& x);
 
 // Largest divisor of `channels` that is <= `groups` (GroupNorm needs a divisor).
 int64_t group_count(int64_t channels, int64_t groups);

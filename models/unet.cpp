@@ -105,8 +105,7 @@ torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tenso
     h = up_blocks[size_t(2 * j + 1)]->as<ResidualBlock>()->forward(h, cond);
     if (i > 0) h = up_samples[size_t(j)]->as<torch::nn::ConvTranspose2d>()->forward(h);
   }
-  h = cdas::mish(final_norm(final_conv(h)));
-  return out_conv(h);
+  return out_conv(group_norm_mish(final_conv(h), *final_norm, {}, {}, {}));
 }
 
 UNetReturnImpl::UNetReturnImpl(const UNetReturnOptions& o) : options(o) { reset(); }
