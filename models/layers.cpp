@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 
 #include "models/vectorize.h"
 
@@ -199,6 +200,38 @@ torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNorm
       group_norm_mish_samples<false>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, eps);
   });
   return y;
+}
+
+torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tensor& x) {
+  const auto& o = up.options;
+  const auto k = o.kernel_size(), st = o.stride();
+  const auto pad = c10::get<torch::ExpandingArray<2>>(o.padding());
+  const bool rows_too = k->at(0) == 4;
+  const bool expected = k->at(1) == 4 && st->at(1) == 2 && pad->at(1) == 1 &&
+                        (rows_too ? st->at(0) == 2 && pad->at(0) == 1 : k->at(0) == 1 && st->at(0) == 1 && pad->at(0) == 0) &&
+                        o.groups() == 1 && o.dilation()->at(0) == 1 && o.dilation()->at(1) == 1 &&
+                        o.output_padding()->at(0) == 0 && o.output_padding()->at(1) == 0;
+  if (!expected) throw std::invalid_argument("upsample_2x: expected a ConvTranspose2d with kernel 4, stride 2, padding 1");
+  if (torch::GradMode::is_enabled() || !x.device().is_cpu() || x.scalar_type() != torch::kFloat32) return up.forward(x);
+  // Output 2m takes input m with kernel tap 1 and input m - 1 with tap 3; output 2m + 1 takes m + 1
+  // with tap 0 and m with tap 2. As a 3-tap convolution centred on m (offsets -1, 0, +1):
+  static constexpr int kTap[2][3] = {{3, 1, -1}, {-1, 2, 0}};
+  const auto& W = up.weight;  // [in, out, kh, kw]
+  const int64_t in = W.size(0), out = W.size(1), ph = rows_too ? 2 : 1, P = 2 * ph, th = rows_too ? 3 : 1;
+  auto conv_w = torch::zeros({out, P, in, th, 3}, W.options());
+  for (int64_t pr = 0; pr < ph; ++pr)
+    for (int64_t pc = 0; pc < 2; ++pc)
+      for (int64_t a = 0; a < th; ++a)
+        for (int64_t b = 0; b < 3; ++b) {
+          const int kr = rows_too ? kTap[pr][a] : 0, kc = kTap[pc][b];
+          if (kr < 0 || kc < 0) continue;
+          conv_w.select(1, pr * 2 + pc).select(2, a).select(2, b).copy_(W.select(2, kr).select(2, kc).t());
+        }
+  const auto bias = up.bias.defined() ? up.bias.unsqueeze(1).expand({out, P}).reshape({out * P}) : torch::Tensor();
+  auto y = torch::conv2d(x, conv_w.view({out * P, in, th, 3}), bias, 1, {th / 2, 1});
+  const int64_t B = x.size(0), H = x.size(2), Wd = x.size(3);
+  if (rows_too) return torch::pixel_shuffle(y, 2);  // channel c * 4 + i * 2 + j -> (c, 2h + i, 2w + j)
+  return y.view({B, out, 2, H, Wd}).permute({0, 1, 3, 4, 2}).reshape({B, out, H, 2 * Wd});
 }
 
 int64_t group_count(int64_t channels, int64_t groups) {

@@ -84,6 +84,14 @@ torch::Tensor mish(const torch::Tensor& x);
 torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNormImpl& norm, const torch::Tensor& scale,
                               const torch::Tensor& shift, const torch::Tensor& residual);
 
+// A ConvTranspose2d with kernel 4, stride 2, padding 1 on each upsampled axis (kernel 1, stride 1,
+// padding 0 on a one-row grid's rows). Without gradients on the CPU it runs as a 3-tap convolution
+// with one output channel per (channel, sub-pixel phase) followed by a pixel shuffle: the same
+// sums (each output takes two taps per upsampled axis), but through oneDNN's batched convolution
+// where LibTorch 1.13 takes its per-sample slow_conv_transpose2d for float transposed
+// convolutions. Otherwise (training) the module's own forward.
+torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tensor& x);
+
 // Largest divisor of `channels` that is <= `groups` (GroupNorm needs a divisor).
 int64_t group_count(int64_t channels, int64_t groups);
 

@@ -103,7 +103,7 @@ torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tenso
     h = torch::cat({h, skips[size_t(i)]}, 1);
     h = up_blocks[size_t(2 * j)]->as<ResidualBlock>()->forward(h, cond);
     h = up_blocks[size_t(2 * j + 1)]->as<ResidualBlock>()->forward(h, cond);
-    if (i > 0) h = up_samples[size_t(j)]->as<torch::nn::ConvTranspose2d>()->forward(h);
+    if (i > 0) h = upsample_2x(*up_samples[size_t(j)]->as<torch::nn::ConvTranspose2d>(), h);
   }
   return out_conv(group_norm_mish(final_conv(h), *final_norm, {}, {}, {}));
 }

@@ -149,6 +149,25 @@ TEST(Models, FusedGroupNormMishEqualsTheReferenceOperations) {
   EXPECT_TRUE(torch::allclose(group_norm_mish(h, *norm, scale, shift, res), expected, 1e-5, 1e-5));
 }
 
+TEST(Models, SubPixelUpsampleEqualsTheTransposedConvolution) {
+  torch::manual_seed(6);
+  // one-row grids upsample the columns only (kernel (1, 4)), square grids both axes; odd sizes too
+  for (bool row : {true, false}) {
+    auto opt = row ? torch::nn::ConvTranspose2dOptions(6, 5, {1, 4}).stride({1, 2}).padding({0, 1})
+                   : torch::nn::ConvTranspose2dOptions(6, 5, 4).stride(2).padding(1);
+    torch::nn::ConvTranspose2d up(opt);
+    auto x = torch::randn({3, 6, row ? 1 : 3, 5});
+    auto expected = up->forward(x).detach();  // LibTorch's transposed convolution (gradients on)
+    torch::NoGradGuard no_grad;
+    auto got = upsample_2x(*up, x);
+    ASSERT_EQ(got.sizes(), expected.sizes());
+    EXPECT_TRUE(torch::allclose(got, expected, 1e-5, 1e-5))
+        << (row ? "1-row" : "2-d") << ": max difference " << (got - expected).abs().max().item<float>();
+  }
+  torch::nn::ConvTranspose2d other(torch::nn::ConvTranspose2dOptions(2, 2, 3).stride(2).padding(1));
+  EXPECT_THROW(upsample_2x(*other, torch::randn({1, 2, 4, 4})), std::invalid_argument);
+}
+
 TEST(Models, MishMatchesTorchMishAndItsGradient) {
   auto x = torch::cat({torch::linspace(-30, 30, 601), torch::tensor({-1e4f, -88.0f, 88.0f, 1e4f})}).requires_grad_(true);
   auto ours = cdas::mish(x);
