@@ -179,6 +179,19 @@ PlanModel make_model(const ModelSpec& spec) {
   return m;
 }
 
+double shared_condition_flops(const PlanModel& model) {
+  auto* unet = dynamic_cast<UNet2dImpl*>(model.module.get());
+  if (!unet) return 0.0;
+  double flops = 0;
+  for (const auto& m : unet->modules(/*include_self=*/false)) {
+    if (auto* film = dynamic_cast<const FiLMImpl*>(m.get())) flops += 2.0 * static_cast<double>(film->proj->weight.numel());
+    if (m.get() == unet->time.get() || m.get() == unet->state_encoder.get())
+      for (const auto& p : m->named_parameters(/*recurse=*/true))
+        if (p.value().dim() == 2) flops += 2.0 * static_cast<double>(p.value().numel());
+  }
+  return flops;
+}
+
 double forward_flops_per_sample(const PlanModel& model) {
   // Analytic count from the parameter shapes: every weight of a convolution or linear layer is
   // used once per output position; attention adds its two n x n products per head.

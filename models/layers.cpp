@@ -151,12 +151,13 @@ __attribute__((always_inline)) inline void norm_mish_sample(const float* x, floa
 template <bool kResidual>
 CDAS_VECTOR_CLONES void group_norm_mish_samples(int64_t begin, int64_t end, const float* x, float* y, const float* res,
                                                 int64_t C, int64_t G, int64_t spatial, const float* gamma,
-                                                const float* beta, const float* scale, const float* shift, float eps) {
+                                                const float* beta, const float* scale, const float* shift,
+                                                int64_t ss_stride, float eps) {
   for (int64_t b = begin; b < end; ++b) {
     const int64_t off = b * C * spatial;
     const float* r = kResidual ? res + off : nullptr;
-    const float* sc = scale ? scale + b * C : nullptr;
-    const float* sh = shift ? shift + b * C : nullptr;
+    const float* sc = scale ? scale + b * ss_stride : nullptr;
+    const float* sh = shift ? shift + b * ss_stride : nullptr;
     switch (spatial) {
       case 8: norm_mish_sample<8, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps); break;
       case 16: norm_mish_sample<16, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps); break;
@@ -180,8 +181,11 @@ torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNorm
   const auto xc = x.contiguous();
   const int64_t B = xc.size(0), C = xc.size(1), S = xc.numel() / std::max<int64_t>(1, B * C);
   const int64_t G = norm.options.num_groups();
-  const auto sc = scale.defined() ? scale.contiguous() : scale;
-  const auto sh = shift.defined() ? shift.contiguous() : shift;
+  // scale and shift rows may be one row broadcast along the batch (stride 0): read it in place
+  const bool shared = scale.defined() && B > 1 && scale.stride(0) == 0 && shift.stride(0) == 0;
+  const auto sc = !scale.defined() ? scale : shared ? scale.select(0, 0).contiguous() : scale.contiguous();
+  const auto sh = !shift.defined() ? shift : shared ? shift.select(0, 0).contiguous() : shift.contiguous();
+  const int64_t ss_stride = shared ? 0 : C;
   const auto rs = residual.defined() ? residual.contiguous() : residual;
   const auto gamma = norm.weight.contiguous(), beta = norm.bias.contiguous();
   auto y = torch::empty_like(xc);
@@ -195,9 +199,9 @@ torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNorm
   const float* bt = beta.data_ptr<float>();
   at::parallel_for(0, B, 1, [&](int64_t begin, int64_t end) {
     if (R)
-      group_norm_mish_samples<true>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, eps);
+      group_norm_mish_samples<true>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, ss_stride, eps);
     else
-      group_norm_mish_samples<false>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, eps);
+      group_norm_mish_samples<false>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, ss_stride, eps);
   });
   return y;
 }
@@ -257,7 +261,8 @@ void ResidualBlockImpl::reset() {
 // mish(norm1(conv1 x)) * scale + shift (FiLM), then mish(norm2(conv2 h)) + skip, each norm with its
 // Mish, FiLM and residual as one group_norm_mish call (fused in CPU inference).
 torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& cond) {
-  const auto ss = film->scale_shift(cond);
+  auto ss = film->scale_shift(cond);  // [B or 1, 2, C]: one row when the condition is shared
+  if (ss.size(0) != x.size(0)) ss = ss.expand({x.size(0), -1, -1});
   auto h = group_norm_mish(conv1(x), *norm1, ss.select(1, 0), ss.select(1, 1), {});
   return group_norm_mish(conv2(h), *norm2, {}, {}, skip ? skip(x) : x);
 }

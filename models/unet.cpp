@@ -8,6 +8,18 @@ namespace cdas {
 namespace {
 bool one_row(const UNet2dOptions& o) { return o.rows() == 1; }
 
+bool broadcast_rows(const torch::Tensor& a) { return a.size(0) > 1 && a.stride(0) == 0; }
+
+// FiLM condition [time embedding, encoded belief]. Within one planner decision every plan has the
+// same belief and step, and the sampler passes them broadcast along the batch (stride 0): the
+// condition is then computed once, [1, cond], and the blocks broadcast it.
+torch::Tensor film_condition(TimeEmbedding& time, StateEncoder& encoder, const torch::Tensor& state,
+                             const torch::Tensor& t) {
+  if (broadcast_rows(state) && broadcast_rows(t))
+    return torch::cat({time(t.narrow(0, 0, 1)), encoder(state.narrow(0, 0, 1))}, 1);
+  return torch::cat({time(t), encoder(state)}, 1);
+}
+
 torch::nn::AnyModule downsample(int64_t ch, bool row) {
   auto opt = row ? torch::nn::Conv2dOptions(ch, ch, {1, 3}).stride({1, 2}).padding({0, 1})
                  : torch::nn::Conv2dOptions(ch, ch, 3).stride(2).padding(1);
@@ -86,7 +98,7 @@ void UNet2dImpl::reset() {
 }
 
 torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t) {
-  const auto cond = torch::cat({time(t), state_encoder(state)}, 1);
+  const auto cond = film_condition(time, state_encoder, state, t);
   const auto L = static_cast<int64_t>(options.multipliers().size());
   std::vector<torch::Tensor> skips;
   auto h = x;
@@ -136,7 +148,7 @@ void UNetReturnImpl::reset() {
 }
 
 torch::Tensor UNetReturnImpl::forward(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t) {
-  const auto cond = torch::cat({time(t), state_encoder(state)}, 1);
+  const auto cond = film_condition(time, state_encoder, state, t);
   const auto L = static_cast<int64_t>(options.unet().multipliers().size());
   auto h = x;
   for (int64_t i = 0; i < L; ++i) {
@@ -145,7 +157,7 @@ torch::Tensor UNetReturnImpl::forward(const torch::Tensor& state, const torch::T
     if (i + 1 < L) h = samples[size_t(i)]->as<torch::nn::Conv2d>()->forward(h);
   }
   auto pooled = h.mean({2, 3});
-  auto out = head2(cdas::mish(head1(torch::cat({pooled, cond}, 1)))).squeeze(1);
+  auto out = head2(cdas::mish(head1(torch::cat({pooled, cond.expand({pooled.size(0), -1})}, 1)))).squeeze(1);
   return out * target_std + target_mean;
 }
 

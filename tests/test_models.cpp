@@ -149,6 +149,29 @@ TEST(Models, FusedGroupNormMishEqualsTheReferenceOperations) {
   EXPECT_TRUE(torch::allclose(group_norm_mish(h, *norm, scale, shift, res), expected, 1e-5, 1e-5));
 }
 
+TEST(Models, BroadcastBeliefAndStepGiveThePerSampleOutputs) {
+  torch::manual_seed(7);
+  // The planner passes one belief and one step broadcast along the batch (stride 0); the U-Nets
+  // then compute the FiLM condition once. Same outputs as with every row stored.
+  for (auto [rows, cols] : {std::pair{1, 16}, std::pair{8, 8}}) {
+    for (const char* family : {"trajectory", "return"}) {
+      PlanModel m = make_model(small_spec(family, "unet", rows, cols, 5));
+      auto one = torch::rand({1, 2, rows, cols});
+      auto x = torch::randn({6, 5, rows, cols});
+      auto shared = one.expand({6, 2, rows, cols});
+      auto t = torch::full({1}, 7.0f).expand({6});
+      ASSERT_EQ(shared.stride(0), 0);
+      for (bool grad : {false, true}) {
+        torch::AutoGradMode mode(grad);
+        auto a = m.forward(shared, x, t).detach(), b = m.forward(shared.contiguous(), x, t.contiguous()).detach();
+        EXPECT_TRUE(torch::allclose(a, b, 1e-5, 1e-5))
+            << family << " " << rows << "x" << cols << (grad ? " with" : " without") << " gradients: max difference "
+            << (a - b).abs().max().item<float>();
+      }
+    }
+  }
+}
+
 TEST(Models, SubPixelUpsampleEqualsTheTransposedConvolution) {
   torch::manual_seed(6);
   // one-row grids upsample the columns only (kernel (1, 4)), square grids both axes; odd sizes too

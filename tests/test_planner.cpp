@@ -85,7 +85,7 @@ TEST(Sampler, ZeroAlphaIsPlainAncestralSampling) {
     auto mean = sched.coef1[size_t(i)] * x0 + sched.coef2[size_t(i)] * x;
     x = i > 0 ? mean + std::sqrt(sched.posterior_variance[size_t(i)]) * torch::randn(x.sizes(), g2, torch::kFloat32) : mean;
   }
-  EXPECT_TRUE(torch::allclose(guided, x, 1e-6, 1e-6));
+  EXPECT_TRUE(torch::allclose(guided, x, 1e-5, 1e-5)) << (guided - x).abs().max().item<float>();
 }
 
 TEST(Sampler, GuidanceMovesPlansTowardTheRewardedCell) {

@@ -292,8 +292,12 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
           const double N = s.samples;
           const double f_traj = forward_flops_per_sample(m.trajectory), f_val = forward_flops_per_sample(m.value);
           const double f_dist = m.distance && pc.planner.lambda > 0 ? forward_flops_per_sample(*m.distance) : 0.0;
+          // The trajectory model's condition is computed once per worker's slice (shared_condition_flops).
           // A gradient costs about 3 forwards (forward + backward through activations and weights).
-          const double traj = steps * N * f_traj, guide = steps * N * 3.0 * (f_val + f_dist), select = N * f_val;
+          const double f_cond = shared_condition_flops(m.trajectory);
+          const double slices = std::min<double>(N, std::max(1, pc.planner.workers));
+          const double traj = steps * (N * (f_traj - f_cond) + slices * f_cond);
+          const double guide = steps * N * 3.0 * (f_val + f_dist), select = N * f_val;
           row["GFLOP/s"] = (traj + guide + select) / st.mean / 1e9;
           row["% GEMM peak"] = 100.0 * row["GFLOP/s"].get<double>() / peak[s.threads];
           // Split of the decisions made here (all of them, warm-up included, to match all_s).

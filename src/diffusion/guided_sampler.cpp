@@ -65,7 +65,9 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
   const int64_t N = opt_.samples;
   const auto device = state.device();
   const auto t_begin = clock::now();
-  auto states = state.unsqueeze(0).expand({N, 2, s.rows, s.cols}).contiguous();
+  // The belief and the step stay broadcast along the batch (stride 0), so that the trajectory
+  // model computes their condition once per call instead of once per plan.
+  const auto states = state.unsqueeze(0).expand({N, 2, s.rows, s.cols});
   auto x = torch::randn({N, s.horizon * s.frame_channels, s.rows, s.cols}, gen,
                         torch::TensorOptions().dtype(torch::kFloat32))
                .to(device);
@@ -93,7 +95,7 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
     }
     const auto t0 = clock::now();
     auto mean = torch::empty_like(x);
-    const auto tt = torch::full({N}, static_cast<float>(t_model), x.options());
+    const auto tt = torch::full({1}, static_cast<float>(t_model), x.options()).expand({N});
     for_slices(N, [&](int64_t b, int64_t e) {
       c10::InferenceMode inference;  // no autograd bookkeeping at all: x0 never needs a gradient
       auto xs = x.narrow(0, b, e - b);
