@@ -47,7 +47,8 @@ add_library(cdas_sim STATIC
   src/policies/eig.cpp
   src/policies/ts.cpp
   src/policies/cast.cpp
-  src/eval/evaluate.cpp)
+  src/eval/evaluate.cpp
+  src/explain/coverage_bound.cpp)
 target_link_libraries(cdas_sim PUBLIC cdas_core Eigen3::Eigen)
 
 # episodes: HDF5 files, reward labels, generation (no LibTorch).

@@ -17,6 +17,7 @@
 #include "trainers/trainer.h"
 #ifdef CDAS_WITH_TORCH
 #include "bench/decision_bench.h"
+#include "explain/coverage_bound.h"
 #include "explain/optimism_bias.h"
 #include "models/bundle.h"
 #include "trainers/checkpoint.h"
@@ -77,6 +78,24 @@ int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_co
   spdlog::info("results in {}/ (results.json, curves.csv, config.yaml)", config.eval.out_dir);
   if (config.eval.plots && cdas::draw_plots(config.eval.out_dir, scripts_dir()))
     spdlog::info("plots: {0}/recovery.png, {0}/cost.png", config.eval.out_dir);
+  return 0;
+}
+
+int run_coverage_bound(const CommonOptions& o) {
+  const cdas::Config config = cdas::load_config(o.config_path, o.overrides);
+  const auto b = cdas::coverage_bound(config);
+  std::printf("%dx%d grid, %d actions, at most %d cells per look (fov_depth %d): measurements to recover one\n"
+              "uniformly placed target, in expectation over its cell, when the first look that sees it recovers it\n",
+              config.grid.rows, config.grid.cols, b.actions, b.max_cells, config.sensing.fov_depth);
+  std::printf("  lower bound (no look sees more than %d new cells): %.4f\n", b.max_cells, b.lower_bound);
+  std::printf("  most-unseen-cells-first order (the Gaussian EIG's scores from a uniform prior): %.4f; recovered after T = 1..%zu:",
+              b.greedy, b.greedy_recovered.size());
+  for (double r : b.greedy_recovered) std::printf(" %.2f", r);
+  std::printf("\n");
+  if (b.optimum)
+    std::printf("  exact optimum over all sequences of looks: %.4f\n", *b.optimum);
+  else
+    std::printf("  exact optimum: not computed (more than 20 cells)\n");
   return 0;
 }
 
@@ -281,6 +300,12 @@ int main(int argc, char** argv) {
   bias->add_option("--decisions", bias_opts.decisions, "decisions to draw")->capture_default_str()->check(CLI::PositiveNumber);
   bias->add_option("--out", bias_opts.out_dir, "output folder (default: eval.out_dir)");
 
+  CommonOptions coverage_opts;
+  auto* coverage = explain->add_subcommand(
+      "coverage-bound",
+      "fewest expected measurements any policy needs to recover one uniformly placed target (k = 1)");
+  add_common(coverage, coverage_opts);
+
   auto* policies = app.add_subcommand("policies", "list the registered policies");
 
   CommonOptions show_opts;
@@ -288,7 +313,7 @@ int main(int argc, char** argv) {
   add_common(show, show_opts);
 
   // -v/-q are accepted before or after the subcommand.
-  for (auto* sub : {evaluate, show, policies, generate, merge, train, exporter, bench, bias}) {
+  for (auto* sub : {evaluate, show, policies, generate, merge, train, exporter, bench, bias, coverage}) {
     sub->add_flag("-v,--verbose", verbose, "more log output");
     sub->add_flag("-q,--quiet", quiet, "only warnings and errors");
   }
@@ -312,6 +337,7 @@ int main(int argc, char** argv) {
       return 1;
 #endif
     }
+    if (*coverage) return run_coverage_bound(coverage_opts);
     if (*bias) {
 #ifdef CDAS_WITH_TORCH
       const cdas::Config config = cdas::load_config(explain_opts.config_path, explain_opts.overrides);
