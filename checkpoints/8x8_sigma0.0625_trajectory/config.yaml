@@ -1,5 +1,5 @@
 seed: 1
-threads: 0
+threads: 1
 device: "cpu"
 grid:
   rows: 1
@@ -60,11 +60,12 @@ diffusion:
   steps: 64
   schedule: "cosine"
   clip: true
+  prediction: "x0"
 train:
   model: "trajectory"
-  data: "datasets/8x8_sigma0.0625.h5"
+  data: "datasets/8x8_sigma0.0625_20k.h5"
   out: "checkpoints/8x8_sigma0.0625_trajectory"
-  steps: 3000
+  steps: 16000
   batch: 128
   lr: 0.001
   weight_decay: 1e-04
@@ -72,6 +73,9 @@ train:
   lr_min_ratio: 0.05
   grad_clip: 1.0
   ema_decay: 0.995
+  ema_power: 0.0
+  beta1: 0.9
+  beta2: 0.999
   log_every: 50
   val_every: 250
   val_windows: 2048
@@ -87,6 +91,27 @@ planner:
   alpha: 10.0
   lambda: 0.0
   guidance: "posterior"
+  n_guide_steps: 2
+  t_stopgrad: 2
+  workers: 1
+iql:
+  checkpoint: "checkpoints/8x8_sigma0.0625_iql"
+  hidden: [256, 256]
+  expectile: 0.7
+  temperature: 3.0
+  max_weight: 100.0
+  polyak: 0.005
+  sample: false
+diffusion_policy:
+  checkpoint: "checkpoints/8x8_sigma0.0625_diffusion_policy"
+  steps: 100
+  n_action_steps: 1
+diffuser:
+  trajectory: "checkpoints/8x8_sigma0.0625_diffuser"
+  value: "checkpoints/8x8_sigma0.0625_diffuser_value"
+  samples: 64
+  steps: 32
+  scale: 10.0
   n_guide_steps: 2
   t_stopgrad: 2
 eval:

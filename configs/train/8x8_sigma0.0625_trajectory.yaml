@@ -1,7 +1,8 @@
-# Shipped checkpoint checkpoints/8x8_sigma0.0625_trajectory (trajectory model, gat) trained on configs/data/8x8_sigma0.0625.yaml.
-# Reproduce: cdas generate --config configs/data/8x8_sigma0.0625.yaml && cdas train --config configs/train/8x8_sigma0.0625_trajectory.yaml
+# Shipped checkpoint checkpoints/8x8_sigma0.0625_trajectory (trajectory model rho) trained on configs/data/8x8_sigma0.0625_20k.yaml:
+# 20,000 episodes and 16,000 steps on one thread (the first model, _5k: 5000 episodes, 3000 steps; validation loss 0.162 -> 0.122).
+# Reproduce: cdas generate --config configs/data/8x8_sigma0.0625_20k.yaml && cdas train --config configs/train/8x8_sigma0.0625_trajectory.yaml
 seed: 1
-threads: 0
+threads: 1  # one thread trains this model faster than two (2100 against 1640 samples/s)
 device: cpu
 windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
 diffusion: {steps: 64, schedule: cosine, clip: true}
@@ -11,9 +12,9 @@ model:
   gat: {dim: 32, heads: 4, layers: 2}
 train:
   model: trajectory
-  data: datasets/8x8_sigma0.0625.h5
+  data: datasets/8x8_sigma0.0625_20k.h5
   out: checkpoints/8x8_sigma0.0625_trajectory
-  steps: 3000
+  steps: 16000
   batch: 128
   lr: 1.0e-3
   weight_decay: 1.0e-4
