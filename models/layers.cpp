@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "models/vectorize.h"
 
@@ -222,15 +223,20 @@ torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tenso
   static constexpr int kTap[2][3] = {{3, 1, -1}, {-1, 2, 0}};
   const auto& W = up.weight;  // [in, out, kh, kw]
   const int64_t in = W.size(0), out = W.size(1), ph = rows_too ? 2 : 1, P = 2 * ph, th = rows_too ? 3 : 1;
-  auto conv_w = torch::zeros({out, P, in, th, 3}, W.options());
+  const int64_t K = W.size(2) * W.size(3);  // flat kernel taps; index K is a zero (a tap no output uses)
+  std::vector<int64_t> taps;                // per (phase, row offset, column offset)
   for (int64_t pr = 0; pr < ph; ++pr)
     for (int64_t pc = 0; pc < 2; ++pc)
       for (int64_t a = 0; a < th; ++a)
         for (int64_t b = 0; b < 3; ++b) {
           const int kr = rows_too ? kTap[pr][a] : 0, kc = kTap[pc][b];
-          if (kr < 0 || kc < 0) continue;
-          conv_w.select(1, pr * 2 + pc).select(2, a).select(2, b).copy_(W.select(2, kr).select(2, kc).t());
+          taps.push_back(kr < 0 || kc < 0 ? K : kr * W.size(3) + kc);
         }
+  const auto padded = torch::cat({W.reshape({in, out, K}), torch::zeros({in, out, 1}, W.options())}, 2);
+  const auto conv_w = padded.index_select(2, torch::tensor(taps, torch::kLong))
+                          .view({in, out, P, th, 3})
+                          .permute({1, 2, 0, 3, 4})
+                          .contiguous();
   const auto bias = up.bias.defined() ? up.bias.unsqueeze(1).expand({out, P}).reshape({out * P}) : torch::Tensor();
   auto y = torch::conv2d(x, conv_w.view({out * P, in, th, 3}), bias, 1, {th / 2, 1});
   const int64_t B = x.size(0), H = x.size(2), Wd = x.size(3);
