@@ -48,6 +48,7 @@ add_library(cdas_sim STATIC
   src/policies/ts.cpp
   src/policies/cast.cpp
   src/eval/evaluate.cpp
+  src/eval/summary.cpp
   src/explain/coverage_bound.cpp)
 target_link_libraries(cdas_sim PUBLIC cdas_core Eigen3::Eigen)
 

@@ -2,13 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <chrono>
 #include <exception>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "core/rng.h"
 #include "datasets/labels.h"
@@ -193,26 +191,10 @@ GenerateSummary generate_episodes(const Config& c, const PolicyRegistry& registr
   std::int64_t recovered = 0;
   for (std::int64_t b0 = first; b0 < last; b0 += block) {
     const std::int64_t b1 = std::min(last, b0 + block);
-    std::atomic<std::int64_t> next{b0};
-    std::exception_ptr failure;
-    std::mutex m;
-    auto work = [&] {
-      for (std::int64_t e = next++; e < b1; e = next++) {
-        try {
-          simulate_episode(c, registry, actions, e, records[static_cast<size_t>(e - b0)]);
-          if (o.progress) progress.advance();
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(m);
-          if (!failure) failure = std::current_exception();
-          return;
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min<std::int64_t>(threads, b1 - b0); ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
+    parallel_for(b0, b1, threads, [&](std::int64_t e) {
+      simulate_episode(c, registry, actions, e, records[static_cast<size_t>(e - b0)]);
+      if (o.progress) progress.advance();
+    });
     for (std::int64_t e = b0; e < b1; ++e) {
       const EpisodeRecord& r = records[static_cast<size_t>(e - b0)];
       writer.write(e - first, r);

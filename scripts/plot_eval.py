@@ -45,14 +45,15 @@ def main(results_path, out_dir):
     plt.close(fig)
 
     fig, axes = plt.subplots(1, 2, figsize=(9.6, 4.0))
-    for ax, key, label in ((axes[0], "measurements_to_recovery", "measurements to full recovery"),
-                           (axes[1], "cost_to_recovery_s", "total team cost to full recovery (s)")):
+    # Censored: a trial that never recovers counts as max_measurements + 1 and the cost it spent.
+    for ax, key, label in ((axes[0], "censored_measurements", "measurements to full recovery (censored)"),
+                           (axes[1], "censored_cost_s", "team cost to full recovery, censored (s)")):
         means, ses, notes = [], [], []
         for name in order:
             st = res["policies"][name][key]
             means.append(st["mean"] if st["mean"] is not None else 0.0)
             ses.append(st["se"] or 0.0)
-            notes.append(f'{st["recovered_trials"]}/{n}')
+            notes.append(f'{res["policies"][name]["measurements_to_recovery"]["recovered_trials"]}/{n}')
         x = range(len(order))
         bars = ax.bar(x, means, yerr=ses, capsize=4, color=[f"C{i}" for i in x], alpha=0.85)
         for b, note in zip(bars, notes):

@@ -117,4 +117,153 @@ TEST(Cli, EvaluateWritesResultsConfigAndTrace) {
   EXPECT_EQ(lines, 15);
   fs::remove_all(dir);
 }
+
+TEST(Cli, ThreeShardsMergeIntoTheOneGoResults) {
+  const fs::path dir = temp_dir("cli_shards");
+  const std::string common = "evaluate -q --set grid.rows=5 --set grid.cols=5 --set eval.trials=8 "
+                             "--set eval.max_measurements=10 --set eval.policies=[eig,random] --set eval.plots=false "
+                             "--set targets.k=2 --set eval.out_dir=";
+  ASSERT_EQ(run_cli(common + (dir / "one").string(), dir / "log"), 0) << read_file((dir / "log").string());
+  std::string shards;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(run_cli(common + (dir / "sh").string() + " --set threads=" + std::to_string(i + 1) + " --shard " +
+                          std::to_string(i) + "/3",
+                      dir / "log"),
+              0)
+        << read_file((dir / "log").string());
+    shards += " " + (dir / ("sh/shard" + std::to_string(i) + "of3")).string();
+  }
+  ASSERT_EQ(run_cli("merge-eval -q" + shards + " -o " + (dir / "merged").string(), dir / "log"), 0)
+      << read_file((dir / "log").string());
+  auto strip = [](nlohmann::json j) {
+    j.erase("config");
+    j.erase("shard");
+    for (auto& [name, p] : j["policies"].items()) {
+      p.erase("decision_time_s");  // wall time
+      for (auto& t : p["trials"]) t.erase("decision_s");
+    }
+    return j;
+  };
+  const auto one = nlohmann::json::parse(read_file((dir / "one/results.json").string()));
+  const auto merged = nlohmann::json::parse(read_file((dir / "merged/results.json").string()));
+  EXPECT_EQ(strip(one), strip(merged));
+  EXPECT_EQ(merged["policies"]["random"]["paired"]["reference"], "eig");
+  // A missing shard and a shard from another config are refused.
+  EXPECT_EQ(run_cli("merge-eval -q " + (dir / "sh/shard0of3").string() + " " + (dir / "sh/shard2of3").string() +
+                        " -o " + (dir / "bad").string(),
+                    dir / "log"),
+            1);
+  EXPECT_NE(read_file((dir / "log").string()).find("in no shard"), std::string::npos);
+  fs::remove_all(dir);
+}
 #endif
+
+namespace {
+TrialRecord trial_record(int trial, std::vector<std::uint8_t> curve, double cost_at_end, double cost_at_first) {
+  TrialRecord r;
+  r.trial = trial;
+  r.recovered = std::move(curve);
+  for (size_t T = 0; T < r.recovered.size(); ++T)
+    if (r.recovered[T]) {
+      r.first_recovery = static_cast<int>(T);
+      r.cost_to_recovery_s = cost_at_first;
+      break;
+    }
+  r.cost_at_end_s = cost_at_end;
+  return r;
+}
+}  // namespace
+
+TEST(Protocol, CensoredMetricsCountEveryTrial) {
+  // max_measurements = 4: recovered at T = 2 and kept; recovered at 3 then lost at 4; never.
+  const TrialRecord a = trial_record(0, {0, 0, 1, 1, 1}, 9.0, 5.0);
+  const TrialRecord b = trial_record(1, {0, 0, 0, 1, 0}, 8.0, 6.0);
+  const TrialRecord c = trial_record(2, {0, 0, 0, 0, 0}, 7.0, 0.0);
+  EXPECT_EQ(censored_measurements(a), 2.0);
+  EXPECT_EQ(censored_measurements(b), 3.0);
+  EXPECT_EQ(censored_measurements(c), 5.0);  // max_measurements + 1
+  EXPECT_EQ(censored_cost_s(a), 5.0);
+  EXPECT_EQ(censored_cost_s(c), 7.0);        // the cost spent by the last measurement
+  EXPECT_DOUBLE_EQ(recovery_auc(a), 3.0 / 4.0);
+  EXPECT_DOUBLE_EQ(recovery_auc(b), 1.0 / 4.0);
+  EXPECT_EQ(recovery_auc(c), 0.0);
+  const PolicySummary s = summarize_policy("p", {a, b, c});
+  EXPECT_EQ(s.recovered_trials, 2);
+  EXPECT_DOUBLE_EQ(s.measurements_to_recovery.mean, 2.5);  // recovered trials only: the old column
+  EXPECT_DOUBLE_EQ(s.censored_measurements.mean, 10.0 / 3.0);
+  EXPECT_EQ(s.censored_measurements.count, 3);
+  EXPECT_DOUBLE_EQ(s.censored_cost.mean, 6.0);
+  EXPECT_DOUBLE_EQ(s.recovery_mean[3], 2.0 / 3.0);
+}
+
+TEST(Protocol, PairedDifferencesAreOverTheSameTrials) {
+  std::vector<PolicySummary> s;
+  s.push_back(summarize_policy("eig", {trial_record(0, {0, 1, 1}, 2, 1), trial_record(1, {0, 0, 0}, 4, 0)}));
+  s.push_back(summarize_policy("x", {trial_record(0, {0, 0, 1}, 2, 2), trial_record(1, {0, 1, 1}, 4, 1)}));
+  pair_against(s, "eig");
+  EXPECT_TRUE(s[0].paired.reference.empty());
+  EXPECT_EQ(s[1].paired.reference, "eig");
+  // Differences x - eig: measurements (2 - 1, 1 - 3) = (1, -2); cost (2 - 1, 1 - 4) = (1, -3).
+  EXPECT_DOUBLE_EQ(s[1].paired.measurements.mean, -0.5);
+  EXPECT_NEAR(s[1].paired.measurements.se, std::sqrt(4.5) / std::sqrt(2.0), 1e-12);
+  EXPECT_DOUBLE_EQ(s[1].paired.cost_s.mean, -1.0);
+  EXPECT_DOUBLE_EQ(s[1].paired.auc.mean, 0.25);  // (0.5 - 1) and (1 - 0)
+  std::vector<PolicySummary> other = s;
+  other[1].trials[1].trial = 7;
+  EXPECT_THROW(pair_against(other, "eig"), std::logic_error);
+  pair_against(s, "");  // no reference: unchanged
+  EXPECT_EQ(s[1].paired.reference, "eig");
+}
+
+TEST(Protocol, ShardsCoverTheTrialsOnceInOrder) {
+  int next = 0;
+  for (int i = 0; i < 3; ++i) {
+    const ShardInfo s = shard_trials(10, i, 3);
+    EXPECT_EQ(s.first_trial, next);
+    next += s.trials;
+  }
+  EXPECT_EQ(next, 10);
+  EXPECT_THROW(shard_trials(10, 3, 3), ConfigError);
+  EXPECT_THROW(shard_trials(2, 0, 3), ConfigError);
+}
+
+TEST(Protocol, ShardedEvaluationHasTheSameTrials) {
+  PolicyRegistry r;
+  register_search_policies(r);
+  const Config c = parse_config("grid: {rows: 6, cols: 6}\neval: {trials: 7, max_measurements: 12, policies: [eig, ts]}\n"
+                                "team: {agents: 2}\ntargets: {k: 2}\nthreads: 2\n", "t");
+  EvaluateOptions o;
+  o.progress = false;
+  const auto whole = evaluate_policies(c, r, o);
+  std::vector<std::vector<TrialRecord>> parts(2);
+  for (int i = 0; i < 3; ++i) {
+    o.shard_index = i;
+    o.shard_count = 3;
+    const auto part = evaluate_policies(c, r, o);
+    for (size_t p = 0; p < part.size(); ++p)
+      parts[p].insert(parts[p].end(), part[p].trials.begin(), part[p].trials.end());
+  }
+  for (size_t p = 0; p < whole.size(); ++p) {
+    ASSERT_EQ(parts[p].size(), whole[p].trials.size());
+    for (size_t i = 0; i < parts[p].size(); ++i) {
+      EXPECT_EQ(parts[p][i].trial, whole[p].trials[i].trial);
+      EXPECT_EQ(parts[p][i].recovered, whole[p].trials[i].recovered);
+      EXPECT_EQ(parts[p][i].cost_at_end_s, whole[p].trials[i].cost_at_end_s);
+    }
+  }
+}
+
+TEST(Evaluate, EigBernoulliIsTheObservationAwareForm) {
+  PolicyRegistry r;
+  register_search_policies(r);
+  Config c = parse_config("grid: {rows: 6, cols: 6}\nsensing: {sigma: 0.35}\neval: {trials: 6, max_measurements: 15, "
+                          "policies: [eig_bernoulli]}\n", "t");
+  EvaluateOptions o;
+  o.progress = false;
+  const auto named = evaluate_policies(c, r, o);
+  c.eval.policies = {"eig"};
+  c.eig.form = "bernoulli";
+  const auto keyed = evaluate_policies(c, r, o);
+  EXPECT_EQ(named[0].first_recovery, keyed[0].first_recovery);
+  EXPECT_EQ(named[0].recovery_mean, keyed[0].recovery_mean);
+}

@@ -74,6 +74,9 @@ void register_eig_policy(PolicyRegistry& registry) {
                  return std::make_unique<EigPolicy>(ctx.config.eig.form == "bernoulli" ? EigForm::kBernoulli
                                                                                        : EigForm::kGaussian);
                });
+  // The observation-aware form under its own name, so one table can show both forms.
+  registry.add("eig_bernoulli", "greedy expected entropy drop of the per-cell target probabilities (eig.form: bernoulli)",
+               [](const PolicyContext&) { return std::make_unique<EigPolicy>(EigForm::kBernoulli); });
 }
 
 }  // namespace cdas

@@ -48,10 +48,7 @@ using PolicyFactory = std::function<std::unique_ptr<Policy>(const PolicyContext&
 // Policies by name. Registration is explicit (no static initialisers): see register_*_policies.
 class PolicyRegistry {
  public:
-  // parallel_trials: false for policies that use all cores themselves (LibTorch); their trials
-  // run one at a time.
-  void add(const std::string& name, std::string summary, PolicyFactory factory, bool parallel_trials = true);
-  bool parallel_trials(const std::string& name) const { return entries_.at(name).parallel; }
+  void add(const std::string& name, std::string summary, PolicyFactory factory);
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
   std::unique_ptr<Policy> create(const std::string& name, const PolicyContext& ctx) const;
   std::vector<std::string> names() const;
@@ -61,7 +58,6 @@ class PolicyRegistry {
   struct Entry {
     std::string summary;
     PolicyFactory factory;
-    bool parallel = true;
   };
   std::map<std::string, Entry> entries_;
 };

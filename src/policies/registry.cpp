@@ -14,9 +14,9 @@ int argmax_cell_sum(const ActionTable& actions, const double* cell_value, Rng& r
   return best.best();
 }
 
-void PolicyRegistry::add(const std::string& name, std::string summary, PolicyFactory factory, bool parallel_trials) {
+void PolicyRegistry::add(const std::string& name, std::string summary, PolicyFactory factory) {
   if (entries_.count(name)) throw std::logic_error("policy '" + name + "' registered twice");
-  entries_[name] = Entry{std::move(summary), std::move(factory), parallel_trials};
+  entries_[name] = Entry{std::move(summary), std::move(factory)};
 }
 
 std::unique_ptr<Policy> PolicyRegistry::create(const std::string& name, const PolicyContext& ctx) const {

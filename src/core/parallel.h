@@ -1,0 +1,45 @@
+// One shared work-sharing loop for the trial-level parallelism of evaluate and generate.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace cdas {
+
+// Calls body(i) for every i in [begin, end) on up to `threads` threads (the caller's among them),
+// each taking the next index in turn. The first exception stops the hand-out of new indices and
+// is rethrown once every thread has returned. The order of calls is not defined: bodies write
+// only to their own index's slot.
+inline void parallel_for(std::int64_t begin, std::int64_t end, int threads,
+                         const std::function<void(std::int64_t)>& body) {
+  if (end <= begin) return;
+  std::atomic<std::int64_t> next{begin};
+  std::atomic<bool> failed{false};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (std::int64_t i = next++; i < end && !failed.load(); i = next++) {
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        failed = true;
+        return;
+      }
+    }
+  };
+  const std::int64_t workers = std::max<std::int64_t>(1, std::min<std::int64_t>(threads, end - begin));
+  std::vector<std::thread> pool;
+  for (std::int64_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace cdas

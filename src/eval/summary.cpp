@@ -1,0 +1,354 @@
+#include "eval/summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/files.h"
+#include "core/stats.h"
+
+namespace cdas {
+
+Stat mean_and_se(const std::vector<double>& values) {
+  const SampleStats s = summarize(values);
+  return {s.mean, s.se(), s.count};
+}
+
+namespace {
+int max_measurements_of(const TrialRecord& r) { return static_cast<int>(r.recovered.size()) - 1; }
+}  // namespace
+
+double censored_measurements(const TrialRecord& r) {
+  return r.first_recovery >= 0 ? r.first_recovery : max_measurements_of(r) + 1;
+}
+
+double censored_cost_s(const TrialRecord& r) {
+  return r.first_recovery >= 0 ? r.cost_to_recovery_s : r.cost_at_end_s;
+}
+
+double recovery_auc(const TrialRecord& r) {
+  const int M = max_measurements_of(r);
+  if (M < 1) return 0.0;
+  int sum = 0;
+  for (int T = 1; T <= M; ++T) sum += r.recovered[static_cast<size_t>(T)];
+  return static_cast<double>(sum) / M;
+}
+
+PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecord> trials) {
+  PolicySummary s;
+  s.policy = policy;
+  s.trials = std::move(trials);
+  const size_t N = s.trials.size();
+  const size_t curve = N ? s.trials.front().recovered.size() : 0;
+  for (size_t T = 0; T < curve; ++T) {
+    std::vector<double> ind;
+    for (const auto& r : s.trials) ind.push_back(r.recovered.at(T));
+    const Stat st = mean_and_se(ind);
+    s.recovery_mean.push_back(st.mean);
+    s.recovery_se.push_back(st.se);
+  }
+  std::vector<double> firsts, costs, censored, censored_cost, auc, decisions;
+  for (const auto& r : s.trials) {
+    s.first_recovery.push_back(r.first_recovery);
+    s.cost_to_recovery_s.push_back(r.cost_to_recovery_s);
+    if (r.first_recovery >= 0) {
+      firsts.push_back(r.first_recovery);
+      costs.push_back(r.cost_to_recovery_s);
+    }
+    censored.push_back(censored_measurements(r));
+    censored_cost.push_back(censored_cost_s(r));
+    auc.push_back(recovery_auc(r));
+    decisions.insert(decisions.end(), r.decision_s.begin(), r.decision_s.end());
+  }
+  s.recovered_trials = static_cast<int>(firsts.size());
+  s.measurements_to_recovery = mean_and_se(firsts);
+  s.cost_to_recovery = mean_and_se(costs);
+  s.censored_measurements = mean_and_se(censored);
+  s.censored_cost = mean_and_se(censored_cost);
+  s.auc = mean_and_se(auc);
+  s.decisions = static_cast<long long>(decisions.size());
+  if (!decisions.empty()) {
+    s.decision_mean_s = mean_and_se(decisions).mean;
+    std::sort(decisions.begin(), decisions.end());
+    const size_t k = static_cast<size_t>(std::ceil(0.95 * static_cast<double>(decisions.size()))) - 1;
+    s.decision_p95_s = decisions[std::min(k, decisions.size() - 1)];
+  }
+  return s;
+}
+
+void pair_against(std::vector<PolicySummary>& summaries, const std::string& reference) {
+  const auto ref = std::find_if(summaries.begin(), summaries.end(),
+                                [&](const PolicySummary& s) { return s.policy == reference; });
+  if (reference.empty() || ref == summaries.end()) return;
+  const std::vector<TrialRecord>& base = ref->trials;
+  for (auto& s : summaries) {
+    if (s.policy == reference) continue;
+    if (s.trials.size() != base.size())
+      throw std::logic_error("paired differences: '" + s.policy + "' and '" + reference + "' ran different trials");
+    std::vector<double> dm, dc, da;
+    for (size_t i = 0; i < base.size(); ++i) {
+      if (s.trials[i].trial != base[i].trial)
+        throw std::logic_error("paired differences: trial " + std::to_string(s.trials[i].trial) + " of '" + s.policy +
+                               "' against trial " + std::to_string(base[i].trial) + " of '" + reference + "'");
+      dm.push_back(censored_measurements(s.trials[i]) - censored_measurements(base[i]));
+      dc.push_back(censored_cost_s(s.trials[i]) - censored_cost_s(base[i]));
+      da.push_back(recovery_auc(s.trials[i]) - recovery_auc(base[i]));
+    }
+    s.paired.reference = reference;
+    s.paired.measurements = mean_and_se(dm);
+    s.paired.cost_s = mean_and_se(dc);
+    s.paired.auc = mean_and_se(da);
+  }
+}
+
+namespace {
+
+// 1.4 us, 101 us, 296 ms, 3.66 s: three significant digits in the unit that fits.
+std::string format_seconds(double s) {
+  char buf[32];
+  if (s < 1e-3)
+    std::snprintf(buf, sizeof buf, "%.3g us", s * 1e6);
+  else if (s < 1)
+    std::snprintf(buf, sizeof buf, "%.3g ms", s * 1e3);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g s", s);
+  return buf;
+}
+
+nlohmann::json stat_json(const Stat& s) {
+  nlohmann::json j;
+  j["count"] = s.count;
+  if (s.count == 0) {
+    j["mean"] = nullptr;
+    j["se"] = nullptr;
+  } else {
+    j["mean"] = s.mean;
+    j["se"] = s.count >= 2 ? nlohmann::json(s.se) : nlohmann::json(nullptr);
+  }
+  return j;
+}
+
+// Per trial, all a merge needs to recompute every statistic.
+nlohmann::ordered_json trials_json(const std::vector<TrialRecord>& trials) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const auto& r : trials) {
+    std::string curve;
+    for (auto x : r.recovered) curve.push_back(x ? '1' : '0');
+    nlohmann::ordered_json t;
+    t["trial"] = r.trial;
+    t["first_recovery"] = r.first_recovery >= 0 ? nlohmann::json(r.first_recovery) : nlohmann::json(nullptr);
+    t["cost_to_recovery_s"] = r.first_recovery >= 0 ? nlohmann::json(r.cost_to_recovery_s) : nlohmann::json(nullptr);
+    t["cost_at_end_s"] = r.cost_at_end_s;
+    t["recovered"] = curve;
+    t["decision_s"] = r.decision_s;
+    j.push_back(t);
+  }
+  return j;
+}
+
+std::vector<TrialRecord> trials_from_json(const nlohmann::json& j, const std::string& where) {
+  std::vector<TrialRecord> out;
+  for (const auto& t : j) {
+    TrialRecord r;
+    r.trial = t.at("trial").get<int>();
+    r.first_recovery = t.at("first_recovery").is_null() ? -1 : t.at("first_recovery").get<int>();
+    r.cost_to_recovery_s = t.at("cost_to_recovery_s").is_null() ? -1.0 : t.at("cost_to_recovery_s").get<double>();
+    r.cost_at_end_s = t.at("cost_at_end_s").get<double>();
+    for (char c : t.at("recovered").get<std::string>()) {
+      if (c != '0' && c != '1') throw std::runtime_error(where + ": 'recovered' of trial " + std::to_string(r.trial) + " is not a 0/1 string");
+      r.recovered.push_back(c == '1');
+    }
+    r.decision_s = t.at("decision_s").get<std::vector<double>>();
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+nlohmann::ordered_json policy_json(const PolicySummary& s) {
+  nlohmann::ordered_json p;
+  p["recovery"] = {{"mean", s.recovery_mean}, {"se", s.recovery_se}};
+  nlohmann::json firsts = nlohmann::json::array(), costs = nlohmann::json::array();
+  for (size_t i = 0; i < s.first_recovery.size(); ++i) {
+    firsts.push_back(s.first_recovery[i] >= 0 ? nlohmann::json(s.first_recovery[i]) : nlohmann::json(nullptr));
+    costs.push_back(s.first_recovery[i] >= 0 ? nlohmann::json(s.cost_to_recovery_s[i]) : nlohmann::json(nullptr));
+  }
+  nlohmann::json m = stat_json(s.measurements_to_recovery);
+  m["recovered_trials"] = s.recovered_trials;
+  m["per_trial"] = firsts;
+  nlohmann::json c = stat_json(s.cost_to_recovery);
+  c["recovered_trials"] = s.recovered_trials;
+  c["per_trial"] = costs;
+  p["measurements_to_recovery"] = m;
+  p["cost_to_recovery_s"] = c;
+  p["censored_measurements"] = stat_json(s.censored_measurements);
+  p["censored_cost_s"] = stat_json(s.censored_cost);
+  p["recovery_auc"] = stat_json(s.auc);
+  if (!s.paired.reference.empty())
+    p["paired"] = {{"reference", s.paired.reference},
+                   {"censored_measurements", stat_json(s.paired.measurements)},
+                   {"censored_cost_s", stat_json(s.paired.cost_s)},
+                   {"recovery_auc", stat_json(s.paired.auc)}};
+  p["decision_time_s"] = {{"mean", s.decision_mean_s}, {"p95", s.decision_p95_s}, {"count", s.decisions}};
+  p["trials"] = trials_json(s.trials);
+  return p;
+}
+
+}  // namespace
+
+void write_evaluation(const Config& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
+                      const ShardInfo& shard) {
+  make_dirs(dir);
+  nlohmann::ordered_json j;
+  j["schema"] = "cdas.evaluate/2";
+  j["config"] = nlohmann::json::parse(config.to_json());
+  j["trials"] = summaries.empty() ? 0 : static_cast<int>(summaries.front().trials.size());
+  j["max_measurements"] = config.eval.max_measurements;
+  j["reference"] = config.eval.reference;
+  j["shard"] = {{"index", shard.index}, {"count", shard.count}, {"first_trial", shard.first_trial},
+                {"trials", shard.trials}};
+  j["policy_order"] = config.eval.policies;
+  nlohmann::ordered_json pols = nlohmann::ordered_json::object();
+  std::ostringstream csv;
+  csv << "policy,T,recovery_mean,recovery_se\n";
+  for (const auto& s : summaries) {
+    pols[s.policy] = policy_json(s);
+    for (size_t T = 0; T < s.recovery_mean.size(); ++T)
+      csv << s.policy << "," << T << "," << s.recovery_mean[T] << "," << s.recovery_se[T] << "\n";
+  }
+  j["policies"] = pols;
+  write_file_atomic(dir + "/results.json", j.dump(2) + "\n");
+  write_file_atomic(dir + "/curves.csv", csv.str());
+  write_file_atomic(dir + "/config.yaml", config.to_yaml());
+}
+
+void write_evaluation(const Config& config, const std::vector<PolicySummary>& summaries) {
+  ShardInfo whole;
+  whole.trials = config.eval.trials;
+  write_evaluation(config, summaries, config.eval.out_dir, whole);
+}
+
+std::string summary_table(const Config& config, const std::vector<PolicySummary>& summaries) {
+  std::ostringstream out;
+  const std::string& ref = summaries.empty() || std::none_of(summaries.begin(), summaries.end(), [](const PolicySummary& s) {
+                             return !s.paired.reference.empty();
+                           })
+                               ? std::string()
+                               : config.eval.reference;
+  const int M = config.eval.max_measurements;
+  out << "| policy | recovered | censored measurements (≤ " << M + 1 << ")"
+      << (ref.empty() ? "" : " | Δ vs " + ref) << " | censored cost (s)" << (ref.empty() ? "" : " | Δ cost vs " + ref)
+      << " | recovery AUC | recovery at T=" << M << " | measurements to recovery (recovered only) | decision mean / p95 |\n";
+  out << "|---|---|---|" << (ref.empty() ? "" : "---|") << "---|" << (ref.empty() ? "" : "---|") << "---|---|---|---|\n";
+  auto pm = [](const Stat& s, const char* fmt = "%.2f ± %.2f") {
+    if (s.count == 0) return std::string("-");
+    char buf[64];
+    std::snprintf(buf, sizeof buf, fmt, s.mean, s.se);
+    return std::string(buf);
+  };
+  for (const auto& s : summaries) {
+    const std::string timing = format_seconds(s.decision_mean_s) + " / " + format_seconds(s.decision_p95_s);
+    const bool paired = !s.paired.reference.empty();
+    out << "| " << s.policy << " | " << s.recovered_trials << "/" << s.trials.size() << " | " << pm(s.censored_measurements);
+    if (!ref.empty()) out << " | " << (paired ? pm(s.paired.measurements, "%+.2f ± %.2f") : "(reference)");
+    out << " | " << pm(s.censored_cost, "%.1f ± %.1f");
+    if (!ref.empty()) out << " | " << (paired ? pm(s.paired.cost_s, "%+.1f ± %.1f") : "(reference)");
+    out << " | " << pm(s.auc, "%.3f ± %.3f") << " | "
+        << pm(Stat{s.recovery_mean.empty() ? 0 : s.recovery_mean.back(), s.recovery_se.empty() ? 0 : s.recovery_se.back(),
+                   static_cast<int>(s.trials.size())})
+        << " | " << pm(s.measurements_to_recovery) << " | " << timing << " |\n";
+  }
+  return out.str();
+}
+
+namespace {
+
+// The config of a shard with what may differ between shards of one evaluation blanked.
+std::string shard_identity(Config c) {
+  c.eval.out_dir = "-";
+  c.threads = 0;
+  return c.to_yaml();
+}
+
+}  // namespace
+
+MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+  if (shard_dirs.empty()) throw std::runtime_error("merge-eval: no shard folders given");
+  MergedEvaluation merged;
+  std::string identity;
+  std::map<int, std::pair<std::string, ShardInfo>> by_first;
+  std::map<std::string, std::vector<TrialRecord>> per_policy;
+  int count = -1;
+  for (const auto& dir : shard_dirs) {
+    const std::string path = dir + "/results.json";
+    if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no such file (expected a shard's results)");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(read_file(path));
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(path + ": not valid JSON (" + std::string(e.what()) + ")");
+    }
+    if (j.value("schema", "") != "cdas.evaluate/2")
+      throw std::runtime_error(path + ": key 'schema': expected 'cdas.evaluate/2', got '" + j.value("schema", "") + "'");
+    const Config c = load_config(dir + "/config.yaml");
+    const std::string id = shard_identity(c);
+    if (identity.empty()) {
+      identity = id;
+      merged.config = c;
+    } else if (id != identity) {
+      throw std::runtime_error(dir + "/config.yaml: differs from " + shard_dirs.front() +
+                               "/config.yaml (shards of one evaluation share every key but eval.out_dir and threads)");
+    }
+    ShardInfo s;
+    try {
+      const auto& sj = j.at("shard");
+      s.index = sj.at("index").get<int>();
+      s.count = sj.at("count").get<int>();
+      s.first_trial = sj.at("first_trial").get<int>();
+      s.trials = sj.at("trials").get<int>();
+      if (count >= 0 && s.count != count)
+        throw std::runtime_error(path + ": key 'shard.count' is " + std::to_string(s.count) + ", other shards have " +
+                                 std::to_string(count));
+      count = s.count;
+      if (!by_first.emplace(s.first_trial, std::make_pair(dir, s)).second)
+        throw std::runtime_error(path + ": shard " + std::to_string(s.index) + " of " + std::to_string(s.count) +
+                                 " given twice (also " + by_first[s.first_trial].first + ")");
+      for (const auto& name : c.eval.policies) {
+        auto records = trials_from_json(j.at("policies").at(name).at("trials"), path);
+        if (static_cast<int>(records.size()) != s.trials)
+          throw std::runtime_error(path + ": policy '" + name + "' holds " + std::to_string(records.size()) +
+                                   " trials, the shard " + std::to_string(s.trials));
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(path + ": missing or malformed field (" + std::string(e.what()) + ")");
+    }
+  }
+  int expect = 0;
+  for (const auto& [first, entry] : by_first) {
+    if (first != expect)
+      throw std::runtime_error("merge-eval: trials " + std::to_string(expect) + ".." + std::to_string(first - 1) +
+                               " are in no shard given");
+    expect = first + entry.second.trials;
+    const nlohmann::json j = nlohmann::json::parse(read_file(entry.first + "/results.json"));
+    for (const auto& name : merged.config.eval.policies) {
+      auto records = trials_from_json(j["policies"][name]["trials"], entry.first);
+      auto& all = per_policy[name];
+      all.insert(all.end(), std::make_move_iterator(records.begin()), std::make_move_iterator(records.end()));
+    }
+  }
+  if (expect != merged.config.eval.trials)
+    throw std::runtime_error("merge-eval: the shards hold trials 0.." + std::to_string(expect - 1) + " of " +
+                             std::to_string(merged.config.eval.trials) + " (eval.trials)");
+  for (const auto& name : merged.config.eval.policies)
+    merged.summaries.push_back(summarize_policy(name, std::move(per_policy[name])));
+  pair_against(merged.summaries, merged.config.eval.reference);
+  merged.config.eval.out_dir = out_dir;
+  write_evaluation(merged.config, merged.summaries);
+  return merged;
+}
+
+}  // namespace cdas

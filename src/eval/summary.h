@@ -1,0 +1,96 @@
+// Summaries of evaluation trials: the recovery curve, the censored metrics that count every
+// trial, paired differences against a reference policy, and the results files. A summary is a
+// pure function of its per-trial records, so shards of an evaluation merge into the same
+// results as one run.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+
+namespace cdas {
+
+struct Stat {
+  double mean = 0;
+  double se = 0;   // standard error of the mean (sample sd / sqrt(count)); 0 when count < 2
+  int count = 0;
+};
+
+Stat mean_and_se(const std::vector<double>& values);
+
+// What one trial of one policy leaves behind.
+struct TrialRecord {
+  int trial = 0;                        // global trial index (seeds derive from it)
+  std::vector<std::uint8_t> recovered;  // index T = 0..max_measurements
+  int first_recovery = -1;              // smallest T with recovery, or -1
+  double cost_to_recovery_s = -1;       // team cost at first_recovery, or -1
+  double cost_at_end_s = 0;             // team cost of all max_measurements measurements
+  std::vector<double> decision_s;       // wall time of every decision
+};
+
+// The censored metrics of one trial: every trial counts. A trial that never recovers is charged
+// max_measurements + 1 measurements and the cost it spent by the last one.
+double censored_measurements(const TrialRecord& r);
+double censored_cost_s(const TrialRecord& r);
+// Area under the recovery curve: the fraction of T = 1..max_measurements at which the trial's
+// pooled estimate was a full recovery (1 for recovery at the first look that stays).
+double recovery_auc(const TrialRecord& r);
+
+// Paired differences policy - reference over the same trials.
+struct PairedDelta {
+  std::string reference;  // empty when there is none
+  Stat measurements, cost_s, auc;
+};
+
+struct PolicySummary {
+  std::string policy;
+  std::vector<TrialRecord> trials;         // in trial order
+  std::vector<double> recovery_mean;       // index T = 0..max_measurements
+  std::vector<double> recovery_se;
+  std::vector<int> first_recovery;         // per trial; -1 when never recovered
+  std::vector<double> cost_to_recovery_s;  // per trial; -1 when never recovered
+  Stat measurements_to_recovery;           // over the trials that recovered
+  Stat cost_to_recovery;                   // over the trials that recovered
+  Stat censored_measurements;              // over every trial
+  Stat censored_cost;                      // over every trial
+  Stat auc;                                // over every trial
+  PairedDelta paired;                      // against eval.reference; empty reference: none
+  int recovered_trials = 0;
+  double decision_mean_s = 0;
+  double decision_p95_s = 0;
+  long long decisions = 0;
+};
+
+// Every statistic of one policy from its trial records (in trial order).
+PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecord> trials);
+
+// Fills `paired` of every summary against `reference` (skipped when it is empty or not among the
+// summaries). Throws when the summaries do not hold the same trials.
+void pair_against(std::vector<PolicySummary>& summaries, const std::string& reference);
+
+// Where a sharded run writes, and what results.json records of it.
+struct ShardInfo {
+  int index = 0, count = 1;
+  int first_trial = 0, trials = 0;  // this shard's trial range
+};
+
+// Writes results.json, curves.csv and config.yaml to `dir` (atomically).
+void write_evaluation(const Config& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
+                      const ShardInfo& shard);
+void write_evaluation(const Config& config, const std::vector<PolicySummary>& summaries);
+
+// A markdown table of the summaries, for the terminal and the README.
+std::string summary_table(const Config& config, const std::vector<PolicySummary>& summaries);
+
+// Reads the results.json of shards (any order), checks that they share their config and cover
+// every trial once, and writes the merged results, curves and config to out_dir. Returns the
+// resolved config and the merged summaries.
+struct MergedEvaluation {
+  Config config;
+  std::vector<PolicySummary> summaries;
+};
+MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+
+}  // namespace cdas
