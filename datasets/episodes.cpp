@@ -1,6 +1,7 @@
 #include "datasets/episodes.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -150,6 +151,62 @@ void EpisodeWriter::commit() {
   impl_->path.commit();
 }
 
+namespace {
+
+// Every index a reader uses to address a table or the grid, and every value a trainer learns
+// from, checked once on open: a crafted file fails here with the dataset and place named,
+// instead of reading out of bounds or training on NaN later.
+template <class Bad>
+void check_contents(const EpisodeFile& ef, const ActionTable& actions, Bad bad) {
+  const EpisodeShape& s = ef.shape();
+  const EpisodeRecord& d = ef.all();
+  const std::int64_t n = s.cells();
+  const int agents = std::max(1, ef.info().agents);
+  auto at = [&](const char* name, size_t flat, size_t per_episode) {
+    return "dataset '" + std::string(name) + "' at episode " + std::to_string(flat / per_episode) + ", index " +
+           std::to_string(flat % per_episode);
+  };
+  const size_t T = static_cast<size_t>(s.steps);
+  for (size_t k = 0; k < d.action.size() / 4; ++k) {
+    const int id = d.action[k * 4 + 3];
+    if (id < 0 || id >= actions.size())
+      throw bad(at("action", k, T) + ": action id " + std::to_string(id) + ", expected 0.." +
+                std::to_string(actions.size() - 1));
+    const auto& act = actions.action(id);
+    if (d.action[k * 4] != actions.grid().row(act.cell) || d.action[k * 4 + 1] != actions.grid().col(act.cell) ||
+        d.action[k * 4 + 2] != act.dir)
+      throw bad(at("action", k, T) + ": row, col, dir do not match action id " + std::to_string(id));
+  }
+  for (size_t k = 0; k < d.agent.size(); ++k)
+    if (d.agent[k] < 0 || d.agent[k] >= agents)
+      throw bad(at("agent", k, T) + ": agent " + std::to_string(d.agent[k]) + ", expected 0.." + std::to_string(agents - 1));
+  for (size_t k = 0; k < d.position.size(); ++k)
+    if (d.position[k] < 0 || d.position[k] >= n)
+      throw bad(at("position", k, T + 1) + ": cell " + std::to_string(d.position[k]) + ", expected 0.." + std::to_string(n - 1));
+  for (size_t k = 0; k < d.cells.size(); ++k)
+    if (d.cells[k] < -1 || d.cells[k] >= n)
+      throw bad(at("cells", k, T * size_t(s.max_cells)) + ": cell " + std::to_string(d.cells[k]) + ", expected -1.." +
+                std::to_string(n - 1));
+  for (size_t k = 0; k < d.targets.size(); ++k)
+    if (d.targets[k] < 0 || d.targets[k] >= n)
+      throw bad(at("targets", k, size_t(s.targets)) + ": cell " + std::to_string(d.targets[k]) + ", expected 0.." +
+                std::to_string(n - 1));
+  auto finite = [&](const char* name, const auto& v, size_t per_episode, bool nonnegative) {
+    for (size_t k = 0; k < v.size(); ++k)
+      if (!std::isfinite(static_cast<double>(v[k])) || (nonnegative && v[k] < 0))
+        throw bad(at(name, k, per_episode) + ": value " + std::to_string(static_cast<double>(v[k])) + ", expected a finite" +
+                  (nonnegative ? " non-negative" : "") + " number");
+  };
+  finite("reward", d.reward, T, false);
+  finite("mean", d.mean, (T + 1) * size_t(n), false);
+  finite("var", d.var, (T + 1) * size_t(n), true);
+  finite("obs", d.obs, T * size_t(s.max_cells), false);
+  finite("travel_s", d.travel_s, T, true);
+  finite("sensing_s", d.sensing_s, T, true);
+}
+
+}  // namespace
+
 EpisodeFile EpisodeFile::open(const std::string& path) {
   EpisodeFile ef;
   ef.path_ = path;
@@ -181,8 +238,9 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
   i.label_samples = static_cast<int>(f.attr_int("label_samples"));
   i.label_sampler = f.attr_string("label_sampler");
   i.policy = f.attr_string("policy");
-  if (i.shape.rows < 1 || i.shape.cols < 1 || i.shape.steps < 1 || i.shape.max_cells < 1)
-    throw bad("invalid shape attributes");
+  if (i.shape.rows < 1 || i.shape.cols < 1 || i.shape.steps < 1 || i.shape.max_cells < 1 || i.agents < 1 ||
+      i.shape.targets < 1 || i.shape.rows > 1024 || i.shape.cols > 1024)
+    throw bad("invalid shape attributes (grid_rows, grid_cols, steps, max_cells, agents, targets_k)");
   const ActionTable actions(Grid{i.shape.rows, i.shape.cols}, i.fov_depth);
   if (actions.max_cells() != i.shape.max_cells) throw bad("max_cells does not match the grid and fov_depth");
   const h5::Dims adims = f.dims("action_table");
@@ -209,6 +267,7 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     v = f.read_all<T>(name);
   });
+  check_contents(ef, actions, bad);
   return ef;
 }
 

@@ -45,14 +45,18 @@ File File::create(const std::string& path) {
   return f;
 }
 
-File File::open_read(const std::string& path) {
+File File::open_read(const std::string& path) { return open_existing(path, H5F_ACC_RDONLY); }
+
+File File::open_write(const std::string& path) { return open_existing(path, H5F_ACC_RDWR); }
+
+File File::open_existing(const std::string& path, unsigned flags) {
   quiet();
   File f;
   f.path_ = path;
   f.open_ = std::make_shared<std::map<std::string, Handle>>();
   if (!std::filesystem::exists(path)) f.fail("no such file");
   if (H5Fis_hdf5(path.c_str()) <= 0) f.fail("not an HDF5 file (corrupt or truncated)");
-  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t id = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
   if (id < 0) f.fail("cannot be opened: the file is truncated or corrupt");
   f.file_ = Handle(id, H5Fclose);
   return f;

@@ -59,6 +59,7 @@ class File {
  public:
   static File create(const std::string& path);  // truncates
   static File open_read(const std::string& path);
+  static File open_write(const std::string& path);  // an existing file, to change in place
   const std::string& path() const { return path_; }
   hid_t id() const { return file_.id(); }
 
@@ -102,6 +103,7 @@ class File {
  private:
   void create_dataset_raw(const std::string& name, const Dims& dims, hid_t type, int deflate);
   void write_rows_raw(const std::string& name, hsize_t first, hsize_t rows, hid_t type, const void* data);
+  static File open_existing(const std::string& path, unsigned flags);
   void read_rows_raw(const std::string& name, hsize_t first, hsize_t rows, hid_t type, void* data) const;
   [[noreturn]] void fail(const std::string& what) const;
   hid_t dataset(const std::string& name) const;  // opened once and kept: the chunk cache survives

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/rng.h"
+#include "sim/actions.h"
 #include "sim/grid.h"
 
 namespace cdas {
@@ -44,10 +45,6 @@ WindowIndex::WindowIndex(std::shared_ptr<const EpisodeFile> file, std::vector<st
   if (o.horizon < 1 || o.horizon > s.steps)
     throw std::invalid_argument("windows.horizon = " + std::to_string(o.horizon) + " must be in [1, " +
                                 std::to_string(s.steps) + "], the steps per episode of '" + file_->path() + "'");
-  for (std::int64_t e : episodes) {
-    if (e < 0 || e >= file_->episodes()) throw std::out_of_range("episode index " + std::to_string(e));
-    for (int t = 0; t + o.horizon <= s.steps; ++t) starts_.push_back({e, t});
-  }
   const ActionTable actions(Grid{s.rows, s.cols}, file_->info().fov_depth);
   for (int a = 0; a < actions.size(); ++a) {
     std::vector<float> m = actions.mask(a);
@@ -55,11 +52,30 @@ WindowIndex::WindowIndex(std::shared_ptr<const EpisodeFile> file, std::vector<st
     masks_.push_back(std::move(m));
     action_cell_.push_back(actions.action(a).cell);
   }
+  const int agents = std::max(1, file_->info().agents);
+  for (std::int64_t e : episodes) {
+    if (e < 0 || e >= file_->episodes()) throw std::out_of_range("episode index " + std::to_string(e));
+    std::vector<StepList> per_agent(static_cast<size_t>(agents), StepList{e, {}});
+    for (int t = 0; t < s.steps; ++t) {
+      const int agent = agents == 1 ? 0 : file_->all().agent[static_cast<size_t>(e) * size_t(s.steps) + size_t(t)];
+      per_agent[static_cast<size_t>(agent)].steps.push_back(t);
+    }
+    for (auto& list : per_agent) {
+      const int count = static_cast<int>(list.steps.size());
+      if (count < o.horizon) continue;
+      lists_.push_back(std::move(list));
+      for (int k = 0; k + o.horizon <= count; ++k) starts_.push_back({lists_.size() - 1, k});
+    }
+  }
 }
 
 PlanWindow WindowIndex::window(std::size_t i, bool with_states) const {
   const EpisodeShape& s = file_->shape();
-  const auto [e, t] = starts_.at(i);
+  const auto [list_index, offset] = starts_.at(i);
+  const StepList& list = lists_[list_index];
+  const std::int64_t e = list.episode;
+  const int t = list.steps[static_cast<size_t>(offset)];
+  auto step_at = [&](int h) { return list.steps[static_cast<size_t>(offset + h)]; };
   const int H = opt_.horizon;
   const std::int64_t n = s.cells();
   const Grid grid{s.rows, s.cols};
@@ -75,7 +91,7 @@ PlanWindow WindowIndex::window(std::size_t i, bool with_states) const {
   double ret = 0, discount = 1, distance = 0;
   int prev_cell = -1;
   for (int h = 0; h < H; ++h) {
-    const size_t step = static_cast<size_t>(e) * size_t(s.steps) + size_t(t + h);
+    const size_t step = static_cast<size_t>(e) * size_t(s.steps) + size_t(step_at(h));
     const int id = all.action[step * 4 + 3];
     const auto& m = masks_[static_cast<size_t>(id)];
     std::copy(m.begin(), m.end(), plan + h * n);
@@ -95,7 +111,7 @@ PlanWindow WindowIndex::window(std::size_t i, bool with_states) const {
   w.position = torch::tensor(static_cast<std::int64_t>(position));
   if (with_states) {
     w.states = torch::empty({H, 2, s.rows, s.cols}, torch::kFloat32);
-    for (int h = 0; h < H; ++h) w.states[h].copy_(episode_state(*file_, e, t + h));
+    for (int h = 0; h < H; ++h) w.states[h].copy_(episode_state(*file_, e, step_at(h)));
   }
   return w;
 }
@@ -129,8 +145,10 @@ PlanWindow WindowIndex::batch(const std::vector<std::size_t>& indices, bool with
 
 Transitions::Transitions(std::shared_ptr<const EpisodeFile> file, std::vector<std::int64_t> episodes)
     : file_(std::move(file)) {
-  for (std::int64_t e : episodes)
+  for (std::int64_t e : episodes) {
+    if (e < 0 || e >= file_->episodes()) throw std::out_of_range("episode index " + std::to_string(e));
     for (int t = 0; t < file_->shape().steps; ++t) items_.push_back({e, t});
+  }
 }
 
 Transition Transitions::get(size_t i) {

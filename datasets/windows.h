@@ -1,5 +1,7 @@
 // Training datasets cut from an episode file (torch::data datasets). Every window of length H
-// of every selected episode, t in {0 .. T-H}:
+// of every selected episode, t in {0 .. T-H}, along one agent's own actions: with J agents the
+// team's measurements interleave, and a window follows the acting agent's next H actions (its
+// belief, position and rewards are recorded per acting agent). With J = 1 that is steps t..t+H-1.
 //   PlanWindows:        state s_t [2,R,C] (mean; var), plan [H,R,C] in {-1,+1} (the action masks),
 //                       rewards [H], return R_t = sum_h gamma^h r_{t+h}, distance (cells travelled
 //                       between consecutive plan actions), first_leg (from the agent's cell to
@@ -41,8 +43,9 @@ class WindowIndex {
   std::size_t size() const { return starts_.size(); }
   const EpisodeFile& file() const { return *file_; }
   const WindowOptions& options() const { return opt_; }
-  std::int64_t episode_of(std::size_t i) const { return starts_[i].first; }
-  int step_of(std::size_t i) const { return starts_[i].second; }
+  std::int64_t episode_of(std::size_t i) const { return lists_[starts_[i].first].episode; }
+  // The episode step of the window's first action.
+  int step_of(std::size_t i) const { return lists_[starts_[i].first].steps[static_cast<size_t>(starts_[i].second)]; }
   // Fills one window; `with_states` adds the states along the window.
   PlanWindow window(std::size_t i, bool with_states) const;
   // A batch of windows stacked along a new first dimension.
@@ -51,7 +54,13 @@ class WindowIndex {
  private:
   std::shared_ptr<const EpisodeFile> file_;
   WindowOptions opt_;
-  std::vector<std::pair<std::int64_t, int>> starts_;
+  // One list per (episode, agent): the episode steps of that agent's actions, in order.
+  struct StepList {
+    std::int64_t episode;
+    std::vector<int> steps;
+  };
+  std::vector<StepList> lists_;
+  std::vector<std::pair<std::size_t, int>> starts_;  // (list, position in the list)
   std::vector<std::vector<float>> masks_;  // per action id, {-1,+1}
   std::vector<int> action_cell_;
 };

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 
 #include "core/config.h"
@@ -239,6 +240,58 @@ TEST(Episodes, BadFilesGiveClearErrors) {
   }
   e = error_of(dir / "v99.h5");
   EXPECT_NE(e.find("schema version 99"), std::string::npos) << e;
+  fs::remove_all(dir);
+}
+
+TEST(Episodes, CraftedIndicesAndValuesAreRefusedOnOpen) {
+  const fs::path dir = temp_dir("crafted");
+  const auto r = registry();
+  GenerateOptions o;
+  o.progress = false;
+  o.out = (dir / "good.h5").string();
+  generate_episodes(tiny(6), r, o);
+  const EpisodeFile good = EpisodeFile::open(o.out);
+  const int steps = good.shape().steps;
+  auto crafted = [&](const std::string& name, auto change) {
+    const fs::path p = dir / (name + ".h5");
+    fs::copy_file(o.out, p, fs::copy_options::overwrite_existing);
+    auto f = h5::File::open_write(p.string());
+    change(f);
+    f.close();
+    try {
+      EpisodeFile::open(p.string());
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("opened");
+  };
+  // action[..., 3] = -5 on episode 2, step 1 (it made training abort with free(): invalid pointer).
+  std::string e = crafted("action", [&](h5::File& f) {
+    std::vector<std::int32_t> row = f.read_rows<std::int32_t>("action", 2, 1);
+    row[1 * 4 + 3] = -5;
+    f.write_rows("action", 2, 1, row.data());
+  });
+  EXPECT_NE(e.find("action.h5"), std::string::npos) << e;
+  EXPECT_NE(e.find("dataset 'action' at episode 2, index 1: action id -5"), std::string::npos) << e;
+  e = crafted("past", [&](h5::File& f) {
+    std::vector<std::int32_t> row = f.read_rows<std::int32_t>("action", 0, 1);
+    row[3] = 100000;
+    f.write_rows("action", 0, 1, row.data());
+  });
+  EXPECT_NE(e.find("action id 100000"), std::string::npos) << e;
+  e = crafted("reward", [&](h5::File& f) {
+    std::vector<float> row = f.read_rows<float>("reward", 1, 1);
+    row[static_cast<size_t>(steps - 1)] = std::numeric_limits<float>::quiet_NaN();
+    f.write_rows("reward", 1, 1, row.data());
+  });
+  EXPECT_NE(e.find("dataset 'reward' at episode 1"), std::string::npos) << e;
+  EXPECT_NE(e.find("finite"), std::string::npos) << e;
+  e = crafted("position", [&](h5::File& f) {
+    std::vector<std::int32_t> row = f.read_rows<std::int32_t>("position", 0, 1);
+    row[0] = -1;
+    f.write_rows("position", 0, 1, row.data());
+  });
+  EXPECT_NE(e.find("dataset 'position' at episode 0, index 0: cell -1"), std::string::npos) << e;
   fs::remove_all(dir);
 }
 

@@ -10,7 +10,8 @@ using namespace cdas;
 namespace fs = std::filesystem;
 
 namespace {
-std::shared_ptr<const EpisodeFile> small_file(const std::string& name, int rows, int cols, int episodes, int steps) {
+std::shared_ptr<const EpisodeFile> small_file(const std::string& name, int rows, int cols, int episodes, int steps,
+                                              int agents = 1, int k = 1) {
   const fs::path dir = fs::temp_directory_path() / ("cdas_win_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   Config c = parse_config("", "t");
@@ -20,6 +21,8 @@ std::shared_ptr<const EpisodeFile> small_file(const std::string& name, int rows,
   c.data.steps = steps;
   c.data.label_samples = 8;
   c.cost.sensing_s = 3.0;
+  c.team.agents = agents;
+  c.targets.k = k;
   PolicyRegistry r;
   register_search_policies(r);
   GenerateOptions o;
@@ -105,4 +108,40 @@ TEST(Windows, TransitionsAndSplit) {
   EXPECT_EQ(last.done.item<float>(), 1.0f);
   EXPECT_EQ(mid.done.item<float>(), 0.0f);
   EXPECT_TRUE(torch::equal(tr.get(2).next_state, tr.get(3).state));
+}
+
+TEST(Windows, TeamWindowsFollowOneAgentsOwnActions) {
+  auto f = small_file("team", 6, 6, 5, 20, 3, 2);
+  const int H = 3;
+  std::vector<std::int64_t> all{0, 1, 2, 3, 4};
+  auto idx = std::make_shared<const WindowIndex>(f, all, WindowOptions{H, 0.99});
+  const auto& d = f->all();
+  const int T = f->shape().steps;
+  size_t expected = 0;
+  for (int e = 0; e < 5; ++e)
+    for (int j = 0; j < 3; ++j) {
+      int count = 0;
+      for (int t = 0; t < T; ++t) count += d.agent[static_cast<size_t>(e * T + t)] == j;
+      expected += static_cast<size_t>(std::max(0, count - H + 1));
+    }
+  EXPECT_EQ(idx->size(), expected);
+  const ActionTable actions(Grid{6, 6}, 3);
+  PlanWindows ds(idx);
+  for (size_t i = 0; i < idx->size(); i += 7) {
+    const std::int64_t e = idx->episode_of(i);
+    const int t = idx->step_of(i);
+    const int agent = d.agent[static_cast<size_t>(e * T + t)];
+    const PlanWindow w = ds.get(i);
+    // The h-th plan action is the agent's h-th action from t on, whatever its teammates did between.
+    int h = 0;
+    for (int u = t; u < T && h < H; ++u) {
+      if (d.agent[static_cast<size_t>(e * T + u)] != agent) continue;
+      EXPECT_EQ(w.actions[h].item<std::int64_t>(), d.action[static_cast<size_t>(e * T + u) * 4 + 3]) << "window " << i;
+      EXPECT_FLOAT_EQ(w.rewards[h].item<float>(), d.reward[static_cast<size_t>(e * T + u)]);
+      ++h;
+    }
+    EXPECT_EQ(h, H);
+    EXPECT_EQ(w.position.item<std::int64_t>(), d.position[static_cast<size_t>(e * (T + 1) + t)]);
+    EXPECT_TRUE(torch::equal(w.state, episode_state(*f, e, t)));
+  }
 }
