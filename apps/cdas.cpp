@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -58,26 +59,41 @@ cdas::PolicyRegistry make_registry() {
   return registry;
 }
 
-int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_config) {
+void report_evaluation(const cdas::Config& config, const std::vector<cdas::PolicySummary>& summaries,
+                       const std::string& dir) {
+  std::cout << cdas::summary_table(config, summaries);
+  spdlog::info("results in {}/ (results.json, curves.csv, config.yaml)", dir);
+  if (config.eval.plots && cdas::draw_plots(dir, scripts_dir()))
+    spdlog::info("plots: {0}/recovery.png, {0}/cost.png", dir);
+}
+
+int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_config, const std::string& shard) {
   const cdas::Config config = cdas::load_config(o.config_path, o.overrides);
   if (print_config) std::cout << config.to_string();
-  spdlog::info("evaluate: {} on {}x{} grid, sigma {}, k {}, J {}, {} trials x {} measurements, {} threads",
-               [&] {
-                 std::string s;
-                 for (const auto& p : config.eval.policies) s += (s.empty() ? "" : ",") + p;
-                 return s;
-               }(),
-               config.grid.rows, config.grid.cols, config.sensing.sigma, config.targets.k, config.team.agents,
-               config.eval.trials, config.eval.max_measurements, config.resolved_threads());
-  const auto registry = make_registry();
   cdas::EvaluateOptions options;
   options.trace_path = trace;
+  if (!shard.empty()) cdas::parse_shard(shard, options.shard_index, options.shard_count);
+  const cdas::ShardInfo part = cdas::shard_trials(config.eval.trials, options.shard_index, options.shard_count);
+  std::string policies;
+  for (const auto& p : config.eval.policies) policies += (policies.empty() ? "" : ",") + p;
+  spdlog::info("evaluate: {} on {}x{} grid, sigma {}, k {}, J {}, trials {}..{} of {} x {} measurements, {} threads",
+               policies, config.grid.rows, config.grid.cols, config.sensing.sigma, config.targets.k,
+               config.team.agents, part.first_trial, part.first_trial + part.trials - 1, config.eval.trials,
+               config.eval.max_measurements, config.resolved_threads());
+  const auto registry = make_registry();
   const auto summaries = cdas::evaluate_policies(config, registry, options);
-  cdas::write_evaluation(config, summaries);
-  std::cout << cdas::summary_table(config, summaries);
-  spdlog::info("results in {}/ (results.json, curves.csv, config.yaml)", config.eval.out_dir);
-  if (config.eval.plots && cdas::draw_plots(config.eval.out_dir, scripts_dir()))
-    spdlog::info("plots: {0}/recovery.png, {0}/cost.png", config.eval.out_dir);
+  const std::string dir = part.count == 1 ? config.eval.out_dir
+                                          : config.eval.out_dir + "/shard" + std::to_string(part.index) + "of" +
+                                                std::to_string(part.count);
+  cdas::write_evaluation(config, summaries, dir, part);
+  report_evaluation(config, summaries, dir);
+  return 0;
+}
+
+int run_merge_eval(const std::vector<std::string>& dirs, const std::string& out) {
+  const auto merged = cdas::merge_evaluations(dirs, out);
+  spdlog::info("merged {} shards ({} trials)", dirs.size(), merged.config.eval.trials);
+  report_evaluation(merged.config, merged.summaries, out);
   return 0;
 }
 
@@ -118,13 +134,14 @@ int run_generate(const CommonOptions& o, const std::string& shard, const std::st
   return 0;
 }
 
-int run_train(const CommonOptions& o, bool resume, long long stop_after) {
+int run_train(const CommonOptions& o, bool resume, bool overwrite, long long stop_after) {
   const cdas::Config config = cdas::load_config(o.config_path, o.overrides);
   spdlog::info("train {} on {} -> {}: {} steps, batch {}, lr {}, {} threads, device {}", config.train.model,
                config.train.data, config.train.out, config.train.steps, config.train.batch, config.train.lr,
                config.resolved_threads(), config.device);
   cdas::TrainOptions options;
   options.resume = resume;
+  options.overwrite = overwrite;
   options.stop_after = stop_after;
   const auto s = cdas::train_model(config, options);
   spdlog::info("{} parameters, {:.2f} MFLOP forward per sample; {} train / {} validation windows", s.parameters,
@@ -147,6 +164,11 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
 int run_export(const std::string& checkpoint, const std::string& out) {
   cdas::export_bundle(checkpoint, out);
   const double err = cdas::bundle_reference_error(out);
+  if (!std::isfinite(err) || err > 1e-4) {
+    spdlog::error("export: the reloaded bundle {} does not reproduce its reference output (max error {}); do not use it",
+                  out, err);
+    return 1;
+  }
   spdlog::info("exported {} to {} (model.json, model.safetensors, tables.safetensors, reference.safetensors); "
                "reloaded, reference output reproduced to {:.2g}",
                checkpoint, out, err);
@@ -175,7 +197,7 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-std::vector<int> split_ints(const std::string& s, const std::string& option) {
+std::vector<int> split_ints(const std::string& s, const std::string& option, int hi = 1 << 30) {
   std::vector<int> out;
   for (const auto& item : split_list(s)) {
     size_t used = 0;
@@ -185,8 +207,9 @@ std::vector<int> split_ints(const std::string& s, const std::string& option) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != item.size() || v < 1)
-      throw cdas::ConfigError(option + ": expected comma-separated positive integers, got '" + item + "'");
+    if (used != item.size() || v < 1 || v > hi)
+      throw cdas::ConfigError(option + ": expected comma-separated integers in [1, " + std::to_string(hi) + "], got '" +
+                              item + "'");
     out.push_back(v);
   }
   return out;
@@ -200,10 +223,11 @@ int run_bench(const BenchArgs& a) {
   o.tests = split_list(a.tests);
   o.policies = split_list(a.policies);
   o.grids = split_list(a.grids);
-  o.samples = split_ints(a.samples, "--samples");
+  if (o.grids.empty()) throw cdas::ConfigError("--grid '" + a.grids + "': no grid given; expected ROWSxCOLS[,ROWSxCOLS...]");
+  o.samples = split_ints(a.samples, "--samples", 1000000);
   o.steps = split_ints(a.steps, "--steps");
   o.rollouts = split_ints(a.rollouts, "--rollouts");
-  o.threads = split_ints(a.threads, "--threads");
+  o.threads = split_ints(a.threads, "--threads", 256);
   o.reps = a.reps;
   o.warmup = a.no_warmup ? 0 : 1;
   o.checkpoints = a.checkpoints;
@@ -246,6 +270,17 @@ int main(int argc, char** argv) {
   evaluate->add_option("--trace", trace,
                        "write one JSON line per executed action (FILE.<policy>.jsonl when several policies)");
   evaluate->add_flag("--print-config", print_config, "print the resolved config before running");
+  std::string eval_shard;
+  evaluate->add_option("--shard", eval_shard,
+                       "run the i-th of N contiguous parts of the trials, as i/N, into eval.out_dir/shard<i>of<N>");
+
+  std::vector<std::string> merge_eval_inputs;
+  std::string merge_eval_out;
+  auto* merge_eval = app.add_subcommand("merge-eval", "join the shards of an evaluation into one results folder");
+  merge_eval->add_option("shards", merge_eval_inputs, "shard folders (each with results.json and config.yaml)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  merge_eval->add_option("-o,--out", merge_eval_out, "output folder")->required();
 
   CommonOptions gen_opts;
   std::string shard, gen_out;
@@ -266,6 +301,8 @@ int main(int argc, char** argv) {
   auto* train = app.add_subcommand("train", "train a model family (train.model: trajectory | return | distance | iql | diffuser | diffuser_value)");
   add_common(train, train_opts);
   train->add_flag("--resume", resume, "continue from train.out/checkpoint.pt");
+  bool overwrite = false;
+  train->add_flag("--overwrite", overwrite, "start again over an existing checkpoint in train.out");
   train->add_option("--stop-after", stop_after, "stop at this step (with a checkpoint), keeping the schedule of train.steps");
 
   std::string export_ckpt, export_out;
@@ -283,7 +320,7 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bench_args.steps, "planner sampling steps (default: 32)");
   bench->add_option("--rollouts", bench_args.rollouts, "CAST rollouts (default: the paper's per grid)");
   bench->add_option("-t,--threads", bench_args.threads, "thread counts (default: all cores)");
-  bench->add_option("-r,--reps", bench_args.reps, "timed repetitions")->capture_default_str()->check(CLI::PositiveNumber);
+  bench->add_option("-r,--reps", bench_args.reps, "timed repetitions")->capture_default_str()->check(CLI::Range(1, 100000));
   bench->add_flag("--no-warmup", bench_args.no_warmup, "skip the untimed warm-up decision");
   bench->add_option("-o,--output", bench_args.format, "md, csv or json")->capture_default_str();
   bench->add_option("--out", bench_args.out, "also write the report to this file");
@@ -297,7 +334,7 @@ int main(int argc, char** argv) {
       "optimism-bias", "replay one trial of the diffuser policy: generated beliefs against the real ones (PNG + JSON)");
   add_common(bias, explain_opts);
   bias->add_option("--trial", bias_opts.trial, "evaluation trial to replay")->capture_default_str();
-  bias->add_option("--decisions", bias_opts.decisions, "decisions to draw")->capture_default_str()->check(CLI::PositiveNumber);
+  bias->add_option("--decisions", bias_opts.decisions, "decisions to draw")->capture_default_str()->check(CLI::Range(1, 100000));
   bias->add_option("--out", bias_opts.out_dir, "output folder (default: eval.out_dir)");
 
   CommonOptions coverage_opts;
@@ -313,7 +350,7 @@ int main(int argc, char** argv) {
   add_common(show, show_opts);
 
   // -v/-q are accepted before or after the subcommand.
-  for (auto* sub : {evaluate, show, policies, generate, merge, train, exporter, bench, bias, coverage}) {
+  for (auto* sub : {evaluate, merge_eval, show, policies, generate, merge, train, exporter, bench, bias, coverage}) {
     sub->add_flag("-v,--verbose", verbose, "more log output");
     sub->add_flag("-q,--quiet", quiet, "only warnings and errors");
   }
@@ -325,10 +362,11 @@ int main(int argc, char** argv) {
   }
   cdas::init_logging(quiet ? -1 : verbose);
   try {
-    if (*evaluate) return run_evaluate(eval_opts, trace, print_config);
+    if (*evaluate) return run_evaluate(eval_opts, trace, print_config, eval_shard);
+    if (*merge_eval) return run_merge_eval(merge_eval_inputs, merge_eval_out);
     if (*generate) return run_generate(gen_opts, shard, gen_out);
     if (*merge) return run_merge(merge_inputs, merge_out);
-    if (*train) return run_train(train_opts, resume, stop_after);
+    if (*train) return run_train(train_opts, resume, overwrite, stop_after);
     if (*bench) {
 #ifdef CDAS_WITH_TORCH
       return run_bench(bench_args);

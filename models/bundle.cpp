@@ -80,12 +80,36 @@ torch::Tensor run(const PlanModel& m, const Reference& r) {
 
 }  // namespace
 
+// A bundle file as written by write_bundle: it must carry its data hash (which
+// read_safetensors then checks), so a file whose hash was stripped is not taken on trust.
+SafetensorsFile read_bundle_file(const std::string& dir, const std::string& name) {
+  const std::string path = (fs::path(dir) / name).string();
+  SafetensorsFile f = read_safetensors(path);
+  if (!f.metadata.count("fnv1a64"))
+    throw std::runtime_error("bundle '" + dir + "': " + name + " has no fnv1a64 hash in its metadata (not written by cdas export, or edited)");
+  return f;
+}
+
 bool is_bundle(const std::string& path) {
   return fs::is_directory(path) && fs::exists(fs::path(path) / "model.json");
 }
 
+void check_bundle_target(const std::string& dir) {
+  const fs::path target(dir);
+  std::error_code ec;
+  if (!fs::exists(target, ec)) return;
+  if (!fs::is_directory(target, ec))
+    throw std::runtime_error("export -o '" + dir + "': is a file, not a folder; give a new folder or an existing bundle");
+  if (is_bundle(dir)) return;  // an earlier export: replaced as a whole
+  if (fs::is_empty(target, ec)) return;
+  throw std::runtime_error("export -o '" + dir + "': the folder exists and is not a bundle (no model.json); "
+                           "nothing was written. Give a new folder or an existing bundle");
+}
+
 void write_bundle(const std::string& dir, const PlanModel& model, const BundleSource& source, std::uint64_t seed) {
   const fs::path target(dir);
+  check_bundle_target(dir);
+  clean_stale_siblings(dir);
   const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
   fs::remove_all(tmp);
   make_dirs(tmp.string());
@@ -126,7 +150,10 @@ void write_bundle(const std::string& dir, const PlanModel& model, const BundleSo
     write_file_atomic((tmp / "model.json").string(), j.dump(2) + "\n");
     // Swap in: the old bundle (if any) is moved aside first, removed only after the new one is in place.
     const fs::path old = target.string() + ".old." + std::to_string(::getpid());
-    if (fs::exists(target)) fs::rename(target, old);
+    if (fs::exists(target)) {
+      if (fs::is_empty(target)) fs::remove(target);
+      else fs::rename(target, old);
+    }
     fs::rename(tmp, target);
     fs::remove_all(old);
   } catch (...) {
@@ -151,12 +178,25 @@ PlanModel load_bundle(const std::string& dir, const std::string& expected_family
     spec = ModelSpec::from_json(j.at("spec").dump());
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error("bundle '" + dir + "': model.json has no valid 'spec' (" + e.what() + ")");
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("bundle '" + dir + "': model.json: " + e.what());
   }
   if (!expected_family.empty() && spec.family != expected_family)
     throw std::runtime_error("bundle '" + dir + "' holds a '" + spec.family + "' model, expected a '" + expected_family +
                              "' model");
   PlanModel model = make_model(spec);
-  const SafetensorsFile w = read_safetensors((d / "model.safetensors").string());
+  const SafetensorsFile w = read_bundle_file(dir, "model.safetensors");
+  {
+    const SafetensorsFile t = read_bundle_file(dir, "tables.safetensors");
+    for (const auto& [name, expected] : tables(spec)) {
+      bool same = false;
+      for (const auto& [other, got] : t.tensors)
+        if (other == name) same = got.sizes() == expected.sizes() && got.scalar_type() == expected.scalar_type() && torch::equal(got, expected);
+      if (!same)
+        throw std::runtime_error("bundle '" + dir + "': tables.safetensors: '" + name +
+                                 "' is missing or differs from the tables of the spec in model.json");
+    }
+  }
   std::map<std::string, const torch::Tensor*> by_name;
   for (const auto& [name, t] : w.tensors) by_name[name] = &t;
   torch::NoGradGuard g;
@@ -167,6 +207,12 @@ PlanModel load_bundle(const std::string& dir, const std::string& expected_family
     if (it->second->sizes() != target.sizes())
       throw std::runtime_error("bundle '" + dir + "': tensor '" + name + "' has shape " + shape_string(it->second->sizes()) +
                                ", the model expects " + shape_string(target.sizes()));
+    if (it->second->scalar_type() != target.scalar_type())
+      throw std::runtime_error("bundle '" + dir + "': tensor '" + name + "' has dtype " +
+                               std::string(c10::toString(it->second->scalar_type())) + ", the model expects " +
+                               std::string(c10::toString(target.scalar_type())));
+    if (it->second->is_floating_point() && !torch::isfinite(*it->second).all().item<bool>())
+      throw std::runtime_error("bundle '" + dir + "': tensor '" + name + "' holds NaN or Inf");
     target.copy_(*it->second);
     by_name.erase(it);
   }
@@ -180,7 +226,7 @@ PlanModel load_bundle(const std::string& dir, const std::string& expected_family
 
 double bundle_reference_error(const std::string& dir) {
   const PlanModel m = load_bundle(dir, "");
-  const SafetensorsFile r = read_safetensors((fs::path(dir) / "reference.safetensors").string());
+  const SafetensorsFile r = read_bundle_file(dir, "reference.safetensors");
   const Reference in{r.at("state"), r.at("plan"), r.at("step")};
   const auto out = run(m, in);
   const auto& expected = r.at("output");

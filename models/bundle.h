@@ -27,6 +27,9 @@ void write_bundle(const std::string& dir, const PlanModel& model, const BundleSo
                   std::uint64_t reference_seed = 0);
 
 bool is_bundle(const std::string& path);
+// Refuses an export target that is a file or a non-empty folder that is not a bundle (throws
+// naming it); a missing folder, an empty one or an earlier bundle is fine.
+void check_bundle_target(const std::string& dir);
 
 // Rebuilds the model from model.json and loads model.safetensors, frozen for inference. Throws
 // std::runtime_error naming the bundle for a corrupt file, another family, or a tensor whose

@@ -62,7 +62,52 @@ ModelSpec ModelSpec::from_json(const std::string& text) {
   s.gat.dim = j.at("gat").at("dim");
   s.gat.heads = j.at("gat").at("heads");
   s.gat.layers = j.at("gat").at("layers");
+  s.check();
   return s;
+}
+
+void ModelSpec::check() const {
+  auto in = [](const std::string& key, long long v, long long lo, long long hi) {
+    if (v < lo || v > hi)
+      throw std::invalid_argument("spec key '" + key + "': expected an integer in [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "], got " + std::to_string(v));
+  };
+  auto one_of = [](const std::string& key, const std::string& v, std::initializer_list<const char*> allowed) {
+    std::string list;
+    for (const char* a : allowed) {
+      if (v == a) return;
+      list += (list.empty() ? "" : ", ") + std::string(a);
+    }
+    throw std::invalid_argument("spec key '" + key + "': expected one of " + list + ", got '" + v + "'");
+  };
+  one_of("family", family, {"trajectory", "return", "distance", "iql", "diffuser", "diffuser_value"});
+  one_of("arch", arch, {"unet", "gat", "mlp"});
+  one_of("prediction", prediction, {"x0", "epsilon"});
+  one_of("schedule", schedule, {"cosine", "linear"});
+  in("horizon", horizon, 1, 256);
+  in("rows", rows, 1, 1024);
+  in("cols", cols, 1, 1024);
+  in("fov_depth", fov_depth, 1, 64);
+  if (!(sigma >= 1e-4 && sigma <= 10.0))
+    throw std::invalid_argument("spec key 'sigma': expected a number in [1e-04, 10.0], got " + std::to_string(sigma));
+  in("diffusion_steps", diffusion_steps, 1, 100000);
+  in("actions", actions, 0, 10000000);
+  if (frame_channels != 1 && frame_channels != 3)
+    throw std::invalid_argument("spec key 'frame_channels': expected 1 or 3, got " + std::to_string(frame_channels));
+  in("mlp (layers)", static_cast<long long>(mlp.size()), 0, 16);
+  for (int w : mlp) in("mlp", w, 1, 65536);
+  in("unet.width", unet.width, 1, 4096);
+  in("unet.multipliers (levels)", static_cast<long long>(unet.multipliers.size()), 1, 8);
+  for (int m : unet.multipliers) in("unet.multipliers", m, 1, 64);
+  in("unet.time_dim", unet.time_dim, 1, 4096);
+  in("unet.state_dim", unet.state_dim, 1, 4096);
+  in("unet.groups", unet.groups, 1, 4096);
+  in("gat.dim", gat.dim, 1, 4096);
+  in("gat.heads", gat.heads, 1, 64);
+  in("gat.layers", gat.layers, 1, 64);
+  if (gat.dim % gat.heads != 0)
+    throw std::invalid_argument("spec key 'gat.dim' (" + std::to_string(gat.dim) + "): must be divisible by 'gat.heads' (" +
+                                std::to_string(gat.heads) + ")");
 }
 
 ModelSpec spec_from_config(const Config& c, int rows, int cols, double sigma) {
@@ -138,6 +183,7 @@ void set_compute_threads(int threads) {
 PlanModel make_model(const ModelSpec& spec) {
   PlanModel m;
   m.spec = spec;
+  spec.check();
   if (spec.family == "trajectory" || spec.family == "diffuser") {
     if (spec.arch != "unet") throw std::invalid_argument("trajectory model: arch must be unet, got '" + spec.arch + "'");
     UNet2d net(unet_options(spec));

@@ -30,7 +30,11 @@ struct ModelSpec {
   GatConfig gat;
 
   std::string to_json() const;
+  // Parses and check()s; throws std::invalid_argument naming the key.
   static ModelSpec from_json(const std::string& text);
+  // Every size within the bounds a model of this project can have, checked before anything is
+  // built: a crafted spec ("gat.heads: 0", "gat.layers: 100000") fails here, naming the key.
+  void check() const;
   bool operator==(const ModelSpec& o) const { return to_json() == o.to_json(); }
 };
 

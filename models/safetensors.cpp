@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -13,7 +15,7 @@ namespace cdas {
 namespace {
 
 std::uint64_t fnv1a64(const char* data, size_t n) {
-  std::uint64_t h = 1469598103934665603ULL;
+  std::uint64_t h = 14695981039346656037ULL;  // the FNV-1a 64-bit offset basis
   for (size_t i = 0; i < n; ++i) {
     h ^= static_cast<unsigned char>(data[i]);
     h *= 1099511628211ULL;
@@ -149,6 +151,31 @@ SafetensorsFile decode_safetensors(const std::string& bytes, const std::string& 
   return f;
 }
 
-SafetensorsFile read_safetensors(const std::string& path) { return decode_safetensors(read_file(path), path); }
+SafetensorsFile read_safetensors(const std::string& path, std::uint64_t max_bytes) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot read safetensors file (" + ec.message() + ")");
+  // The size and the header are checked before the data is read, so a huge or crafted file
+  // costs nothing but this check.
+  if (size > max_bytes)
+    throw std::runtime_error(path + ": safetensors file of " + std::to_string(size) + " bytes, more than the " +
+                             std::to_string(max_bytes) + " bytes a model file of this project may have");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read safetensors file");
+  std::string bytes(8, '\0');
+  in.read(bytes.data(), 8);
+  if (in.gcount() == 8) {
+    std::uint64_t n = 0;
+    for (int i = 0; i < 8; ++i) n |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[static_cast<size_t>(i)])) << (8 * i);
+    if (n > size - 8)
+      throw std::runtime_error(path + ": corrupt safetensors file: header length " + std::to_string(n) +
+                               " exceeds the file size " + std::to_string(size));
+  }
+  bytes.resize(static_cast<size_t>(size));
+  if (size > 8) in.read(bytes.data() + 8, static_cast<std::streamsize>(size - 8));
+  if (static_cast<std::uint64_t>(in.gcount()) + 8 != size && size > 8)
+    throw std::runtime_error(path + ": safetensors file changed size while read");
+  return decode_safetensors(bytes, path);
+}
 
 }  // namespace cdas

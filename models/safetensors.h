@@ -5,6 +5,7 @@
 
 #include <torch/torch.h>
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
@@ -30,7 +31,8 @@ void write_safetensors(const std::string& path, const std::vector<std::pair<std:
 
 // Throws std::runtime_error "<path>: corrupt safetensors file: ..." for a truncated file, a bad
 // header, offsets that do not tile the buffer, or a hash mismatch.
-SafetensorsFile read_safetensors(const std::string& path);
+// Refuses a file over max_bytes (default 2 GiB) before reading it.
+SafetensorsFile read_safetensors(const std::string& path, std::uint64_t max_bytes = std::uint64_t(2) << 30);
 SafetensorsFile decode_safetensors(const std::string& bytes, const std::string& source);
 
 }  // namespace cdas

@@ -12,5 +12,5 @@ for cfg in configs/train/*.yaml; do
   setting=$(basename "$data" .h5)
   if [ ! -f "$data" ]; then "$CDAS" generate -q --config "configs/data/$setting.yaml"; fi
   echo "== $name"
-  /usr/bin/time -f "$name: %e s wall" "$CDAS" train --config "$cfg"
+  /usr/bin/time -f "$name: %e s wall" "$CDAS" train --overwrite --config "$cfg"
 done

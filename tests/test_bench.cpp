@@ -68,8 +68,17 @@ TEST(BenchCli, BadArgumentsExitWithTwoAndSayWhich) {
   EXPECT_EQ(run_bench("--grid 8by8", log), 2);
   EXPECT_NE(read_file(log.string()).find("--grid: expected ROWSxCOLS such as 8x8, got '8by8'"), std::string::npos);
   EXPECT_EQ(run_bench("--samples 10,x", log), 2);
-  EXPECT_NE(read_file(log.string()).find("--samples: expected comma-separated positive integers, got 'x'"),
+  EXPECT_NE(read_file(log.string()).find("--samples: expected comma-separated integers in [1, 1000000], got 'x'"),
             std::string::npos);
+  // Bounds: no unbounded allocation, no unbounded thread count, no empty table.
+  EXPECT_EQ(run_bench("--grid 100000x100000", log), 2);
+  EXPECT_NE(read_file(log.string()).find("is too large"), std::string::npos);
+  EXPECT_EQ(run_bench("--threads 100000", log), 2);
+  EXPECT_NE(read_file(log.string()).find("--threads: expected comma-separated integers in [1, 256]"), std::string::npos);
+  EXPECT_EQ(run_bench("--grid ,", log), 2);
+  EXPECT_NE(read_file(log.string()).find("no grid given"), std::string::npos);
+  EXPECT_NE(run_bench("--reps 0", log), 0);
+  EXPECT_NE(read_file(log.string()).find("Value 0 not in range 1 to 100000"), std::string::npos) << read_file(log.string());
   EXPECT_EQ(run_bench("--policies eig,nope --tests decision", log), 2);
   EXPECT_NE(read_file(log.string()).find("no policy 'nope'"), std::string::npos);
   EXPECT_EQ(run_bench("-o xml", log), 2);

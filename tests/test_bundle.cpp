@@ -5,7 +5,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "core/config.h"
 #include "core/files.h"
@@ -120,6 +122,85 @@ TEST(Bundle, CorruptOrMismatchedBundlesSaySo) {
   EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("bundle '" + dir + "'"), std::string::npos);
   write_file_atomic((fs::path(dir) / "model.json").string(), "{not json");
   EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("model.json is not valid JSON"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Safetensors, HashIsFnv1a64) {
+  // The FNV-1a 64-bit hash of no bytes is its offset basis 14695981039346656037; the hash of the
+  // bytes 61 00 00 00 (one little-endian int32 97) computed by the published algorithm.
+  EXPECT_EQ(decode_safetensors(encode_safetensors({}), "f").metadata.at("fnv1a64"), "14695981039346656037");
+  const auto one = decode_safetensors(encode_safetensors({{"x", torch::tensor({97}, torch::kInt32)}}), "f");
+  EXPECT_EQ(one.metadata.at("fnv1a64"), "12430017993500518788");
+}
+
+TEST(Bundle, CraftedSpecsWeightsAndDtypesAreRefused) {
+  const PlanModel m = seeded_model(test_util::tiny_spec("return", "gat", 8, 8, 4));
+  const std::string dir = fresh_dir("crafted");
+  write_bundle(dir, m, BundleSource{});
+  const std::string json_path = (fs::path(dir) / "model.json").string();
+  const std::string good_json = read_file(json_path);
+  for (const auto& [key, value, name] : {std::tuple<const char*, int, const char*>{"heads", 0, "gat.heads"},
+                                         {"layers", 100000, "gat.layers"}}) {
+    auto j = nlohmann::json::parse(good_json);
+    j["spec"]["gat"][key] = value;
+    write_file_atomic(json_path, j.dump());
+    const std::string e = expect_throw([&] { load_model(dir, ""); });
+    EXPECT_NE(e.find("spec key '" + std::string(name) + "'"), std::string::npos) << e;
+  }
+  write_file_atomic(json_path, good_json);
+  const std::string w = (fs::path(dir) / "model.safetensors").string();
+  const SafetensorsFile weights = read_safetensors(w);
+  auto rewrite = [&](const std::function<torch::Tensor(const torch::Tensor&)>& change) {
+    std::vector<std::pair<std::string, torch::Tensor>> ts;
+    for (size_t k = 0; k < weights.tensors.size(); ++k)
+      ts.emplace_back(weights.tensors[k].first, k == 0 ? change(weights.tensors[k].second) : weights.tensors[k].second);
+    write_file_atomic(w, encode_safetensors(ts, {{"format", weights.metadata.at("format")}}));
+  };
+  rewrite([](const torch::Tensor& t) {
+    auto c = t.clone();
+    c.view(-1)[0] = std::numeric_limits<float>::quiet_NaN();
+    return c;
+  });
+  EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("holds NaN or Inf"), std::string::npos);
+  rewrite([](const torch::Tensor& t) { return t.to(torch::kInt32); });  // relabelled F32 -> I32
+  EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("has dtype"), std::string::npos);
+  // Without its hash the file is not taken on trust.
+  std::vector<std::pair<std::string, torch::Tensor>> plain(weights.tensors.begin(), weights.tensors.end());
+  const std::string with_hash = encode_safetensors(plain, {});
+  // Strip the hash: re-encode the header by hand without __metadata__.
+  std::uint64_t n = 0;
+  for (int i = 0; i < 8; ++i) n |= static_cast<std::uint64_t>(static_cast<unsigned char>(with_hash[static_cast<size_t>(i)])) << (8 * i);
+  auto header = nlohmann::ordered_json::parse(with_hash.substr(8, n));
+  header.erase("__metadata__");
+  std::string h = header.dump();
+  h.append((8 - h.size() % 8) % 8, ' ');
+  std::string out(8, '\0');
+  for (int i = 0; i < 8; ++i) out[static_cast<size_t>(i)] = static_cast<char>((h.size() >> (8 * i)) & 0xff);
+  write_file_atomic(w, out + h + with_hash.substr(8 + n));
+  EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("has no fnv1a64 hash"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Bundle, ExportNeverReplacesWhatIsNotABundle) {
+  const PlanModel m = seeded_model(test_util::tiny_spec("distance", "gat", 8, 8, 4));
+  const std::string dir = fresh_dir("target");
+  make_dirs(dir);
+  write_file_atomic(dir + "/notes.txt", "mine");
+  EXPECT_NE(expect_throw([&] { write_bundle(dir, m, BundleSource{}); }).find("is not a bundle"), std::string::npos);
+  EXPECT_EQ(read_file(dir + "/notes.txt"), "mine");
+  EXPECT_NE(expect_throw([&] { write_bundle(dir + "/notes.txt", m, BundleSource{}); }).find("is a file"), std::string::npos);
+  EXPECT_EQ(read_file(dir + "/notes.txt"), "mine");
+  // An earlier bundle is replaced; the leftovers of a killed export (pid no longer running) go.
+  const std::string out = dir + "/bundle";
+  write_bundle(out, m, BundleSource{});
+  make_dirs(out + ".tmp.999999999");
+  write_bundle(out, m, BundleSource{});
+  EXPECT_TRUE(is_bundle(out));
+  EXPECT_FALSE(fs::exists(out + ".tmp.999999999"));
+  // A swap killed after moving the old bundle aside: the next run puts it back before writing.
+  fs::rename(out, out + ".old.999999999");
+  EXPECT_EQ(clean_stale_siblings(out), 1);
+  EXPECT_TRUE(is_bundle(out));
   fs::remove_all(dir);
 }
 

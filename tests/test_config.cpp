@@ -52,13 +52,45 @@ TEST(Config, WrongTypeNamesKeyAndExpectation) {
 TEST(Config, OutOfRangeNamesKeyAndRange) {
   std::string e = error_of("sensing: {sigma: -0.1}\n");
   EXPECT_NE(e.find("key 'sensing.sigma'"), std::string::npos) << e;
-  EXPECT_NE(e.find("a number in (0.0, 10.0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("a number in [1e-04, 10.0]"), std::string::npos) << e;
+  // sigma^2 of 1e-160 underflows and turns every belief into NaN: refused at the key.
+  e = error_of("sensing: {sigma: 1.0e-160}\n");
+  EXPECT_NE(e.find("key 'sensing.sigma'"), std::string::npos) << e;
   e = error_of("team: {p_drop: 1.5}\n");
   EXPECT_NE(e.find("team.p_drop"), std::string::npos) << e;
   e = error_of("recovery: {rule: majority}\n");
   EXPECT_NE(e.find("one of probability, relative"), std::string::npos) << e;
   e = error_of("grid: {rows: 2, cols: 2}\ntargets: {k: 5}\n");
   EXPECT_NE(e.find("targets.k"), std::string::npos) << e;
+}
+
+TEST(Config, RepeatedKeysAndSecondDocumentsAreRefused) {
+  std::string e = error_of("grid: {rows: 8, cols: 8}\ngrid: {rows: 4, cols: 4}\n");
+  EXPECT_NE(e.find("key 'grid' is given twice"), std::string::npos) << e;
+  e = error_of("grid:\n  rows: 8\n  rows: 4\n");
+  EXPECT_NE(e.find("key 'grid.rows' is given twice"), std::string::npos) << e;
+  e = error_of("seed: 1\n---\nseed: 2\n");
+  EXPECT_NE(e.find("2 YAML documents"), std::string::npos) << e;
+}
+
+TEST(Config, AFolderIsNotAConfig) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  try {
+    cdas::load_config(dir);
+    FAIL() << "expected ConfigError";
+  } catch (const cdas::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, ChecksAcrossKeysNameTheOverrides) {
+  try {
+    cdas::parse_config("grid: {rows: 2, cols: 2}\n", "small.yaml", {"targets.k=5"});
+    FAIL() << "expected ConfigError";
+  } catch (const cdas::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("small.yaml with --set targets.k=5: key 'targets.k'"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Config, MissingFileNamesPath) {

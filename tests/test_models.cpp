@@ -279,6 +279,46 @@ TEST(Training, ResumeEqualsUninterruptedTraining) {
   test_util::expect_resume_equals_uninterrupted(run, "trajectory", 24, 12);
 }
 
+TEST(Training, AnExistingRunNeedsResumeOrOverwrite) {
+  TinyRun run("existing", "distance");
+  run.config.train.steps = 2;
+  TrainOptions o;
+  o.progress = false;
+  train_model(run.config, o);
+  const std::string ckpt = run.config.train.out + "/checkpoint.pt";
+  const auto before = fs::last_write_time(ckpt);
+  try {
+    train_model(run.config, o);
+    FAIL() << "trained over an existing checkpoint";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("train.out"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--overwrite"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(fs::last_write_time(ckpt), before);
+  // --resume with another learning rate or batch is another run.
+  TrainOptions resume = o;
+  resume.resume = true;
+  Config changed = run.config;
+  changed.train.steps = 4;
+  changed.train.lr *= 2;
+  changed.train.batch += 1;
+  try {
+    train_model(changed, resume);
+    FAIL() << "resumed with a changed config";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("train.lr"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("train.batch"), std::string::npos) << e.what();
+  }
+  // The same data file under another spelling of its path resumes.
+  Config same = run.config;
+  same.train.data = "./" + fs::relative(same.train.data).string();
+  same.train.steps = 2;
+  EXPECT_EQ(train_model(same, resume).start_step, 2);
+  TrainOptions again = o;
+  again.overwrite = true;
+  EXPECT_EQ(train_model(run.config, again).start_step, 0);
+}
+
 TEST(Training, MismatchedCheckpointsGiveNamedErrors) {
   TinyRun run("mismatch", "return");
   run.config.train.steps = 2;

@@ -94,6 +94,7 @@ inline void expect_resume_equals_uninterrupted(TinyRun& run, const std::string& 
   const PlanModel whole = load_model(run.config.train.out, family);
   TrainOptions first = o;
   first.stop_after = stop;
+  first.overwrite = true;  // the same train.out as the whole run
   EXPECT_EQ(train_model(run.config, first).steps, stop);
   TrainOptions rest = o;
   rest.resume = true;

@@ -1,6 +1,7 @@
 #include "trainers/checkpoint.h"
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -54,6 +55,9 @@ void read_state(torch::serialize::InputArchive& in, torch::nn::Module& m, const 
     if (t.sizes() != target.sizes())
       throw std::runtime_error("checkpoint '" + path + "': " + what + " parameter '" + name + "' has shape " +
                                shape_string(t) + " in the checkpoint, the model expects " + shape_string(target));
+    if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>())
+      throw std::runtime_error("checkpoint '" + path + "': " + what + " " + (buffer ? "buffer" : "parameter") + " '" +
+                               name + "' holds NaN or Inf (a damaged file or a diverged run)");
     target.copy_(t);
     index.erase(it);
   };
@@ -108,12 +112,24 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& meta, const 
   target.commit();
 }
 
+namespace {
+ModelSpec spec_of(torch::serialize::InputArchive& in, const std::string& path) {
+  try {
+    return ModelSpec::from_json(read_string(in, "spec", path));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("checkpoint '" + path + "': 'spec' is not a valid model spec (" + e.what() + ")");
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("checkpoint '" + path + "': " + e.what());
+  }
+}
+}  // namespace
+
 CheckpointMeta read_checkpoint_meta(const std::string& p) {
   const std::string path = checkpoint_file(p);
   torch::serialize::InputArchive in;
   open_archive(in, path);
   CheckpointMeta meta;
-  meta.spec = ModelSpec::from_json(read_string(in, "spec", path));
+  meta.spec = spec_of(in, path);
   meta.config_json = read_string(in, "config", path);
   meta.dataset_json = read_string(in, "dataset", path);
   c10::IValue step;
@@ -127,7 +143,7 @@ void load_checkpoint(const std::string& p, const std::string& expected_family, P
   const std::string path = checkpoint_file(p);
   torch::serialize::InputArchive in;
   open_archive(in, path);
-  const ModelSpec spec = ModelSpec::from_json(read_string(in, "spec", path));
+  const ModelSpec spec = spec_of(in, path);
   if (!expected_family.empty() && spec.family != expected_family)
     throw std::runtime_error("checkpoint '" + path + "' holds a '" + spec.family + "' model (" + spec.arch +
                              "), expected a '" + expected_family + "' model");
@@ -173,6 +189,7 @@ PlanModel load_model(const std::string& p, const std::string& expected_family) {
 namespace cdas {
 
 void export_bundle(const std::string& checkpoint, const std::string& out) {
+  check_bundle_target(out);
   const CheckpointMeta meta = read_checkpoint_meta(checkpoint);
   const PlanModel model = load_model(checkpoint, "");
   write_bundle(out, model, BundleSource{checkpoint_file(checkpoint), meta.step, meta.dataset_json});

@@ -113,9 +113,49 @@ void truncate_metrics(const std::string& path, std::int64_t step) {
   write_file_atomic(path, kept);
 }
 
+// The dataset record with its path made absolute, so "./h5/x.h5" and "h5/x.h5" are one file.
+std::string dataset_identity(const std::string& dataset_json) {
+  auto j = nlohmann::json::parse(dataset_json, nullptr, false);
+  if (j.is_discarded() || !j.contains("path") || !j["path"].is_string()) return dataset_json;
+  std::error_code ec;
+  const auto p = std::filesystem::weakly_canonical(j["path"].get<std::string>(), ec);
+  if (!ec) j["path"] = p.string();
+  return j.dump();
+}
+
+// --resume continues the same run: the keys that shape the batches, the schedule and the
+// optimiser must be those the checkpoint was trained with.
+void check_resume_config(const std::string& ckpt, const std::string& old_json, const Config& c) {
+  const auto old = nlohmann::json::parse(old_json, nullptr, false);
+  const auto now = nlohmann::json::parse(c.to_json());
+  if (old.is_discarded()) throw ConfigError("--resume: checkpoint '" + ckpt + "' holds no readable config");
+  std::string changed;
+  auto compare = [&](const std::string& section, const std::string& key) {
+    const auto& a = section.empty() ? old.value(key, nlohmann::json()) : old.value(section, nlohmann::json::object()).value(key, nlohmann::json());
+    const auto& b = section.empty() ? now.value(key, nlohmann::json()) : now.value(section, nlohmann::json::object()).value(key, nlohmann::json());
+    if (a != b) changed += std::string(changed.empty() ? "" : ", ") + (section.empty() ? key : section + "." + key) + " " + a.dump() + " -> " + b.dump();
+  };
+  compare("", "seed");
+  for (const char* key : {"model", "steps", "batch", "lr", "weight_decay", "warmup", "lr_min_ratio", "grad_clip",
+                          "ema_decay", "beta1", "beta2", "noise_return", "val_windows"})
+    compare("train", key);
+  for (const char* key : {"horizon", "gamma", "val_fraction"}) compare("windows", key);
+  if (!changed.empty())
+    throw ConfigError("--resume: the config differs from the one checkpoint '" + ckpt + "' was trained with (" +
+                      changed + "); resume with the same keys, or start again with --overwrite");
+}
+
 }  // namespace
 
 TrainSummary train_model(const Config& c, const TrainOptions& o) {
+  {
+    const std::string ckpt = (std::filesystem::path(c.train.out) / "checkpoint.pt").string();
+    if (!o.resume && !o.overwrite && std::filesystem::exists(ckpt))
+      throw ConfigError(c.source + ": key 'train.out': '" + c.train.out +
+                        "' already holds a checkpoint; pass --resume to continue it or --overwrite to start again");
+    if (o.resume && !std::filesystem::exists(ckpt))
+      throw ConfigError("--resume: no checkpoint '" + ckpt + "' to continue (key 'train.out')");
+  }
   set_compute_threads(c.resolved_threads());
   const torch::Device device = resolve_device(c.device);
   const auto seed = static_cast<std::uint64_t>(c.seed);
@@ -164,7 +204,8 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
     if (!(old.spec == spec))
       throw ConfigError("--resume: checkpoint '" + ckpt + "' has architecture " + old.spec.to_json() +
                         ", the config builds " + spec.to_json());
-    if (old.dataset_json != meta.dataset_json)
+    check_resume_config(ckpt, old.config_json, c);
+    if (dataset_identity(old.dataset_json) != dataset_identity(meta.dataset_json))
       throw ConfigError("--resume: checkpoint '" + ckpt + "' was trained on " + old.dataset_json + ", not on " +
                         meta.dataset_json);
     load_checkpoint(ckpt, spec.family, model, &ema, &optimizer);

@@ -13,6 +13,7 @@ namespace cdas {
 
 struct TrainOptions {
   bool resume = false;
+  bool overwrite = false;        // start again over an existing checkpoint in train.out
   std::int64_t stop_after = -1;  // stop (with a checkpoint) at this step without changing the schedule
   bool progress = true;
 };

@@ -34,7 +34,10 @@ void parse_grid(const std::string& text, int& rows, int& cols) {
   } catch (const std::exception&) {
     throw std::invalid_argument("--grid: expected ROWSxCOLS such as 8x8, got '" + text + "'");
   }
-  if (rows < 1 || cols < 2) throw std::invalid_argument("--grid: '" + text + "' is too small (at least 1x2)");
+  if (rows < 1 || cols < 1 || static_cast<long long>(rows) * cols < 2)
+    throw std::invalid_argument("--grid: '" + text + "' is too small (at least 1x2)");
+  if (rows > 1024 || cols > 1024 || static_cast<long long>(rows) * cols > 65536)
+    throw std::invalid_argument("--grid: '" + text + "' is too large (at most 1024 a side and 65,536 cells, e.g. 256x256)");
 }
 
 namespace {

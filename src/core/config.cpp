@@ -1,5 +1,7 @@
 #include "core/config.h"
 
+#include <filesystem>
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -124,8 +126,25 @@ class Reader {
   std::vector<std::string> known_;
 };
 
+// yaml-cpp keeps both entries of a repeated key and looks up the first; a config that says a
+// key twice is refused instead.
+void check_duplicate_keys(const YAML::Node& node, const std::string& prefix, const std::string& source) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : show(kv.first);
+      const std::string path = prefix.empty() ? key : prefix + "." + key;
+      if (!seen.insert(key).second) throw ConfigError(source + ": key '" + path + "' is given twice");
+      check_duplicate_keys(kv.second, path, source);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) check_duplicate_keys(item, prefix, source);
+  }
+}
+
 void apply_yaml(Config& cfg, const YAML::Node& root, const std::string& source) {
   if (!root || root.IsNull()) return;
+  check_duplicate_keys(root, "", source);
   if (!root.IsMap()) throw ConfigError(source + ": expected a mapping of keys at the top level, got " + show(root));
   Reader reader(root, "", source);
   cfg.visit(reader);
@@ -344,19 +363,32 @@ Config parse_config(const std::string& yaml_text, const std::string& source_name
   cfg.source = source_name;
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
+    if (docs.size() > 1)
+      throw ConfigError(source_name + ": holds " + std::to_string(docs.size()) +
+                        " YAML documents (separated by ---); expected one");
+    if (!docs.empty()) root = docs.front();
   } catch (const YAML::ParserException& e) {
     throw ConfigError(source_name + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
                       std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   apply_yaml(cfg, root, source_name);
   for (const auto& o : overrides) apply_override(cfg, o);
+  // Checks across keys name the overrides too: the value at fault may come from either.
+  if (!overrides.empty()) {
+    std::string sets;
+    for (const auto& o : overrides) sets += (sets.empty() ? "" : " ") + std::string("--set ") + o;
+    cfg.source = source_name + " with " + sets;
+  }
   cfg.validate();
+  cfg.source = source_name;
   return cfg;
 }
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
   if (path.empty()) return parse_config("", "defaults", overrides);
+  if (std::filesystem::is_directory(path))
+    throw ConfigError(path + ": is a folder; expected a YAML config file");
   std::string text;
   try {
     text = read_file(path);

@@ -51,7 +51,7 @@ struct SensingConfig {
   int fov_depth = 3;      // wedge depth in cells (2, 4, 6 cells at depths 1, 2, 3)
   template <class V>
   void visit(V& v) {
-    v.field("sigma", sigma, real_range(0.0, 10.0, /*lo_open=*/true));
+    v.field("sigma", sigma, real_range(1e-4, 10.0));  // below 1e-4 the belief's 1/sigma^2 terms lose all precision
     v.field("fov_depth", fov_depth, int_range(1, 64));
   }
 };
@@ -370,6 +370,9 @@ struct EvalConfig {
   std::vector<std::string> policies = {"eig", "ts", "random"};
   std::string out_dir = "runs/eval";
   bool plots = true;  // draw PNGs with /usr/bin/python3 + matplotlib when available
+  // Policies are compared against this one by paired differences over the same trials; empty:
+  // none. Hyper-parameters are chosen on tuning seeds (seed: 1), tables report test seeds (seed: 0).
+  std::string reference = "eig";
   template <class V>
   void visit(V& v) {
     v.field("trials", trials, int_range(1, 1000000));
@@ -377,6 +380,8 @@ struct EvalConfig {
     v.field("policies", policies, nonempty_list());
     v.field("out_dir", out_dir, nonempty_string("a non-empty path"));
     v.field("plots", plots, any_bool());
+    v.field("reference", reference,
+            Constraint<std::string>{[](const std::string&) { return true; }, "a policy name, or empty for none"});
   }
 };
 

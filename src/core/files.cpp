@@ -1,12 +1,17 @@
 #include "core/files.h"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 namespace cdas {
 namespace fs = std::filesystem;
@@ -18,9 +23,51 @@ void make_dirs(const std::string& path) {
   if (ec) throw std::runtime_error("cannot create directory '" + path + "': " + ec.message());
 }
 
+namespace {
+bool process_alive(long pid) {
+  if (pid <= 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+}  // namespace
+
+int clean_stale_siblings(const std::string& path) {
+  const fs::path target(path);
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const std::string name = target.filename().string();
+  std::error_code ec;
+  if (name.empty() || !fs::is_directory(parent, ec)) return 0;
+  int cleaned = 0;
+  std::vector<fs::path> stale_tmp, stale_old;
+  for (const auto& entry : fs::directory_iterator(parent, ec)) {
+    const std::string other = entry.path().filename().string();
+    for (const char* kind : {".tmp.", ".old."}) {
+      const std::string prefix = name + kind;
+      if (other.size() <= prefix.size() || other.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string pid = other.substr(prefix.size());
+      if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      const long value = std::strtol(pid.c_str(), nullptr, 10);
+      if (value == static_cast<long>(::getpid()) || process_alive(value)) continue;
+      (kind[1] == 't' ? stale_tmp : stale_old).push_back(entry.path());
+    }
+  }
+  for (const auto& p : stale_tmp) cleaned += fs::remove_all(p, ec) > 0;
+  for (const auto& p : stale_old) {
+    if (!fs::exists(target)) {
+      fs::rename(p, target, ec);
+      if (!ec) {
+        ++cleaned;
+        continue;
+      }
+    }
+    cleaned += fs::remove_all(p, ec) > 0;
+  }
+  return cleaned;
+}
+
 AtomicPath::AtomicPath(std::string path) : target_(std::move(path)) {
   const fs::path parent = fs::path(target_).parent_path();
   if (!parent.empty()) make_dirs(parent.string());
+  clean_stale_siblings(target_);
   tmp_ = target_ + ".tmp." + std::to_string(::getpid());
 }
 

@@ -32,6 +32,12 @@ class AtomicPath {
   bool committed_ = false;
 };
 
+// Removes what a killed run of this process family left beside `path`: "<path>.tmp.<pid>" and
+// "<path>.old.<pid>" files or folders whose process no longer runs. A stale ".old" is the
+// previous version that a swap moved aside; when `path` itself is missing it is put back instead.
+// Returns the number of entries removed or restored.
+int clean_stale_siblings(const std::string& path);
+
 // Creates a directory and its parents; throws naming the path on failure.
 void make_dirs(const std::string& path);
 
