@@ -267,3 +267,26 @@ TEST(Evaluate, EigBernoulliIsTheObservationAwareForm) {
   EXPECT_EQ(named[0].first_recovery, keyed[0].first_recovery);
   EXPECT_EQ(named[0].recovery_mean, keyed[0].recovery_mean);
 }
+
+TEST(Evaluate, StoppingAtRecoveryKeepsTheCensoredMetrics) {
+  PolicyRegistry r;
+  register_search_policies(r);
+  Config c = parse_config("grid: {rows: 6, cols: 6}\nsensing: {sigma: 0.2}\ntargets: {k: 2}\n"
+                          "eval: {trials: 12, max_measurements: 25, policies: [eig, ts]}\n", "t");
+  EvaluateOptions o;
+  o.progress = false;
+  const auto full = evaluate_policies(c, r, o);
+  c.eval.stop_at_recovery = true;
+  const auto stopped = evaluate_policies(c, r, o);
+  for (size_t p = 0; p < full.size(); ++p) {
+    EXPECT_EQ(full[p].first_recovery, stopped[p].first_recovery);
+    EXPECT_EQ(full[p].censored_measurements.mean, stopped[p].censored_measurements.mean);
+    EXPECT_EQ(full[p].censored_cost.mean, stopped[p].censored_cost.mean);
+    for (size_t i = 0; i < full[p].trials.size(); ++i) {
+      const auto& t = stopped[p].trials[i];
+      if (t.first_recovery < 0) continue;
+      EXPECT_LE(t.decision_s.size(), static_cast<size_t>(t.first_recovery));
+      for (size_t T = static_cast<size_t>(t.first_recovery); T < t.recovered.size(); ++T) EXPECT_EQ(t.recovered[T], 1);
+    }
+  }
+}

@@ -373,6 +373,11 @@ struct EvalConfig {
   // Policies are compared against this one by paired differences over the same trials; empty:
   // none. Hyper-parameters are chosen on tuning seeds (seed: 1), tables report test seeds (seed: 0).
   std::string reference = "eig";
+  // Stop a trial at its first full recovery. The censored measurements and cost are unchanged;
+  // the recovery curve (and its area) then counts a recovered trial as recovered from there on,
+  // which is exact unless a later look would have lost the estimate. Saves most of a learned
+  // planner's decisions.
+  bool stop_at_recovery = false;
   template <class V>
   void visit(V& v) {
     v.field("trials", trials, int_range(1, 1000000));
@@ -380,6 +385,7 @@ struct EvalConfig {
     v.field("policies", policies, nonempty_list());
     v.field("out_dir", out_dir, nonempty_string("a non-empty path"));
     v.field("plots", plots, any_bool());
+    v.field("stop_at_recovery", stop_at_recovery, any_bool());
     v.field("reference", reference,
             Constraint<std::string>{[](const std::string&) { return true; }, "a policy name, or empty for none"});
   }

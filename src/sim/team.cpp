@@ -36,6 +36,7 @@ TeamSettings TeamSettings::from_config(const Config& c) {
   s.agents = c.team.agents;
   s.p_drop = c.team.p_drop;
   s.delay_s = c.team.delay_s;
+  s.stop_at_recovery = c.eval.stop_at_recovery;
   return s;
 }
 
@@ -186,7 +187,13 @@ EpisodeResult TeamSimulator::run(const Scenario& scenario, const std::vector<Pol
       r.decision_s = a.decision_s;
       observer->on_measurement(r);
     }
+    if (settings_.stop_at_recovery && result.first_recovery >= 0) break;
     if (T < max_measurements) decide(ev.agent, ev.time);
+  }
+  // Stopped at the first recovery: the rest of the curve is taken as recovered, at no more cost.
+  for (int u = T + 1; u <= max_measurements && settings_.stop_at_recovery; ++u) {
+    result.recovered[static_cast<size_t>(u)] = 1;
+    result.team_cost_s[static_cast<size_t>(u)] = team_cost;
   }
   return result;
 }

@@ -33,6 +33,8 @@ struct TeamSettings {
   int agents = 1;
   double p_drop = 0.0;
   double delay_s = 0.0;
+  // End the episode at the first full recovery (the recovery curve is then 1 from there on).
+  bool stop_at_recovery = false;
 
   static TeamSettings from_config(const Config& config);
 };
