@@ -14,6 +14,17 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(CDAS_BUILD_TESTS "Build the GoogleTest suite" ON)
+# Sanitizer builds (make test-sanitize / test-tsan): address+undefined, or thread.
+set(CDAS_SANITIZE "" CACHE STRING "empty, address (ASan + UBSan) or thread (TSan)")
+if(CDAS_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(CDAS_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT CDAS_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "CDAS_SANITIZE: expected empty, address or thread, got '${CDAS_SANITIZE}'")
+endif()
 option(CDAS_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(CDAS_BUILD_APPS "Build the cdas command-line app (needs yaml-cpp, spdlog, CLI11)" ON)
 
@@ -82,6 +93,7 @@ if(CDAS_WITH_TORCH)
     trainers/iql.cpp
     trainers/diffuser.cpp
     trainers/trainer.cpp
+    trainers/distributed.cpp
     src/diffusion/decode.cpp
     src/diffusion/guided_sampler.cpp
     src/diffusion/joint_frames.cpp

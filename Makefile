@@ -8,7 +8,7 @@ CDAS := $(BUILD_DIR)/bin/cdas
 DEMO_1D := configs/eval/1x16_sigma0.0625.yaml
 DEMO_2D := configs/eval/8x8_sigma0.0625.yaml
 
-.PHONY: deps configure build test test-all demo bench clean
+.PHONY: deps configure build test test-all test-sanitize test-tsan demo bench clean
 
 deps:
 	./scripts/install-deps.sh
@@ -24,6 +24,22 @@ build: configure
 # Default suite: everything not labelled slow.
 test: build
 	cd $(BUILD_DIR) && ctest -LE slow --output-on-failure -j $(JOBS)
+
+# The default suite under ASan + UBSan (its own build folder; ccache shares the work), and the
+# threaded parts (evaluate's trial pool, generate, the planner) under TSan.
+SAN_DIR ?= build-asan
+TSAN_DIR ?= build-tsan
+test-sanitize: deps
+	cmake -S . -B $(SAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDAS_SANITIZE=address -DCDAS_BUILD_BENCH=OFF
+	cmake --build $(SAN_DIR) -j $(JOBS)
+	cd $(SAN_DIR) && ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest -LE slow --output-on-failure -j $(JOBS)
+
+test-tsan: deps
+	cmake -S . -B $(TSAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDAS_SANITIZE=thread -DCDAS_BUILD_BENCH=OFF
+	cmake --build $(TSAN_DIR) -j $(JOBS)
+	cd $(TSAN_DIR) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) \
+	  -R "Evaluate|Protocol|Episodes.SameFileForAnyThreadCount|Planner|Cli.ThreeShards"
 
 test-all: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

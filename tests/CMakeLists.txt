@@ -30,8 +30,13 @@ if(TARGET cdas)
 endif()
 
 if(TARGET cdas_learn)
-  add_executable(test_learn test_windows.cpp test_models.cpp test_planner.cpp test_bundle.cpp test_baselines.cpp)
+  add_executable(test_learn test_windows.cpp test_models.cpp test_planner.cpp test_bundle.cpp test_baselines.cpp
+                            test_distributed.cpp)
   target_link_libraries(test_learn PRIVATE cdas_learn GTest::gtest_main)
+  if(TARGET cdas)
+    target_compile_definitions(test_learn PRIVATE CDAS_BIN="$<TARGET_FILE:cdas>")
+    add_dependencies(test_learn cdas)
+  endif()
   gtest_discover_tests(test_learn DISCOVERY_TIMEOUT 120)
   # numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.
   add_test(NAME BundleReadableWithNumpy

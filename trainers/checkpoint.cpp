@@ -100,6 +100,7 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& meta, const 
   out.write("config", c10::IValue(meta.config_json));
   out.write("dataset", c10::IValue(meta.dataset_json));
   out.write("step", c10::IValue(meta.step));
+  if (meta.world > 1) out.write("world", c10::IValue(meta.world));
   torch::serialize::OutputArchive m, e, o;
   write_state(m, *model.module);
   write_state(e, *ema.module);
@@ -135,6 +136,8 @@ CheckpointMeta read_checkpoint_meta(const std::string& p) {
   c10::IValue step;
   if (!in.try_read("step", step)) throw std::runtime_error("checkpoint '" + path + "': missing 'step'");
   meta.step = step.toInt();
+  c10::IValue world;
+  if (in.try_read("world", world)) meta.world = world.toInt();
   return meta;
 }
 

@@ -18,6 +18,7 @@ struct CheckpointMeta {
   std::string config_json;
   std::string dataset_json;
   std::int64_t step = 0;
+  std::int64_t world = 1;  // processes of the data-parallel run that wrote it (stored when > 1)
 };
 
 void save_checkpoint(const std::string& path, const CheckpointMeta& meta, const PlanModel& model, const PlanModel& ema,

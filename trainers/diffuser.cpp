@@ -24,7 +24,7 @@ class DiffuserFamily final : public ModelFamily {
   torch::Tensor loss(PlanModel& model, const PlanWindow& b, at::Generator& gen) const override {
     const double sigma = model.spec.sigma;
     const torch::Tensor x0 = joint_frames(b.states, b.plan, sigma);
-    const Noised n = noised(schedule_, x0, gen);
+    const Noised n = noised(schedule_, x0, gen, b.slice);
     const torch::Tensor s0 = normalised_state(b.state, sigma);  // frame 0's state channels
     const torch::Tensor xt = inpaint_normalised(n.xt.clone(), s0);
     const torch::Tensor t = n.t.to(torch::kFloat32);

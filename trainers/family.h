@@ -3,6 +3,8 @@
 // optimiser step itself. One file per family: trajectory.cpp, return.cpp, distance.cpp, iql.cpp, diffuser.cpp.
 #pragma once
 
+#include <functional>
+
 #include <ATen/core/Generator.h>
 #include <torch/torch.h>
 
@@ -28,9 +30,12 @@ class ModelFamily {
   // The optimiser's parameter groups: by default one group of every trainable parameter.
   virtual std::vector<torch::optim::OptimizerParamGroup> param_groups(PlanModel& model) const;
   // One optimisation step at learning rate `lr` (already set on every group); returns the loss
-  // for the log. Default: zero_grad, loss, backward, clip the global norm to `grad_clip` (0 = off), step.
+  // for the log. Default: zero_grad, loss, backward, sync (averages the gradients over the ranks
+  // of a data-parallel run; empty: one process), clip the global norm to `grad_clip` (0 = off), step.
+  using GradientSync = std::function<void(torch::optim::Optimizer&)>;
   virtual torch::Tensor train_step(PlanModel& model, const PlanWindow& batch, at::Generator& gen,
-                                   torch::optim::Optimizer& optimizer, double grad_clip) const;
+                                   torch::optim::Optimizer& optimizer, double grad_clip,
+                                   const GradientSync& sync = {}) const;
 };
 
 std::unique_ptr<ModelFamily> make_trajectory_family(const Config& config);
@@ -53,6 +58,7 @@ void set_target_normalisation(PlanModel& model, double mean, double std);
 struct Noised {
   torch::Tensor xt, t, noise;
 };
-Noised noised(const NoiseSchedule& schedule, const torch::Tensor& x0, at::Generator& gen);
+// With a slice of a global batch, t and the noise are drawn for the global batch and sliced.
+Noised noised(const NoiseSchedule& schedule, const torch::Tensor& x0, at::Generator& gen, const BatchSlice& slice = {});
 
 }  // namespace cdas

@@ -104,7 +104,7 @@ class IqlFamily final : public ModelFamily {
   }
 
   torch::Tensor train_step(PlanModel& model, const PlanWindow& b, at::Generator&, torch::optim::Optimizer& optimizer,
-                           double /*grad_clip*/) const override {
+                           double /*grad_clip*/, const GradientSync& sync) const override {
     auto& n = nets(model);
     static_cast<torch::optim::AdamWOptions&>(optimizer.param_groups()[0].options()).lr(base_lr_);
     static_cast<torch::optim::AdamWOptions&>(optimizer.param_groups()[2].options()).lr(base_lr_);
@@ -112,14 +112,17 @@ class IqlFamily final : public ModelFamily {
     drop_grads(optimizer);
     auto lv = value_loss(n, x.f, x.a);
     lv.backward();
+    if (sync) sync(optimizer);
     optimizer.step();
     drop_grads(optimizer);
     auto la = actor_loss(n, x.f, x.a);
     la.backward();
+    if (sync) sync(optimizer);
     optimizer.step();
     drop_grads(optimizer);
     auto lq = critic_loss(n, x.f, x.a, x.r, x.f_next);
     lq.backward();
+    if (sync) sync(optimizer);
     optimizer.step();
     drop_grads(optimizer);
     n.update_targets(c_.polyak);

@@ -42,7 +42,7 @@ class ReturnFamily final : public ModelFamily {
   torch::Tensor loss(PlanModel& model, const PlanWindow& b, at::Generator& gen) const override {
     torch::Tensor x = b.plan, t = torch::zeros({b.plan.size(0)}, b.plan.options());
     if (noise_) {
-      const Noised n = noised(schedule_, b.plan, gen);
+      const Noised n = noised(schedule_, b.plan, gen, b.slice);
       x = n.xt;
       t = n.t.to(torch::kFloat32);
     }

@@ -17,6 +17,7 @@
 #include "core/rng.h"
 #include "datasets/windows.h"
 #include "trainers/checkpoint.h"
+#include "trainers/distributed.h"
 #include "trainers/family.h"
 
 namespace cdas {
@@ -157,6 +158,17 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
       throw ConfigError("--resume: no checkpoint '" + ckpt + "' to continue (key 'train.out')");
   }
   set_compute_threads(c.resolved_threads());
+  const DistributedEnv dist = DistributedEnv::from_environment();
+  std::unique_ptr<ProcessGroup> group;
+  if (dist.world > 1) {
+    if (c.train.batch % dist.world != 0)
+      throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch) +
+                        " is the global batch and must divide into WORLD_SIZE = " + std::to_string(dist.world) + " equal parts");
+    group = std::make_unique<ProcessGroup>(dist, c.train.dist_timeout_s);
+    spdlog::info("train: {} ({}), global batch {} = {} x {}", dist.where(), dist.launcher, c.train.batch, dist.world,
+                 c.train.batch / dist.world);
+  }
+  const bool writer = dist.rank == 0;  // only rank 0 writes checkpoints, metrics and configs
   const torch::Device device = resolve_device(c.device);
   const auto seed = static_cast<std::uint64_t>(c.seed);
   auto file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));
@@ -181,6 +193,12 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
     ema.target_std = ema.module->named_buffers(true)["target_std"];
   }
   family->fit_targets(model, *train_windows);
+  if (group) {  // every rank starts from rank 0's weights (and normalisation buffers)
+    std::vector<torch::Tensor> state;
+    for (const auto& p : model.module->parameters()) state.push_back(p);
+    for (const auto& b : model.module->buffers()) state.push_back(b);
+    group->broadcast(state);
+  }
   copy_weights(ema, model);
 
   torch::optim::AdamW optimizer(family->param_groups(model), torch::optim::AdamWOptions(c.train.lr)
@@ -193,9 +211,9 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
   dataset["steps"] = info.shape.steps;
   dataset["seed"] = info.seed;
   dataset["config_hash"] = fnv1a(info.config_yaml);
-  CheckpointMeta meta{spec, c.to_json(), dataset.dump(), 0};
+  CheckpointMeta meta{spec, c.to_json(), dataset.dump(), 0, dist.world};
 
-  make_dirs(c.train.out);
+  if (writer) make_dirs(c.train.out);
   const std::string ckpt = (std::filesystem::path(c.train.out) / "checkpoint.pt").string();
   const std::string metrics_path = (std::filesystem::path(c.train.out) / "metrics.jsonl").string();
   std::int64_t step = 0;
@@ -210,13 +228,19 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
                         meta.dataset_json);
     load_checkpoint(ckpt, spec.family, model, &ema, &optimizer);
     step = old.step;
-    truncate_metrics(metrics_path, step);
+    const std::int64_t old_world = old.world;
+    if (writer) truncate_metrics(metrics_path, step);
     spdlog::info("resumed {} at step {}", ckpt, step);
-  } else if (std::filesystem::exists(metrics_path)) {
+    if (old_world != dist.world)
+      spdlog::info("resume: the run was trained by {} process(es), it continues on {} with the same global batch {}",
+                   old_world, dist.world, c.train.batch);
+  } else if (writer && std::filesystem::exists(metrics_path)) {
     std::filesystem::remove(metrics_path);
   }
-  write_file_atomic((std::filesystem::path(c.train.out) / "config.yaml").string(), c.to_yaml());
-  write_file_atomic((std::filesystem::path(c.train.out) / "config.json").string(), c.to_json() + "\n");
+  if (writer) {
+    write_file_atomic((std::filesystem::path(c.train.out) / "config.yaml").string(), c.to_yaml());
+    write_file_atomic((std::filesystem::path(c.train.out) / "config.json").string(), c.to_json() + "\n");
+  }
 
   TrainSummary summary;
   summary.checkpoint = ckpt;
@@ -256,7 +280,10 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
   BatchOrder order(train_windows->size(), seed);
   const std::int64_t end = o.stop_after >= 0 ? std::min<std::int64_t>(o.stop_after, c.train.steps) : c.train.steps;
   Progress progress("train " + spec.family, std::max<std::int64_t>(0, end - step), "steps");
-  std::ofstream metrics(metrics_path, std::ios::app);
+  std::ofstream metrics;
+  if (writer) metrics.open(metrics_path, std::ios::app);
+  const ModelFamily::GradientSync sync = [&](torch::optim::Optimizer& opt) { average_gradients(group.get(), opt); };
+  const std::int64_t local_batch = c.train.batch / dist.world, local_offset = local_batch * dist.rank;
   double loss_sum = 0;
   int loss_count = 0;
   auto t_start = std::chrono::steady_clock::now(), t_log = t_start;
@@ -265,13 +292,19 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
   while (step < end) {
     const double lr = learning_rate(c.train, step);
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
-    const PlanWindow batch =
-        to_device(train_windows->batch(order.batch(step, c.train.batch), family->with_states()), device);
+    // The global batch of step k depends only on the seed and k; each rank takes its part.
+    std::vector<std::size_t> indices = order.batch(step, c.train.batch);
+    if (group)
+      indices = std::vector<std::size_t>(indices.begin() + local_offset, indices.begin() + local_offset + local_batch);
+    PlanWindow batch = to_device(train_windows->batch(indices, family->with_states()), device);
+    if (group) batch.slice = BatchSlice{local_offset, c.train.batch};
     at::Generator gen = at::detail::createCPUGenerator(derive_seed(seed, {kNoiseStream, static_cast<std::uint64_t>(step)}));
-    const torch::Tensor loss = family->train_step(model, batch, gen, optimizer, c.train.grad_clip);
+    const torch::Tensor loss =
+        group ? family->train_step(model, batch, gen, optimizer, c.train.grad_clip, sync)
+              : family->train_step(model, batch, gen, optimizer, c.train.grad_clip);
     ema_update(ema, model, ema_decay(c.train, step));
     ++step;
-    loss_sum += loss.item<double>();
+    loss_sum += group ? group->average(loss.item<double>()) : loss.item<double>();
     ++loss_count;
     samples_since_log += c.train.batch;
     if (o.progress) progress.advance();
@@ -283,11 +316,12 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
       nlohmann::ordered_json line;
       line["step"] = step;
       line["train_loss"] = loss_sum / std::max(1, loss_count);
-      const double vl = do_val ? validate() : -1;
+      const double vl = do_val && writer ? validate() : -1;
       line["val_loss"] = vl >= 0 ? nlohmann::json(vl) : nlohmann::json(nullptr);
       line["lr"] = lr;
       line["samples_per_s"] = dt > 0 ? static_cast<double>(samples_since_log) / dt : 0.0;
-      metrics << line.dump() << "\n" << std::flush;
+      if (group) line["world"] = dist.world;
+      if (writer) metrics << line.dump() << "\n" << std::flush;
       summary.train_loss = loss_sum / std::max(1, loss_count);
       if (vl >= 0) summary.val_loss = vl;
       spdlog::debug("step {} train {:.5f} val {} lr {:.2e}", step, summary.train_loss, vl, lr);
@@ -298,7 +332,8 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
     }
     if (step % c.train.checkpoint_every == 0 || last) {
       meta.step = step;
-      save_checkpoint(ckpt, meta, model, ema, optimizer);
+      if (writer) save_checkpoint(ckpt, meta, model, ema, optimizer);
+      if (group) group->barrier();  // the others wait until the checkpoint is in place
     }
   }
   progress.finish();

@@ -5,9 +5,18 @@
 
 namespace cdas {
 
-Noised noised(const NoiseSchedule& schedule, const torch::Tensor& x0, at::Generator& gen) {
-  auto t = torch::randint(0, schedule.size(), {x0.size(0)}, gen, torch::TensorOptions().dtype(torch::kInt64));
-  auto noise = torch::randn(x0.sizes(), gen, torch::TensorOptions().dtype(torch::kFloat32)).to(x0.device());
+Noised noised(const NoiseSchedule& schedule, const torch::Tensor& x0, at::Generator& gen, const BatchSlice& slice) {
+  const std::int64_t B = x0.size(0);
+  const std::int64_t total = slice.total > 0 ? slice.total : B;
+  auto sizes = x0.sizes().vec();
+  sizes[0] = total;
+  auto t = torch::randint(0, schedule.size(), {total}, gen, torch::TensorOptions().dtype(torch::kInt64));
+  auto noise = torch::randn(sizes, gen, torch::TensorOptions().dtype(torch::kFloat32));
+  if (total != B) {
+    t = t.narrow(0, slice.offset, B);
+    noise = noise.narrow(0, slice.offset, B).contiguous();
+  }
+  noise = noise.to(x0.device());
   t = t.to(x0.device());
   return {schedule.q_sample(x0, t, noise), t, noise};
 }
@@ -20,10 +29,12 @@ std::vector<torch::optim::OptimizerParamGroup> ModelFamily::param_groups(PlanMod
 }
 
 torch::Tensor ModelFamily::train_step(PlanModel& model, const PlanWindow& batch, at::Generator& gen,
-                                      torch::optim::Optimizer& optimizer, double grad_clip) const {
+                                      torch::optim::Optimizer& optimizer, double grad_clip,
+                                      const GradientSync& sync) const {
   optimizer.zero_grad();
   torch::Tensor l = loss(model, batch, gen);
   l.backward();
+  if (sync) sync(optimizer);
   if (grad_clip > 0) torch::nn::utils::clip_grad_norm_(model.module->parameters(), grad_clip);
   optimizer.step();
   return l.detach();
@@ -37,7 +48,7 @@ class TrajectoryFamily final : public ModelFamily {
       : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)),
         epsilon_(c.diffusion.prediction == "epsilon") {}
   torch::Tensor loss(PlanModel& model, const PlanWindow& b, at::Generator& gen) const override {
-    const Noised n = noised(schedule_, b.plan, gen);
+    const Noised n = noised(schedule_, b.plan, gen, b.slice);
     auto out = model.forward(b.state, n.xt, n.t.to(torch::kFloat32));
     return torch::mse_loss(out, epsilon_ ? n.noise : b.plan);
   }

@@ -1,5 +1,7 @@
 #include "bench/decision_bench.h"
 
+#include "core/files.h"
+
 #include <dlfcn.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -185,6 +187,7 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
   }
   if (!has_test("decision")) return report;
 
+  remove_stale_scratch(fs::temp_directory_path().string(), "cdas_bench_");  // left by killed runs
   const std::string scratch = (fs::temp_directory_path() / ("cdas_bench_" + std::to_string(::getpid()))).string();
   struct Cleanup {
     std::string dir;

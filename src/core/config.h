@@ -252,6 +252,9 @@ struct TrainConfig {
   int val_windows = 2048;       // validation windows evaluated (a fixed seeded subset)
   int checkpoint_every = 500;
   bool noise_return = false;    // train nu on noised plans (paper: clean plans work better)
+  // Data-parallel runs (RANK/WORLD_SIZE set): how long a rank waits for the others to join, and
+  // for any collective, before it stops with an error naming the rank and the address.
+  double dist_timeout_s = 300;
   template <class V>
   void visit(V& v) {
     v.field("model", model, one_of({"trajectory", "return", "distance", "iql", "diffuser", "diffuser_value"}));
@@ -273,6 +276,7 @@ struct TrainConfig {
     v.field("val_windows", val_windows, int_range(1, 100000000));
     v.field("checkpoint_every", checkpoint_every, int_range(1, 100000000));
     v.field("noise_return", noise_return, any_bool());
+    v.field("dist_timeout_s", dist_timeout_s, real_range(1.0, 86400.0));
   }
 };
 
@@ -283,7 +287,10 @@ struct PlannerConfig {
   int samples = 1000;                  // N_diff plans per decision
   int horizon = 0;                     // H; 0 = the trajectory checkpoint's
   int steps = 32;                      // sampling steps (respaced from the training steps)
-  double alpha = 10.0;                 // guidance scale
+  // Guidance scale alpha of Algorithm 1: the posterior mean moves by alpha * Sigma_t * grad.
+  // Diffuser's diffuser.scale is a different quantity (a step on x_t, n_guide_steps times per
+  // sampling step, as in its code), so the two keys stay apart.
+  double alpha = 10.0;
   double lambda = 0.0;                 // cost weight per metre of travel (cdas; das uses 0)
   std::string guidance = "posterior";  // posterior (Algorithm 1) | diffuser (steps on x_t) | none
   int n_guide_steps = 2;               // diffuser mode
@@ -349,7 +356,7 @@ struct DiffuserConfig {
   std::string value = "checkpoints/8x8_sigma0.0625_diffuser_value";  // train.model: diffuser_value
   int samples = 64;          // plans per decision (Diffuser's batch_size 64)
   int steps = 32;            // sampling steps (respaced)
-  double scale = 10.0;       // guidance scale (Diffuser: 0.1 on returns in the hundreds; ours are O(1))
+  double scale = 10.0;       // Diffuser's step x_t += scale * grad (0.1 in its code on returns in the hundreds; ours are O(1)); see planner.alpha
   int n_guide_steps = 2;
   int t_stopgrad = 2;        // no guidance below this step
   template <class V>

@@ -64,6 +64,22 @@ int clean_stale_siblings(const std::string& path) {
   return cleaned;
 }
 
+int remove_stale_scratch(const std::string& folder, const std::string& prefix) {
+  std::error_code ec;
+  int removed = 0;
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long value = std::strtol(pid.c_str(), nullptr, 10);
+    if (value != static_cast<long>(::getpid()) && !process_alive(value)) stale.push_back(entry.path());
+  }
+  for (const auto& p : stale) removed += fs::remove_all(p, ec) > 0;
+  return removed;
+}
+
 AtomicPath::AtomicPath(std::string path) : target_(std::move(path)) {
   const fs::path parent = fs::path(target_).parent_path();
   if (!parent.empty()) make_dirs(parent.string());

@@ -38,6 +38,10 @@ class AtomicPath {
 // Returns the number of entries removed or restored.
 int clean_stale_siblings(const std::string& path);
 
+// Removes the entries of `folder` named "<prefix><pid>" whose process no longer runs (scratch
+// folders of killed runs). Returns how many were removed.
+int remove_stale_scratch(const std::string& folder, const std::string& prefix);
+
 // Creates a directory and its parents; throws naming the path on failure.
 void make_dirs(const std::string& path);
 

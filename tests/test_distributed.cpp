@@ -1,0 +1,156 @@
+// Data-parallel training: two processes on localhost (Gloo over loopback, started by the test with
+// torchrun's variables) against one process with the same global batch; a rank killed mid-run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "core/files.h"
+#include "trainers/distributed.h"
+#include "tiny_run.h"
+
+using namespace cdas;
+using test_util::TinyRun;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A port of its own per test process, away from torchrun's default.
+int test_port(int k) { return 20000 + static_cast<int>(::getpid() % 15000) * 2 + k; }
+
+std::string rank_env(int rank, int world, int port) {
+  return "RANK=" + std::to_string(rank) + " WORLD_SIZE=" + std::to_string(world) + " LOCAL_RANK=" + std::to_string(rank) +
+         " MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(port) + " ";
+}
+
+int exit_status(int rc) { return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1; }
+
+void expect_close(const PlanModel& a, const PlanModel& b, double rel) {
+  auto pa = a.module->named_parameters(true), pb = b.module->named_parameters(true);
+  ASSERT_EQ(pa.size(), pb.size());
+  for (const auto& p : pa) {
+    const auto& x = p.value();
+    const auto& y = pb[p.key()];
+    const double scale = std::max(1e-3, x.abs().max().item<double>());
+    EXPECT_LE((x - y).abs().max().item<double>(), rel * scale) << p.key();
+  }
+}
+
+}  // namespace
+
+TEST(Distributed, EnvironmentOfEachLauncher) {
+  ::unsetenv("RANK");
+  ::unsetenv("WORLD_SIZE");
+  ::unsetenv("SLURM_NTASKS");
+  ::unsetenv("SLURM_PROCID");
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+  ::unsetenv("OMPI_COMM_WORLD_RANK");
+  EXPECT_EQ(DistributedEnv::from_environment().world, 1);
+  ::setenv("SLURM_NTASKS", "4", 1);
+  ::setenv("SLURM_PROCID", "3", 1);
+  DistributedEnv e = DistributedEnv::from_environment();
+  EXPECT_EQ(e.launcher, "slurm");
+  EXPECT_EQ(e.world, 4);
+  EXPECT_EQ(e.rank, 3);
+  ::setenv("SLURM_PROCID", "4", 1);  // past the world
+  try {
+    DistributedEnv::from_environment();
+    FAIL() << "rank 4 of 4 accepted";
+  } catch (const ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find("SLURM_PROCID='4'"), std::string::npos) << err.what();
+  }
+  ::unsetenv("SLURM_NTASKS");
+  ::unsetenv("SLURM_PROCID");
+  ::setenv("OMPI_COMM_WORLD_SIZE", "2", 1);
+  ::setenv("OMPI_COMM_WORLD_RANK", "1", 1);
+  e = DistributedEnv::from_environment();
+  EXPECT_EQ(e.launcher, "openmpi");
+  EXPECT_EQ(e.rank, 1);
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+  ::unsetenv("OMPI_COMM_WORLD_RANK");
+}
+
+#ifdef CDAS_BIN
+TEST(Distributed, TwoRanksTrainWhatOneProcessTrains) {
+  TinyRun run("dist", "trajectory");
+  run.config.train.steps = 12;
+  run.config.train.batch = 16;
+  run.config.train.val_every = 6;
+  run.config.train.checkpoint_every = 6;
+  const fs::path cfg = run.dir / "train.yaml";
+  write_file_atomic(cfg.string(), run.config.to_yaml());
+  const std::string bin = CDAS_BIN;
+  const std::string one = bin + " train -q --config " + cfg.string() + " --set train.out=" + (run.dir / "one").string() +
+                          " > " + (run.dir / "one.log").string() + " 2>&1";
+  ASSERT_EQ(exit_status(std::system(one.c_str())), 0) << read_file((run.dir / "one.log").string());
+  const int port = test_port(0);
+  const std::string two = bin + " train -q --config " + cfg.string() + " --set train.out=" + (run.dir / "two").string();
+  const std::string cmd = "(" + rank_env(1, 2, port) + two + " > " + (run.dir / "r1.log").string() + " 2>&1 &) ; " +
+                          rank_env(0, 2, port) + two + " > " + (run.dir / "r0.log").string() + " 2>&1";
+  ASSERT_EQ(exit_status(std::system(cmd.c_str())), 0) << read_file((run.dir / "r0.log").string());
+  const PlanModel a = load_model((run.dir / "one").string(), "trajectory");
+  const PlanModel b = load_model((run.dir / "two").string(), "trajectory");
+  expect_close(a, b, 1e-5);
+  // Only rank 0 wrote: one metrics file, with the world size on its lines.
+  const std::string metrics = read_file((run.dir / "two/metrics.jsonl").string());
+  EXPECT_NE(metrics.find("\"world\":2"), std::string::npos) << metrics;
+}
+
+TEST(Distributed, AKilledRankStopsTheOtherAndTheCheckpointResumes) {
+  TinyRun run("dist_kill", "distance");
+  run.config.train.steps = 200000;
+  run.config.train.checkpoint_every = 20;
+  run.config.train.val_every = 100000;
+  run.config.train.log_every = 100000;
+  run.config.train.dist_timeout_s = 10;
+  const fs::path cfg = run.dir / "train.yaml";
+  write_file_atomic(cfg.string(), run.config.to_yaml());
+  const std::string bin = CDAS_BIN;
+  const int port = test_port(1);
+  const std::string train = bin + " train -q --config " + cfg.string();
+  // Rank 1 is killed (SIGKILL) after 4 s; rank 0 must stop on its own, well within the timeout.
+  const std::string cmd = "(" + rank_env(1, 2, port) + "timeout -s KILL 4 " + train + " > " +
+                          (run.dir / "r1.log").string() + " 2>&1 &) ; " + rank_env(0, 2, port) + train + " > " +
+                          (run.dir / "r0.log").string() + " 2>&1";
+  const auto t0 = std::chrono::steady_clock::now();
+  const int rc = exit_status(std::system(cmd.c_str()));
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string log = read_file((run.dir / "r0.log").string());
+  EXPECT_NE(rc, 0) << log;
+  EXPECT_LT(took, 4 + 10 + 20) << log;
+  EXPECT_NE(log.find("rank 0 of 2 at 127.0.0.1:" + std::to_string(port)), std::string::npos) << log;
+  // The last complete checkpoint resumes, on one process, with the same global batch.
+  const std::string ckpt = run.config.train.out + "/checkpoint.pt";
+  ASSERT_TRUE(fs::exists(ckpt)) << log;
+  const std::int64_t saved = read_checkpoint_meta(ckpt).step;
+  EXPECT_GE(saved, 20);
+  const std::string resume = bin + " train --resume --config " + cfg.string() + " --stop-after " +
+                             std::to_string(saved + 20) + " > " + (run.dir / "resume.log").string() + " 2>&1";
+  ASSERT_EQ(exit_status(std::system(resume.c_str())), 0) << read_file((run.dir / "resume.log").string());
+  EXPECT_NE(read_file((run.dir / "resume.log").string()).find("trained by 2 process(es), it continues on 1"),
+            std::string::npos)
+      << read_file((run.dir / "resume.log").string());
+  EXPECT_EQ(read_checkpoint_meta(ckpt).step, saved + 20);
+  for (const auto& e : fs::directory_iterator(run.config.train.out))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(Distributed, AMissingRankIsReportedWithinTheTimeout) {
+  TinyRun run("dist_missing", "distance");
+  run.config.train.steps = 5;
+  run.config.train.dist_timeout_s = 3;
+  const fs::path cfg = run.dir / "train.yaml";
+  write_file_atomic(cfg.string(), run.config.to_yaml());
+  // WORLD_SIZE says 2, only rank 0 starts.
+  const std::string cmd = rank_env(0, 2, test_port(2)) + std::string(CDAS_BIN) + " train -q --config " + cfg.string() +
+                          " > " + (run.dir / "r0.log").string() + " 2>&1";
+  EXPECT_NE(exit_status(std::system(cmd.c_str())), 0);
+  const std::string log = read_file((run.dir / "r0.log").string());
+  EXPECT_NE(log.find("WORLD_SIZE = 2"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(run.config.train.out + "/checkpoint.pt"));
+}
+#endif
