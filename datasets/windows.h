@@ -32,8 +32,16 @@ struct EpisodeSplit {
 };
 EpisodeSplit split_episodes(std::int64_t episodes, double val_fraction, std::uint64_t seed);
 
+// Where a batch sits in the global batch of a data-parallel step: the noise of sample i is
+// drawn for the whole global batch and sliced, so every world size trains on the same numbers.
+struct BatchSlice {
+  std::int64_t offset = 0;
+  std::int64_t total = 0;  // 0: the batch is the whole batch
+};
+
 struct PlanWindow {
   torch::Tensor state, plan, rewards, ret, distance, first_leg, position, actions, states;
+  BatchSlice slice;
 };
 
 // Shared cut of the episodes into windows; the datasets below are thin views of it.

@@ -1,6 +1,7 @@
 // The trajectory model rho_theta: a 2D U-Net over a plan of H action frames (the frames are the
 // channels), conditioned by FiLM on [diffusion-step embedding, encoded belief]. It predicts the
-// clean plan x0. One-row grids (1 x n) use (1, 3) kernels and (1, 2) strides. UNetReturn is the
+// clean plan x0 (rho, the paper's loss) or the noise epsilon (Diffusion Policy; spec.prediction),
+// with the same network. One-row grids (1 x n) use (1, 3) kernels and (1, 2) strides. UNetReturn is the
 // paper's U-Net alternative for the return model nu: the encoder half, pooled to a scalar.
 #pragma once
 
