@@ -60,10 +60,10 @@ def main(results_path, out_dir):
             ax.annotate(note, (b.get_x() + b.get_width() / 2, b.get_height()), ha="center", va="bottom",
                         fontsize=8, xytext=(0, 3), textcoords="offset points")
         ax.set_xticks(list(x))
-        ax.set_xticklabels(order)
+        ax.set_xticklabels(order, rotation=35, ha="right", fontsize=8)
         ax.set_ylabel(label)
         ax.grid(axis="y", alpha=0.3)
-    fig.suptitle(f"{title_of(cfg)}; mean ± SE over recovered trials (recovered/trials on bars)", fontsize=10)
+    fig.suptitle(f"{title_of(cfg)}; mean ± SE over all trials, a trial that never recovers counted at max + 1 (recovered/trials on bars)", fontsize=10)
     fig.tight_layout()
     fig.savefig(f"{out_dir}/cost.png", dpi=120)
     plt.close(fig)

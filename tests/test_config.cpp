@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
 #include "core/config.h"
+#include "core/files.h"
 
 using cdas::Config;
 using cdas::ConfigError;
@@ -133,4 +136,26 @@ TEST(Config, YamlRoundTrip) {
   EXPECT_DOUBLE_EQ(b.cost.sensing_s, 50.0);
   EXPECT_NE(a.to_string().find("grid.rows = 1\n"), std::string::npos);
   EXPECT_NE(a.to_json().find("\"sigma\": 0.2"), std::string::npos) << a.to_json();
+}
+
+TEST(Files, AKilledWritersLeftoversAreRemovedByTheNextWrite) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cdas_files_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string target = (dir / "metrics.jsonl").string();
+  // pid 999999999 does not run; our own pid's temporary is someone at work (this process).
+  cdas::write_file_atomic(target, "first\n");
+  cdas::write_file_atomic(target + ".tmp.999999999", "half");
+  cdas::write_file_atomic(target + ".old.999999999", "older");
+  cdas::write_file_atomic(target, "whole\n");
+  EXPECT_EQ(cdas::read_file(target), "whole\n");
+  EXPECT_FALSE(fs::exists(target + ".tmp.999999999"));
+  EXPECT_FALSE(fs::exists(target + ".old.999999999"));  // target exists: the old copy is stale
+  // A scratch folder of a dead process goes, one of a live process stays.
+  fs::create_directories(dir / "cdas_bench_999999999");
+  fs::create_directories(dir / ("cdas_bench_" + std::to_string(::getppid())));
+  EXPECT_EQ(cdas::remove_stale_scratch(dir.string(), "cdas_bench_"), 1);
+  EXPECT_TRUE(fs::exists(dir / ("cdas_bench_" + std::to_string(::getppid()))));
+  fs::remove_all(dir);
 }
