@@ -45,6 +45,23 @@ def verdict(paired):
     return ""
 
 
+def censored(t, M):
+    return t["first_recovery"] if t["first_recovery"] is not None else M + 1
+
+
+def paired_against(res, pol, other):
+    """Paired Δ of censored measurements, pol - other, recomputed from the per-trial records."""
+    if other not in res["policies"] or pol == other:
+        return None
+    M = res["max_measurements"]
+    a, b = res["policies"][pol]["trials"], res["policies"][other]["trials"]
+    d = [censored(x, M) - censored(y, M) for x, y in zip(a, b)]
+    n = len(d)
+    mean = sum(d) / n
+    sd = (sum((x - mean) ** 2 for x in d) / (n - 1)) ** 0.5 if n > 1 else 0.0
+    return {"mean": mean, "se": sd / n ** 0.5}
+
+
 def main(argv):
     Ts = [5, 10, 20]
     paths = []
@@ -57,9 +74,10 @@ def main(argv):
             paths.append(argv[i])
             i += 1
     head = ("| setting | policy | trials (seed) | recovered | censored measurements | Δ vs EIG, paired | "
-            "censored cost (s) | Δ cost vs EIG | " + " | ".join(f"rec. T={T}" for T in Ts) + " | decision mean |")
+            "Δ vs eig_bernoulli, paired | censored cost (s) | Δ cost vs EIG | " +
+            " | ".join(f"rec. T={T}" for T in Ts) + " | decision mean |")
     print(head)
-    print("|" + "---|" * (9 + len(Ts)))
+    print("|" + "---|" * (10 + len(Ts)))
     for p in paths:
         with open(p) as f:
             res = json.load(f)
@@ -75,6 +93,7 @@ def main(argv):
                 f'{r["measurements_to_recovery"]["recovered_trials"]}/{res["trials"]}',
                 pm(r["censored_measurements"]) + f" (≤ {M + 1})",
                 (pm(paired["censored_measurements"], "{:+.2f} ± {:.2f}") + verdict(paired)) if paired else "reference",
+                pm(paired_against(res, pol, "eig_bernoulli"), "{:+.2f} ± {:.2f}") if pol != "eig_bernoulli" else "-",
                 pm(r["censored_cost_s"], "{:.1f} ± {:.1f}"),
                 pm(paired["censored_cost_s"], "{:+.1f} ± {:.1f}") if paired else "reference",
             ] + [f"{rec[T]:.2f}" if T < len(rec) else "-" for T in Ts] + [seconds(r["decision_time_s"]["mean"])]

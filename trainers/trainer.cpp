@@ -282,7 +282,12 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
   Progress progress("train " + spec.family, std::max<std::int64_t>(0, end - step), "steps");
   std::ofstream metrics;
   if (writer) metrics.open(metrics_path, std::ios::app);
-  const ModelFamily::GradientSync sync = [&](torch::optim::Optimizer& opt) { average_gradients(group.get(), opt); };
+  double allreduce_s = 0;  // time in the gradient all-reduce since the last log line
+  const ModelFamily::GradientSync sync = [&](torch::optim::Optimizer& opt) {
+    const auto t0 = std::chrono::steady_clock::now();
+    average_gradients(group.get(), opt);
+    allreduce_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   const std::int64_t local_batch = c.train.batch / dist.world, local_offset = local_batch * dist.rank;
   double loss_sum = 0;
   int loss_count = 0;
@@ -320,7 +325,11 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
       line["val_loss"] = vl >= 0 ? nlohmann::json(vl) : nlohmann::json(nullptr);
       line["lr"] = lr;
       line["samples_per_s"] = dt > 0 ? static_cast<double>(samples_since_log) / dt : 0.0;
-      if (group) line["world"] = dist.world;
+      if (group) {
+        line["world"] = dist.world;
+        line["allreduce_ms_per_step"] = 1e3 * allreduce_s / std::max<std::int64_t>(1, samples_since_log / c.train.batch);
+        allreduce_s = 0;
+      }
       if (writer) metrics << line.dump() << "\n" << std::flush;
       summary.train_loss = loss_sum / std::max(1, loss_count);
       if (vl >= 0) summary.val_loss = vl;
