@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/config.h"
 #include "core/files.h"
 #include "datasets/h5.h"
 
@@ -284,6 +285,20 @@ EpisodeRecord EpisodeFile::episode(std::int64_t e) const {
   return r;
 }
 
+namespace {
+// A shard's config with what may differ between the shards of one dataset blanked: the thread
+// count changes how fast a shard is written, never what it holds.
+std::string shard_identity(const std::string& yaml, const std::string& path) {
+  try {
+    Config c = parse_config(yaml, path);
+    c.threads = 0;
+    return c.to_yaml();
+  } catch (const std::exception&) {
+    return yaml;  // a config this build cannot read: compared as written
+  }
+}
+}  // namespace
+
 void merge_episode_files(const std::vector<std::string>& inputs, const std::string& out) {
   if (inputs.empty()) throw std::runtime_error("merge: no input files");
   std::vector<EpisodeFile> files;
@@ -291,10 +306,11 @@ void merge_episode_files(const std::vector<std::string>& inputs, const std::stri
   std::sort(files.begin(), files.end(),
             [](const EpisodeFile& a, const EpisodeFile& b) { return a.info().first_episode < b.info().first_episode; });
   const EpisodeFileInfo& first = files.front().info();
+  const std::string identity = shard_identity(first.config_yaml, files.front().path());
   std::int64_t next = 0;
   for (const auto& f : files) {
     const auto& i = f.info();
-    if (i.config_yaml != first.config_yaml || i.seed != first.seed || i.episodes_total != first.episodes_total)
+    if (shard_identity(i.config_yaml, f.path()) != identity || i.seed != first.seed || i.episodes_total != first.episodes_total)
       throw std::runtime_error("merge: '" + f.path() + "' comes from another config or seed than '" +
                                files.front().path() + "'");
     if (i.first_episode != next)

@@ -175,7 +175,9 @@ TEST(Episodes, ShardsMergedEqualOneGo) {
     s.shard_index = i;
     s.shard_count = 3;
     s.out = shard_path((dir / "x.h5").string(), i, 3);
-    parts.push_back(generate_episodes(c, r, s).path);
+    Config shard_config = c;
+    shard_config.threads = i + 1;  // shards that differ only in threads merge
+    parts.push_back(generate_episodes(shard_config, r, s).path);
   }
   EXPECT_EQ(parts[1], (dir / "x.shard1of3.h5").string());
   std::swap(parts[0], parts[2]);  // order of the inputs does not matter
