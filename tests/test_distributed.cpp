@@ -112,19 +112,22 @@ TEST(Distributed, AKilledRankStopsTheOtherAndTheCheckpointResumes) {
   const std::string bin = CDAS_BIN;
   const int port = test_port(1);
   const std::string train = bin + " train -q --config " + cfg.string();
-  // Rank 1 is killed (SIGKILL) after 4 s; rank 0 must stop on its own, well within the timeout.
-  const std::string cmd = "(" + rank_env(1, 2, port) + "timeout -s KILL 4 " + train + " > " +
-                          (run.dir / "r1.log").string() + " 2>&1 &) ; " + rank_env(0, 2, port) + train + " > " +
-                          (run.dir / "r0.log").string() + " 2>&1";
-  const auto t0 = std::chrono::steady_clock::now();
+  // Rank 1 is killed (SIGKILL) once the first checkpoint is in place, however slow the machine;
+  // rank 0 must then stop on its own within the timeout.
+  const std::string ckpt = run.config.train.out + "/checkpoint.pt";
+  const std::string pid = (run.dir / "r1.pid").string(), killed = (run.dir / "killed_at").string();
+  const std::string cmd = "(" + rank_env(1, 2, port) + "exec " + train + " > " + (run.dir / "r1.log").string() +
+                          " 2>&1 & echo $! > " + pid + ") ; (for i in $(seq 3000); do [ -f " + ckpt +
+                          " ] && break; sleep 0.1; done; kill -9 $(cat " + pid + "); date +%s.%N > " + killed +
+                          ") & " + rank_env(0, 2, port) + train + " > " + (run.dir / "r0.log").string() + " 2>&1";
   const int rc = exit_status(std::system(cmd.c_str()));
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double end = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   const std::string log = read_file((run.dir / "r0.log").string());
   EXPECT_NE(rc, 0) << log;
-  EXPECT_LT(took, 4 + 10 + 20) << log;
+  ASSERT_TRUE(fs::exists(killed)) << log;
+  EXPECT_LT(end - std::stod(read_file(killed)), 10 + 20) << log;  // train.dist_timeout_s = 10
   EXPECT_NE(log.find("rank 0 of 2 at 127.0.0.1:" + std::to_string(port)), std::string::npos) << log;
   // The last complete checkpoint resumes, on one process, with the same global batch.
-  const std::string ckpt = run.config.train.out + "/checkpoint.pt";
   ASSERT_TRUE(fs::exists(ckpt)) << log;
   const std::int64_t saved = read_checkpoint_meta(ckpt).step;
   EXPECT_GE(saved, 20);
