@@ -28,6 +28,15 @@ bool process_alive(long pid) {
   if (pid <= 0) return false;
   return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
 }
+
+// Whether `name` is "<prefix><pid>" for a process other than this one that no longer runs.
+bool left_by_dead_process(const std::string& name, const std::string& prefix) {
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return false;
+  const std::string pid = name.substr(prefix.size());
+  if (pid.find_first_not_of("0123456789") != std::string::npos) return false;
+  const long value = std::strtol(pid.c_str(), nullptr, 10);
+  return value != static_cast<long>(::getpid()) && !process_alive(value);
+}
 }  // namespace
 
 int clean_stale_siblings(const std::string& path) {
@@ -40,15 +49,8 @@ int clean_stale_siblings(const std::string& path) {
   std::vector<fs::path> stale_tmp, stale_old;
   for (const auto& entry : fs::directory_iterator(parent, ec)) {
     const std::string other = entry.path().filename().string();
-    for (const char* kind : {".tmp.", ".old."}) {
-      const std::string prefix = name + kind;
-      if (other.size() <= prefix.size() || other.compare(0, prefix.size(), prefix) != 0) continue;
-      const std::string pid = other.substr(prefix.size());
-      if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
-      const long value = std::strtol(pid.c_str(), nullptr, 10);
-      if (value == static_cast<long>(::getpid()) || process_alive(value)) continue;
-      (kind[1] == 't' ? stale_tmp : stale_old).push_back(entry.path());
-    }
+    if (left_by_dead_process(other, name + ".tmp.")) stale_tmp.push_back(entry.path());
+    if (left_by_dead_process(other, name + ".old.")) stale_old.push_back(entry.path());
   }
   for (const auto& p : stale_tmp) cleaned += fs::remove_all(p, ec) > 0;
   for (const auto& p : stale_old) {
@@ -69,12 +71,7 @@ int remove_stale_scratch(const std::string& folder, const std::string& prefix) {
   int removed = 0;
   std::vector<fs::path> stale;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string pid = name.substr(prefix.size());
-    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long value = std::strtol(pid.c_str(), nullptr, 10);
-    if (value != static_cast<long>(::getpid()) && !process_alive(value)) stale.push_back(entry.path());
+    if (left_by_dead_process(entry.path().filename().string(), prefix)) stale.push_back(entry.path());
   }
   for (const auto& p : stale) removed += fs::remove_all(p, ec) > 0;
   return removed;

@@ -281,7 +281,7 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
   MergedEvaluation merged;
   std::string identity;
   std::map<int, std::pair<std::string, ShardInfo>> by_first;
-  std::map<std::string, std::vector<TrialRecord>> per_policy;
+  std::map<int, std::map<std::string, std::vector<TrialRecord>>> records_by_first;  // shard -> policy -> trials
   int count = -1;
   for (const auto& dir : shard_dirs) {
     const std::string path = dir + "/results.json";
@@ -322,6 +322,7 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
         if (static_cast<int>(records.size()) != s.trials)
           throw std::runtime_error(path + ": policy '" + name + "' holds " + std::to_string(records.size()) +
                                    " trials, the shard " + std::to_string(s.trials));
+        records_by_first[s.first_trial][name] = std::move(records);
       }
     } catch (const nlohmann::json::exception& e) {
       throw std::runtime_error(path + ": missing or malformed field (" + std::string(e.what()) + ")");
@@ -333,18 +334,16 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
       throw std::runtime_error("merge-eval: trials " + std::to_string(expect) + ".." + std::to_string(first - 1) +
                                " are in no shard given");
     expect = first + entry.second.trials;
-    const nlohmann::json j = nlohmann::json::parse(read_file(entry.first + "/results.json"));
-    for (const auto& name : merged.config.eval.policies) {
-      auto records = trials_from_json(j["policies"][name]["trials"], entry.first);
-      auto& all = per_policy[name];
-      all.insert(all.end(), std::make_move_iterator(records.begin()), std::make_move_iterator(records.end()));
-    }
   }
   if (expect != merged.config.eval.trials)
     throw std::runtime_error("merge-eval: the shards hold trials 0.." + std::to_string(expect - 1) + " of " +
                              std::to_string(merged.config.eval.trials) + " (eval.trials)");
-  for (const auto& name : merged.config.eval.policies)
-    merged.summaries.push_back(summarize_policy(name, std::move(per_policy[name])));
+  for (const auto& name : merged.config.eval.policies) {
+    std::vector<TrialRecord> all;
+    for (auto& [first, shard] : records_by_first)  // in trial order
+      all.insert(all.end(), std::make_move_iterator(shard[name].begin()), std::make_move_iterator(shard[name].end()));
+    merged.summaries.push_back(summarize_policy(name, std::move(all)));
+  }
   pair_against(merged.summaries, merged.config.eval.reference);
   merged.config.eval.out_dir = out_dir;
   write_evaluation(merged.config, merged.summaries);
