@@ -2,6 +2,9 @@
 
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
+#ifdef CDAS_WITH_NCCL
+#include <torch/csrc/distributed/c10d/ProcessGroupNCCL.hpp>
+#endif
 
 #include <chrono>
 #include <cstdlib>
@@ -65,7 +68,19 @@ struct ProcessGroup::Impl {
   DistributedEnv env;
   double timeout_s = 0;
   c10::intrusive_ptr<c10d::TCPStore> store;
-  c10::intrusive_ptr<c10d::ProcessGroupGloo> group;
+  c10::intrusive_ptr<c10d::ProcessGroupGloo> gloo;
+#ifdef CDAS_WITH_NCCL
+  c10::intrusive_ptr<c10d::ProcessGroupNCCL> nccl;  // set instead of gloo when training on CUDA
+#endif
+  bool on_device = false;                           // collectives take the tensors where they are (NCCL)
+
+  template <class F>
+  auto call(F&& f) -> decltype(f(*gloo)) {
+#ifdef CDAS_WITH_NCCL
+    if (nccl) return f(*nccl);
+#endif
+    return f(*gloo);
+  }
 
   // Runs one collective; a failure (a rank died, timed out, or the network broke) becomes an
   // error that names this rank, the rendezvous address and the operation.
@@ -81,7 +96,16 @@ struct ProcessGroup::Impl {
   }
 };
 
-ProcessGroup::ProcessGroup(const DistributedEnv& env, double timeout_s) : impl_(std::make_unique<Impl>()) {
+bool ProcessGroup::nccl_available() {
+#ifdef CDAS_WITH_NCCL
+  return true;
+#else
+  return false;
+#endif
+}
+
+ProcessGroup::ProcessGroup(const DistributedEnv& env, double timeout_s, torch::Device device)
+    : impl_(std::make_unique<Impl>()) {
   impl_->env = env;
   impl_->timeout_s = timeout_s;
   const auto timeout = std::chrono::milliseconds(static_cast<std::int64_t>(timeout_s * 1000));
@@ -100,11 +124,27 @@ ProcessGroup::ProcessGroup(const DistributedEnv& env, double timeout_s) : impl_(
                                             : std::string("cannot reach rank 0 at MASTER_ADDR:MASTER_PORT within train.dist_timeout_s")) +
                              " (" + first_line(e.what()) + ")");
   }
+#ifdef CDAS_WITH_NCCL
+  if (device.is_cuda()) {
+    auto options = c10d::ProcessGroupNCCL::Options::create();
+    options->timeout = timeout;
+    try {
+      impl_->nccl = c10::make_intrusive<c10d::ProcessGroupNCCL>(impl_->store, env.rank, env.world, options);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("distributed training, " + env.where() + ": the NCCL group did not form (" +
+                               first_line(e.what()) + ")");
+    }
+    impl_->on_device = true;
+    return;
+  }
+#else
+  (void)device;  // without NCCL, CUDA tensors go through Gloo by way of host memory
+#endif
   auto options = c10d::ProcessGroupGloo::Options::create(timeout);
   options->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname(env.addr == "localhost" ? "127.0.0.1" : env.addr));
   options->threads = 1;
   try {
-    impl_->group = c10::make_intrusive<c10d::ProcessGroupGloo>(impl_->store, env.rank, env.world, options);
+    impl_->gloo = c10::make_intrusive<c10d::ProcessGroupGloo>(impl_->store, env.rank, env.world, options);
   } catch (const std::exception& e) {
     throw std::runtime_error("distributed training, " + env.where() + ": the Gloo group did not form within " +
                              "train.dist_timeout_s = " + std::to_string(static_cast<int>(timeout_s)) +
@@ -119,17 +159,18 @@ int ProcessGroup::rank() const { return impl_->env.rank; }
 int ProcessGroup::world() const { return impl_->env.world; }
 
 namespace {
-torch::Tensor flatten(const std::vector<torch::Tensor>& tensors) {
+torch::Tensor flatten(const std::vector<torch::Tensor>& tensors, bool on_device) {
   std::vector<torch::Tensor> flat;
   for (const auto& t : tensors) flat.push_back(t.detach().reshape({-1}).to(torch::kFloat32));
-  return torch::cat(flat);
+  torch::Tensor buf = torch::cat(flat);
+  return on_device ? buf : buf.cpu();
 }
 void unflatten(const torch::Tensor& flat, const std::vector<torch::Tensor>& tensors) {
   torch::NoGradGuard g;
   std::int64_t offset = 0;
   for (const auto& t : tensors) {
     const std::int64_t n = t.numel();
-    t.copy_(flat.narrow(0, offset, n).view(t.sizes()).to(t.scalar_type()));
+    t.copy_(flat.narrow(0, offset, n).view(t.sizes()).to(t.device(), t.scalar_type()));
     offset += n;
   }
 }
@@ -137,27 +178,28 @@ void unflatten(const torch::Tensor& flat, const std::vector<torch::Tensor>& tens
 
 void ProcessGroup::broadcast(const std::vector<torch::Tensor>& tensors) {
   if (tensors.empty()) return;
-  std::vector<torch::Tensor> buf{flatten(tensors)};
-  impl_->run("broadcast of the parameters", [&] { return impl_->group->broadcast(buf); });
+  std::vector<torch::Tensor> buf{flatten(tensors, impl_->on_device)};
+  impl_->run("broadcast of the parameters", [&] { return impl_->call([&](auto& g) { return g.broadcast(buf); }); });
   unflatten(buf[0], tensors);
 }
 
 void ProcessGroup::average(const std::vector<torch::Tensor>& tensors) {
   if (tensors.empty()) return;
-  std::vector<torch::Tensor> buf{flatten(tensors)};
-  impl_->run("all-reduce of the gradients", [&] { return impl_->group->allreduce(buf); });
+  std::vector<torch::Tensor> buf{flatten(tensors, impl_->on_device)};
+  impl_->run("all-reduce of the gradients", [&] { return impl_->call([&](auto& g) { return g.allreduce(buf); }); });
   buf[0].div_(static_cast<double>(world()));
   unflatten(buf[0], tensors);
 }
 
 double ProcessGroup::average(double value) {
   std::vector<torch::Tensor> buf{torch::tensor({value}, torch::kFloat64)};
-  impl_->run("all-reduce of the loss", [&] { return impl_->group->allreduce(buf); });
-  return buf[0].item<double>() / world();
+  if (impl_->on_device) buf[0] = buf[0].cuda();
+  impl_->run("all-reduce of the loss", [&] { return impl_->call([&](auto& g) { return g.allreduce(buf); }); });
+  return buf[0].cpu().item<double>() / world();
 }
 
 void ProcessGroup::barrier() {
-  impl_->run("barrier", [&] { return impl_->group->barrier(); });
+  impl_->run("barrier", [&] { return impl_->call([&](auto& g) { return g.barrier(); }); });
 }
 
 void average_gradients(ProcessGroup* group, torch::optim::Optimizer& optimizer) {

@@ -1,4 +1,5 @@
-// Data-parallel training across processes on c10d (Gloo over TCP on CPU). The rank and world come
+// Data-parallel training across processes on c10d (Gloo over TCP on CPU; NCCL on CUDA where
+// LibTorch has it). The rank and world come
 // from torchrun's variables, or Slurm's, or Open MPI's; one process without them is world 1 and
 // never touches the network. LibTorch 1.13's C++ API has no DistributedDataParallel, so the
 // gradients are averaged here, all parameters' gradients in one flattened all-reduce.
@@ -28,9 +29,12 @@ struct DistributedEnv {
 
 class ProcessGroup {
  public:
-  // Rendezvous through a TCPStore at addr:port (rank 0 listens) and a Gloo group; waits at most
-  // timeout_s for every rank, and every collective fails after timeout_s (a dead rank).
-  ProcessGroup(const DistributedEnv& env, double timeout_s);
+  // Rendezvous through a TCPStore at addr:port (rank 0 listens) and a Gloo group (an NCCL group
+  // when device is CUDA and the build has NCCL); waits at most timeout_s for every rank, and every
+  // collective fails after timeout_s (a dead rank).
+  ProcessGroup(const DistributedEnv& env, double timeout_s, torch::Device device = torch::kCPU);
+  // Whether this build carries c10d's NCCL group (CMake found ProcessGroupNCCL in LibTorch).
+  static bool nccl_available();
   ~ProcessGroup();
   ProcessGroup(const ProcessGroup&) = delete;
   ProcessGroup& operator=(const ProcessGroup&) = delete;

@@ -164,12 +164,15 @@ TrainSummary train_model(const Config& c, const TrainOptions& o) {
     if (c.train.batch % dist.world != 0)
       throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch) +
                         " is the global batch and must divide into WORLD_SIZE = " + std::to_string(dist.world) + " equal parts");
-    group = std::make_unique<ProcessGroup>(dist, c.train.dist_timeout_s);
-    spdlog::info("train: {} ({}), global batch {} = {} x {}", dist.where(), dist.launcher, c.train.batch, dist.world,
+  }
+  const torch::Device device = resolve_device(c.device);
+  if (dist.world > 1) {
+    group = std::make_unique<ProcessGroup>(dist, c.train.dist_timeout_s, device);
+    spdlog::info("train: {} ({}, {}), global batch {} = {} x {}", dist.where(), dist.launcher,
+                 device.is_cuda() && ProcessGroup::nccl_available() ? "nccl" : "gloo", c.train.batch, dist.world,
                  c.train.batch / dist.world);
   }
   const bool writer = dist.rank == 0;  // only rank 0 writes checkpoints, metrics and configs
-  const torch::Device device = resolve_device(c.device);
   const auto seed = static_cast<std::uint64_t>(c.seed);
   auto file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));
   const EpisodeFileInfo& info = file->info();
