@@ -15,15 +15,23 @@ endif()
 
 option(CDAS_BUILD_TESTS "Build the GoogleTest suite" ON)
 # Sanitizer builds (make test-sanitize / test-tsan): address+undefined, or thread.
-set(CDAS_SANITIZE "" CACHE STRING "empty, address (ASan + UBSan) or thread (TSan)")
+set(CDAS_SANITIZE "" CACHE STRING "empty, address (ASan + UBSan), thread (TSan) or fuzzer (libFuzzer + ASan + UBSan, clang)")
 if(CDAS_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 elseif(CDAS_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+elseif(CDAS_SANITIZE STREQUAL "fuzzer")
+  # make fuzz: clang's libFuzzer coverage plus ASan + UBSan on every library; the targets link
+  # libFuzzer's main (tests/fuzz).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CDAS_SANITIZE=fuzzer needs clang (CXX=clang++), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 elseif(NOT CDAS_SANITIZE STREQUAL "")
-  message(FATAL_ERROR "CDAS_SANITIZE: expected empty, address or thread, got '${CDAS_SANITIZE}'")
+  message(FATAL_ERROR "CDAS_SANITIZE: expected empty, address, thread or fuzzer, got '${CDAS_SANITIZE}'")
 endif()
 option(CDAS_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(CDAS_BUILD_APPS "Build the cdas command-line app (needs yaml-cpp, spdlog, CLI11)" ON)
@@ -41,6 +49,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(cdas_core STATIC
   src/core/config.cpp
   src/core/files.cpp
+  src/core/limits.cpp
   src/core/logging.cpp
   src/core/progress.cpp
   src/core/stats.cpp
@@ -105,6 +114,16 @@ if(CDAS_WITH_TORCH)
     src/bench/decision_bench.cpp
     src/explain/optimism_bias.cpp)
   target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
+  # Data-parallel training on CUDA uses c10d's NCCL group when this LibTorch carries one (the CUDA
+  # builds of PyTorch do; Debian's CPU LibTorch does not, and then Gloo is the only group).
+  option(CDAS_NCCL "Use LibTorch's NCCL process group for data-parallel training on CUDA when it has one" ON)
+  if(CDAS_NCCL AND TORCH_CUDA_LIBRARIES)
+    find_file(CDAS_NCCL_HEADER torch/csrc/distributed/c10d/ProcessGroupNCCL.hpp PATHS ${TORCH_INCLUDE_DIRS} NO_DEFAULT_PATH)
+    if(CDAS_NCCL_HEADER)
+      target_compile_definitions(cdas_learn PRIVATE CDAS_WITH_NCCL USE_C10D_NCCL)
+      message(STATUS "cdas: data-parallel training on CUDA uses NCCL (${CDAS_NCCL_HEADER})")
+    endif()
+  endif()
 endif()
 
 # The fused CPU loops (graph attention, group norm + Mish; models/vectorize.h) carry "omp simd"
@@ -127,6 +146,9 @@ endif()
 if(CDAS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CDAS_SANITIZE STREQUAL "fuzzer")
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(CDAS_BUILD_BENCH)
