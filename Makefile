@@ -8,7 +8,7 @@ CDAS := $(BUILD_DIR)/bin/cdas
 DEMO_1D := configs/eval/1x16_sigma0.0625.yaml
 DEMO_2D := configs/eval/8x8_sigma0.0625.yaml
 
-.PHONY: deps configure build test test-all test-sanitize test-tsan demo bench clean
+.PHONY: deps configure build test test-all test-sanitize test-tsan fuzz fuzz-build fuzz-ci demo bench clean
 
 deps:
 	./scripts/install-deps.sh
@@ -40,6 +40,24 @@ test-tsan: deps
 	cmake --build $(TSAN_DIR) -j $(JOBS)
 	cd $(TSAN_DIR) && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) \
 	  -R "Evaluate|Protocol|Episodes.SameFileForAnyThreadCount|Planner|Cli.ThreeShards"
+
+# libFuzzer targets (clang, ASan + UBSan) over the config reader, safetensors, bundles, checkpoints
+# and episode files; `make fuzz` runs each for FUZZ_SECONDS, CI for FUZZ_CI_SECONDS. New inputs go
+# to runs/fuzz/<name>/, crashes to runs/fuzz/crash-<name>-*; the seeds are tests/fuzz/corpus/<name>/.
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 600
+FUZZ_CI_SECONDS ?= 30
+FUZZ_TARGETS := config safetensors bundle checkpoint episodes
+fuzz-build: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDAS_SANITIZE=fuzzer \
+	  -DCDAS_BUILD_TESTS=OFF -DCDAS_BUILD_BENCH=OFF -DCDAS_BUILD_APPS=OFF
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+
+fuzz: fuzz-build
+	for t in $(FUZZ_TARGETS); do scripts/run_fuzz.sh $(FUZZ_DIR) $$t $(FUZZ_SECONDS) || exit 1; done
+
+fuzz-ci: fuzz-build
+	for t in $(FUZZ_TARGETS); do scripts/run_fuzz.sh $(FUZZ_DIR) $$t $(FUZZ_CI_SECONDS) || exit 1; done
 
 test-all: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

@@ -71,7 +71,8 @@ WindowIndex::WindowIndex(std::shared_ptr<const EpisodeFile> file, std::vector<st
 
 PlanWindow WindowIndex::window(std::size_t i, bool with_states) const {
   const EpisodeShape& s = file_->shape();
-  const auto [list_index, offset] = starts_.at(i);
+  const std::size_t list_index = starts_.at(i).first;
+  const int offset = starts_.at(i).second;  // not a structured binding: C++17 lambdas cannot capture one
   const StepList& list = lists_[list_index];
   const std::int64_t e = list.episode;
   const int t = list.steps[static_cast<size_t>(offset)];

@@ -8,6 +8,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-pthread libgloo-dev
   libeigen3-dev libhdf5-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev libfuzzer-14-dev
   python3 python3-matplotlib python3-h5py python3-numpy
 )
 

@@ -1,0 +1,12 @@
+# libFuzzer targets (make fuzz; clang only). Each reads one kind of user input; the seed corpora
+# are in corpus/<name>/.
+set(CDAS_FUZZ_TARGETS config safetensors bundle checkpoint episodes)
+foreach(name ${CDAS_FUZZ_TARGETS})
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_include_directories(fuzz_${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_link_libraries(fuzz_config PRIVATE cdas_core)
+foreach(name safetensors bundle checkpoint episodes)
+  target_link_libraries(fuzz_${name} PRIVATE cdas_learn)
+endforeach()
