@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "core/limits.h"
 #include "core/files.h"
 #include "core/logging.h"
 #include "datasets/episodes.h"
@@ -33,6 +34,13 @@
 #endif
 
 namespace {
+
+// Every command's config: read, validated, and its memory budget (limits.max_memory_mb) in force.
+cdas::Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  cdas::Config c = cdas::load_config(path, overrides);
+  cdas::set_max_memory_mb(c.limits.max_memory_mb);
+  return c;
+}
 
 std::string scripts_dir() {
   if (const char* env = std::getenv("CDAS_SCRIPTS")) return env;
@@ -68,7 +76,7 @@ void report_evaluation(const cdas::Config& config, const std::vector<cdas::Polic
 }
 
 int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_config, const std::string& shard) {
-  const cdas::Config config = cdas::load_config(o.config_path, o.overrides);
+  const cdas::Config config = load_config(o.config_path, o.overrides);
   if (print_config) std::cout << config.to_string();
   cdas::EvaluateOptions options;
   options.trace_path = trace;
@@ -98,7 +106,7 @@ int run_merge_eval(const std::vector<std::string>& dirs, const std::string& out)
 }
 
 int run_coverage_bound(const CommonOptions& o) {
-  const cdas::Config config = cdas::load_config(o.config_path, o.overrides);
+  const cdas::Config config = load_config(o.config_path, o.overrides);
   const auto b = cdas::coverage_bound(config);
   std::printf("%dx%d grid, %d actions, at most %d cells per look (fov_depth %d): measurements to recover one\n"
               "uniformly placed target, in expectation over its cell, when the first look that sees it recovers it\n",
@@ -116,7 +124,7 @@ int run_coverage_bound(const CommonOptions& o) {
 }
 
 int run_generate(const CommonOptions& o, const std::string& shard, const std::string& out) {
-  const cdas::Config config = cdas::load_config(o.config_path, o.overrides);
+  const cdas::Config config = load_config(o.config_path, o.overrides);
   cdas::GenerateOptions options;
   if (!shard.empty()) cdas::parse_shard(shard, options.shard_index, options.shard_count);
   options.out = out;
@@ -135,7 +143,7 @@ int run_generate(const CommonOptions& o, const std::string& shard, const std::st
 }
 
 int run_train(const CommonOptions& o, bool resume, bool overwrite, long long stop_after) {
-  const cdas::Config config = cdas::load_config(o.config_path, o.overrides);
+  const cdas::Config config = load_config(o.config_path, o.overrides);
   spdlog::info("train {} on {} -> {}: {} steps, batch {}, lr {}, {} threads, device {}", config.train.model,
                config.train.data, config.train.out, config.train.steps, config.train.batch, config.train.lr,
                config.resolved_threads(), config.device);
@@ -216,7 +224,7 @@ std::vector<int> split_ints(const std::string& s, const std::string& option, int
 }
 
 int run_bench(const BenchArgs& a) {
-  const cdas::Config config = cdas::load_config(a.common.config_path, a.common.overrides);
+  const cdas::Config config = load_config(a.common.config_path, a.common.overrides);
   if (a.format != "md" && a.format != "csv" && a.format != "json")
     throw cdas::ConfigError("-o/--output: expected md, csv or json, got '" + a.format + "'");
   cdas::BenchOptions o;
@@ -358,7 +366,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // prints the message (or the help)
+    return code == 0 ? 0 : 2;      // a bad command line is bad input, like a bad config
   }
   cdas::init_logging(quiet ? -1 : verbose);
   try {
@@ -378,7 +387,7 @@ int main(int argc, char** argv) {
     if (*coverage) return run_coverage_bound(coverage_opts);
     if (*bias) {
 #ifdef CDAS_WITH_TORCH
-      const cdas::Config config = cdas::load_config(explain_opts.config_path, explain_opts.overrides);
+      const cdas::Config config = load_config(explain_opts.config_path, explain_opts.overrides);
       const auto s = cdas::explain_optimism_bias(config, bias_opts, scripts_dir());
       std::printf("optimism bias over %d frames of %d decisions: belief mean at the target generated %.3f, real %.3f; "
                   "peak mean generated %.3f, real %.3f\n",
@@ -407,7 +416,7 @@ int main(int argc, char** argv) {
       for (const auto& n : registry.names()) std::cout << n << "\t" << registry.summary(n) << "\n";
       return 0;
     }
-  } catch (const cdas::ConfigError& e) {
+  } catch (const cdas::InputError& e) {  // a config key, a value or a file's content: exit 2
     spdlog::error("{}", e.what());
     return 2;
   } catch (const std::exception& e) {

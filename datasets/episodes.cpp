@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/errors.h"
+#include "core/limits.h"
 #include "core/config.h"
 #include "core/files.h"
 #include "datasets/h5.h"
@@ -212,8 +214,8 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
   EpisodeFile ef;
   ef.path_ = path;
   h5::File f = h5::File::open_read(path);
-  auto bad = [&](const std::string& what) -> std::runtime_error {
-    return std::runtime_error("episode file '" + path + "': " + what);
+  auto bad = [&](const std::string& what) -> InputError {
+    return InputError("episode file '" + path + "': " + what);
   };
   if (!f.has_attr("schema") || f.attr_string("schema") != kEpisodeSchema)
     throw bad("not a cdas episode file (attribute 'schema' is not '" + std::string(kEpisodeSchema) + "')");
@@ -240,8 +242,10 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
   i.label_sampler = f.attr_string("label_sampler");
   i.policy = f.attr_string("policy");
   if (i.shape.rows < 1 || i.shape.cols < 1 || i.shape.steps < 1 || i.shape.max_cells < 1 || i.agents < 1 ||
-      i.shape.targets < 1 || i.shape.rows > 1024 || i.shape.cols > 1024)
-    throw bad("invalid shape attributes (grid_rows, grid_cols, steps, max_cells, agents, targets_k)");
+      i.shape.targets < 1 || i.shape.rows > 1024 || i.shape.cols > 1024 || i.fov_depth < 1 || i.fov_depth > 64 ||
+      i.shape.rows * i.shape.cols > 65536)
+    throw bad("invalid shape attributes (grid_rows, grid_cols at most 1024 and 65536 cells, fov_depth in [1, 64], "
+              "steps, max_cells, agents, targets_k at least 1)");
   const ActionTable actions(Grid{i.shape.rows, i.shape.cols}, i.fov_depth);
   if (actions.max_cells() != i.shape.max_cells) throw bad("max_cells does not match the grid and fov_depth");
   const h5::Dims adims = f.dims("action_table");
@@ -255,7 +259,10 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
         table[size_t(a) * 3 + 2] != act.dir)
       throw bad("action_table row " + std::to_string(a) + " does not match this build's action enumeration");
   }
-  i.episodes = static_cast<std::int64_t>(f.dims("action").at(0));
+  const h5::Dims action_dims = f.dims("action");
+  if (action_dims.empty()) throw bad("dataset 'action' is a scalar, expected [episodes, steps, 4]");
+  i.episodes = static_cast<std::int64_t>(action_dims[0]);
+  double bytes = 0;  // what loading every dataset takes, checked before any is read
   for (const Field& fd : kFields) {
     h5::Dims want = fd.dims(i.shape);
     want.insert(want.begin(), hsize_t(i.episodes));
@@ -263,7 +270,14 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
     if (got != want)
       throw bad("dataset '" + std::string(fd.name) + "' has shape " + h5::dims_string(got) + ", expected " +
                 h5::dims_string(want));
+    double elements = 1;
+    for (hsize_t d : got) elements *= static_cast<double>(d);
+    bytes += elements * (fd.kind == 1 ? 8 : fd.kind == 3 ? 1 : 4);
   }
+  check_memory(bytes, "episode file '" + path + "' (" + std::to_string(i.episodes) + " episodes of " +
+                          std::to_string(i.shape.steps) + " steps on " + std::to_string(i.shape.rows) + "x" +
+                          std::to_string(i.shape.cols) + ")",
+               "train on fewer episodes: cdas generate --shard, or a smaller data.episodes");
   for_each_field(ef.data_, [&](const char* name, auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     v = f.read_all<T>(name);
@@ -300,7 +314,7 @@ std::string shard_identity(const std::string& yaml, const std::string& path) {
 }  // namespace
 
 void merge_episode_files(const std::vector<std::string>& inputs, const std::string& out) {
-  if (inputs.empty()) throw std::runtime_error("merge: no input files");
+  if (inputs.empty()) throw InputError("merge: no input files");
   std::vector<EpisodeFile> files;
   for (const auto& p : inputs) files.push_back(EpisodeFile::open(p));
   std::sort(files.begin(), files.end(),
@@ -311,16 +325,16 @@ void merge_episode_files(const std::vector<std::string>& inputs, const std::stri
   for (const auto& f : files) {
     const auto& i = f.info();
     if (shard_identity(i.config_yaml, f.path()) != identity || i.seed != first.seed || i.episodes_total != first.episodes_total)
-      throw std::runtime_error("merge: '" + f.path() + "' comes from another config or seed than '" +
+      throw InputError("merge: '" + f.path() + "' comes from another config or seed than '" +
                                files.front().path() + "'");
     if (i.first_episode != next)
-      throw std::runtime_error("merge: episodes " + std::to_string(next) + ".." + std::to_string(i.first_episode - 1) +
+      throw InputError("merge: episodes " + std::to_string(next) + ".." + std::to_string(i.first_episode - 1) +
                                " are missing or overlap (next file '" + f.path() + "' starts at " +
                                std::to_string(i.first_episode) + ")");
     next += i.episodes;
   }
   if (next != first.episodes_total)
-    throw std::runtime_error("merge: the inputs hold episodes 0.." + std::to_string(next - 1) + " of " +
+    throw InputError("merge: the inputs hold episodes 0.." + std::to_string(next - 1) + " of " +
                              std::to_string(first.episodes_total) + "; shards are missing");
   EpisodeFileInfo info = first;
   info.first_episode = 0;

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/errors.h"
+
 namespace cdas::h5 {
 
 namespace {
@@ -32,7 +34,7 @@ hid_t File::dataset(const std::string& name) const {
   return open_->emplace(name, Handle(id, H5Dclose)).first->second.id();
 }
 
-void File::fail(const std::string& what) const { throw std::runtime_error("HDF5 file '" + path_ + "': " + what); }
+void File::fail(const std::string& what) const { throw InputError("HDF5 file '" + path_ + "': " + what); }
 
 File File::create(const std::string& path) {
   quiet();

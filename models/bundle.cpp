@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "core/files.h"
 #include "models/safetensors.h"
 #include "models/schedule.h"
@@ -86,7 +87,7 @@ SafetensorsFile read_bundle_file(const std::string& dir, const std::string& name
   const std::string path = (fs::path(dir) / name).string();
   SafetensorsFile f = read_safetensors(path);
   if (!f.metadata.count("fnv1a64"))
-    throw std::runtime_error("bundle '" + dir + "': " + name + " has no fnv1a64 hash in its metadata (not written by cdas export, or edited)");
+    throw InputError("bundle '" + dir + "': " + name + " has no fnv1a64 hash in its metadata (not written by cdas export, or edited)");
   return f;
 }
 
@@ -99,10 +100,10 @@ void check_bundle_target(const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(target, ec)) return;
   if (!fs::is_directory(target, ec))
-    throw std::runtime_error("export -o '" + dir + "': is a file, not a folder; give a new folder or an existing bundle");
+    throw InputError("export -o '" + dir + "': is a file, not a folder; give a new folder or an existing bundle");
   if (is_bundle(dir)) return;  // an earlier export: replaced as a whole
   if (fs::is_empty(target, ec)) return;
-  throw std::runtime_error("export -o '" + dir + "': the folder exists and is not a bundle (no model.json); "
+  throw InputError("export -o '" + dir + "': the folder exists and is not a bundle (no model.json); "
                            "nothing was written. Give a new folder or an existing bundle");
 }
 
@@ -169,22 +170,36 @@ PlanModel load_bundle(const std::string& dir, const std::string& expected_family
   try {
     j = nlohmann::json::parse(read_file((d / "model.json").string()));
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("bundle '" + dir + "': model.json is not valid JSON (" + e.what() + ")");
+    throw InputError("bundle '" + dir + "': model.json is not valid JSON (" + e.what() + ")");
   }
   if (j.value("format", std::string()) != kBundleFormat)
-    throw std::runtime_error("bundle '" + dir + "': model.json is not a " + std::string(kBundleFormat) + " bundle");
+    throw InputError("bundle '" + dir + "': model.json is not a " + std::string(kBundleFormat) + " bundle");
   ModelSpec spec;
   try {
     spec = ModelSpec::from_json(j.at("spec").dump());
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("bundle '" + dir + "': model.json has no valid 'spec' (" + e.what() + ")");
+    throw InputError("bundle '" + dir + "': model.json has no valid 'spec' (" + e.what() + ")");
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error("bundle '" + dir + "': model.json: " + e.what());
+    throw InputError("bundle '" + dir + "': model.json: " + e.what());
   }
   if (!expected_family.empty() && spec.family != expected_family)
-    throw std::runtime_error("bundle '" + dir + "' holds a '" + spec.family + "' model, expected a '" + expected_family +
+    throw InputError("bundle '" + dir + "' holds a '" + spec.family + "' model, expected a '" + expected_family +
                              "' model");
-  PlanModel model = make_model(spec);
+  {  // a spec that does not fit its weights is refused before its model is built
+    std::error_code ec;
+    const auto bytes = fs::file_size(d / "model.safetensors", ec);
+    if (!ec && 4.0 * spec.min_parameters() > static_cast<double>(bytes))
+      throw InputError("bundle '" + dir + "': model.json's spec needs at least " +
+                       std::to_string(static_cast<long long>(spec.min_parameters())) +
+                       " weights, but model.safetensors holds only " + std::to_string(bytes) +
+                       " bytes (the spec and the weights do not belong together)");
+  }
+  PlanModel model;
+  try {
+    model = make_model(spec);
+  } catch (const std::invalid_argument& e) {  // sizes the architecture cannot take (a grid it cannot halve)
+    throw InputError("bundle '" + dir + "': model.json: " + e.what());
+  }
   const SafetensorsFile w = read_bundle_file(dir, "model.safetensors");
   {
     const SafetensorsFile t = read_bundle_file(dir, "tables.safetensors");
@@ -193,7 +208,7 @@ PlanModel load_bundle(const std::string& dir, const std::string& expected_family
       for (const auto& [other, got] : t.tensors)
         if (other == name) same = got.sizes() == expected.sizes() && got.scalar_type() == expected.scalar_type() && torch::equal(got, expected);
       if (!same)
-        throw std::runtime_error("bundle '" + dir + "': tables.safetensors: '" + name +
+        throw InputError("bundle '" + dir + "': tables.safetensors: '" + name +
                                  "' is missing or differs from the tables of the spec in model.json");
     }
   }
@@ -203,21 +218,21 @@ PlanModel load_bundle(const std::string& dir, const std::string& expected_family
   for (auto& [name, target] : named_state(*model.module)) {
     auto it = by_name.find(name);
     if (it == by_name.end())
-      throw std::runtime_error("bundle '" + dir + "': model.safetensors has no tensor '" + name + "' (another architecture)");
+      throw InputError("bundle '" + dir + "': model.safetensors has no tensor '" + name + "' (another architecture)");
     if (it->second->sizes() != target.sizes())
-      throw std::runtime_error("bundle '" + dir + "': tensor '" + name + "' has shape " + shape_string(it->second->sizes()) +
+      throw InputError("bundle '" + dir + "': tensor '" + name + "' has shape " + shape_string(it->second->sizes()) +
                                ", the model expects " + shape_string(target.sizes()));
     if (it->second->scalar_type() != target.scalar_type())
-      throw std::runtime_error("bundle '" + dir + "': tensor '" + name + "' has dtype " +
+      throw InputError("bundle '" + dir + "': tensor '" + name + "' has dtype " +
                                std::string(c10::toString(it->second->scalar_type())) + ", the model expects " +
                                std::string(c10::toString(target.scalar_type())));
     if (it->second->is_floating_point() && !torch::isfinite(*it->second).all().item<bool>())
-      throw std::runtime_error("bundle '" + dir + "': tensor '" + name + "' holds NaN or Inf");
+      throw InputError("bundle '" + dir + "': tensor '" + name + "' holds NaN or Inf");
     target.copy_(*it->second);
     by_name.erase(it);
   }
   if (!by_name.empty())
-    throw std::runtime_error("bundle '" + dir + "': model.safetensors holds '" + by_name.begin()->first +
+    throw InputError("bundle '" + dir + "': model.safetensors holds '" + by_name.begin()->first +
                              "', which the model does not have (another architecture)");
   model.module->eval();
   for (auto& p : model.module->parameters()) p.requires_grad_(false);
@@ -231,7 +246,7 @@ double bundle_reference_error(const std::string& dir) {
   const auto out = run(m, in);
   const auto& expected = r.at("output");
   if (out.sizes() != expected.sizes())
-    throw std::runtime_error("bundle '" + dir + "': reference output has shape " + shape_string(expected.sizes()) +
+    throw InputError("bundle '" + dir + "': reference output has shape " + shape_string(expected.sizes()) +
                              ", the model gives " + shape_string(out.sizes()));
   return (out - expected).abs().max().item<double>();
 }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/limits.h"
 #include "models/gat.h"
 #include "models/iql.h"
 #include "models/unet.h"
@@ -110,6 +111,33 @@ void ModelSpec::check() const {
                                 std::to_string(gat.heads) + ")");
 }
 
+double ModelSpec::min_parameters() const {
+  const double n = static_cast<double>(rows) * cols;
+  double p = 0;
+  if (arch == "unet") {
+    const double kk = rows == 1 ? 3 : 9;  // 1x3 kernels on one row, 3x3 otherwise
+    p += 2 * n * 2 * unet.state_dim;      // the state encoder's first layer
+    std::vector<double> ch;
+    for (int m : unet.multipliers) ch.push_back(static_cast<double>(unet.width) * m);
+    double in = static_cast<double>(horizon) * frame_channels;
+    // Two residual blocks of two convolutions per level: down (in -> c, c -> c), middle (c -> c
+    // twice) and up (2c -> c, c -> c).
+    for (double c : ch) p += (in * c + 3 * c * c) * kk, in = c;
+    if (family == "trajectory" || family == "diffuser") {
+      p += 4 * ch.back() * ch.back() * kk;
+      for (double c : ch) p += 5 * c * c * kk;
+    }
+  } else if (arch == "gat") {
+    p += n * n;  // the Manhattan distance table
+    p += static_cast<double>(gat.layers) * gat.dim * gat.dim;
+  } else {  // mlp: IQL's six networks, 2n inputs
+    double in = 2 * n;
+    for (int w : mlp) p += 6 * in * w, in = w;
+    p += 5 * in * std::max(1, actions) + in;  // Q1, Q2, their targets and the actor score actions; V is one number
+  }
+  return p;
+}
+
 ModelSpec spec_from_config(const Config& c, int rows, int cols, double sigma) {
   ModelSpec s;
   s.family = c.train.model;
@@ -184,6 +212,10 @@ PlanModel make_model(const ModelSpec& spec) {
   PlanModel m;
   m.spec = spec;
   spec.check();
+  check_memory(4.0 * spec.min_parameters(),
+               "a " + spec.family + " model (" + spec.arch + ") on a " + std::to_string(spec.rows) + "x" +
+                   std::to_string(spec.cols) + " grid",
+               "a smaller model.unet.width / multipliers, model.gat.dim / layers, or grid");
   if (spec.family == "trajectory" || spec.family == "diffuser") {
     if (spec.arch != "unet") throw std::invalid_argument("trajectory model: arch must be unet, got '" + spec.arch + "'");
     UNet2d net(unet_options(spec));

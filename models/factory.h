@@ -35,6 +35,11 @@ struct ModelSpec {
   // Every size within the bounds a model of this project can have, checked before anything is
   // built: a crafted spec ("gat.heads: 0", "gat.layers: 100000") fails here, naming the key.
   void check() const;
+  // A lower bound on the parameters and buffers of the model this spec builds (its larger weight
+  // matrices and the GAT's n x n distance table; biases, norms and resampling layers are left
+  // out), computed without building it: what a spec read from a file is checked against (the
+  // file's size, limits.max_memory_mb) before anything is allocated.
+  double min_parameters() const;
   bool operator==(const ModelSpec& o) const { return to_json() == o.to_json(); }
 };
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "core/files.h"
 
 namespace cdas {
@@ -53,7 +54,7 @@ bool SafetensorsFile::has(const std::string& name) const {
 const torch::Tensor& SafetensorsFile::at(const std::string& name) const {
   for (const auto& [n, t] : tensors)
     if (n == name) return t;
-  throw std::runtime_error(source + ": no tensor '" + name + "'");
+  throw InputError(source + ": no tensor '" + name + "'");
 }
 
 std::string encode_safetensors(const std::vector<std::pair<std::string, torch::Tensor>>& tensors,
@@ -87,7 +88,7 @@ void write_safetensors(const std::string& path, const std::vector<std::pair<std:
 }
 
 SafetensorsFile decode_safetensors(const std::string& bytes, const std::string& source) {
-  auto corrupt = [&](const std::string& why) { return std::runtime_error(source + ": corrupt safetensors file: " + why); };
+  auto corrupt = [&](const std::string& why) { return InputError(source + ": corrupt safetensors file: " + why); };
   if (bytes.size() < 8) throw corrupt("shorter than its 8-byte header length");
   std::uint64_t n = 0;
   for (int i = 0; i < 8; ++i) n |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[static_cast<size_t>(i)])) << (8 * i);
@@ -154,27 +155,27 @@ SafetensorsFile decode_safetensors(const std::string& bytes, const std::string& 
 SafetensorsFile read_safetensors(const std::string& path, std::uint64_t max_bytes) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot read safetensors file (" + ec.message() + ")");
+  if (ec) throw InputError(path + ": cannot read safetensors file (" + ec.message() + ")");
   // The size and the header are checked before the data is read, so a huge or crafted file
   // costs nothing but this check.
   if (size > max_bytes)
-    throw std::runtime_error(path + ": safetensors file of " + std::to_string(size) + " bytes, more than the " +
+    throw InputError(path + ": safetensors file of " + std::to_string(size) + " bytes, more than the " +
                              std::to_string(max_bytes) + " bytes a model file of this project may have");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read safetensors file");
+  if (!in) throw InputError(path + ": cannot read safetensors file");
   std::string bytes(8, '\0');
   in.read(bytes.data(), 8);
   if (in.gcount() == 8) {
     std::uint64_t n = 0;
     for (int i = 0; i < 8; ++i) n |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[static_cast<size_t>(i)])) << (8 * i);
     if (n > size - 8)
-      throw std::runtime_error(path + ": corrupt safetensors file: header length " + std::to_string(n) +
+      throw InputError(path + ": corrupt safetensors file: header length " + std::to_string(n) +
                                " exceeds the file size " + std::to_string(size));
   }
   bytes.resize(static_cast<size_t>(size));
   if (size > 8) in.read(bytes.data() + 8, static_cast<std::streamsize>(size - 8));
   if (static_cast<std::uint64_t>(in.gcount()) + 8 != size && size > 8)
-    throw std::runtime_error(path + ": safetensors file changed size while read");
+    throw InputError(path + ": safetensors file changed size while read");
   return decode_safetensors(bytes, path);
 }
 

@@ -11,6 +11,7 @@
 
 #include "core/config.h"
 #include "core/files.h"
+#include "core/limits.h"
 #include "models/bundle.h"
 #include "models/safetensors.h"
 #include "policies/learned/diffusion_planner.h"
@@ -178,6 +179,31 @@ TEST(Bundle, CraftedSpecsWeightsAndDtypesAreRefused) {
   for (int i = 0; i < 8; ++i) out[static_cast<size_t>(i)] = static_cast<char>((h.size() >> (8 * i)) & 0xff);
   write_file_atomic(w, out + h + with_hash.substr(8 + n));
   EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("has no fnv1a64 hash"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// A spec whose model could not fit in its weights file, or in limits.max_memory_mb, is refused
+// before the model is built (a crafted "unet.width: 4096" would otherwise allocate gigabytes).
+TEST(Bundle, SpecsBiggerThanTheirWeightsOrTheBudgetAreRefusedUnbuilt) {
+  const PlanModel m = seeded_model(test_util::tiny_spec("trajectory", "unet", 4, 4, 4));
+  const std::string dir = fresh_dir("oversized");
+  write_bundle(dir, m, BundleSource{});
+  const std::string json_path = (fs::path(dir) / "model.json").string();
+  auto j = nlohmann::json::parse(read_file(json_path));
+  j["spec"]["unet"]["width"] = 4096;
+  write_file_atomic(json_path, j.dump());
+  const std::string e = expect_throw([&] { load_model(dir, ""); });
+  EXPECT_NE(e.find("model.json's spec needs at least"), std::string::npos) << e;
+  EXPECT_NE(e.find("model.safetensors holds only"), std::string::npos) << e;
+
+  ModelSpec big = test_util::tiny_spec("trajectory", "unet", 4, 4, 4);
+  big.unet.width = 4096;
+  const std::int64_t before = max_memory_mb();
+  set_max_memory_mb(64);
+  const std::string budget = expect_throw([&] { make_model(big); });
+  set_max_memory_mb(before);
+  EXPECT_NE(budget.find("limits.max_memory_mb = 64"), std::string::npos) << budget;
+  EXPECT_NE(budget.find("a trajectory model (unet) on a 4x4 grid"), std::string::npos) << budget;
   fs::remove_all(dir);
 }
 

@@ -74,6 +74,16 @@ TEST(Config, RepeatedKeysAndSecondDocumentsAreRefused) {
   EXPECT_NE(e.find("key 'grid.rows' is given twice"), std::string::npos) << e;
   e = error_of("seed: 1\n---\nseed: 2\n");
   EXPECT_NE(e.find("2 YAML documents"), std::string::npos) << e;
+  e = error_of("# a comment\n---\nseed: 1\n--- # again\nseed: 2\n");
+  EXPECT_NE(e.find("2 YAML documents"), std::string::npos) << e;
+  EXPECT_EQ(parse_config("# header\n---\nseed: 3\n", "t").seed, 3);  // one document with its start marker
+}
+
+// Found by fuzz_config: yaml-cpp's LoadAll never returned on these. yaml-cpp reads each as an
+// empty (null) document, so they give the defaults, as an empty file does.
+TEST(Config, InputsThatHungTheYamlReaderReadAsEmpty) {
+  const std::string defaults = parse_config("", "t").to_yaml();
+  for (const char* text : {",#", ",", ",\n#"}) EXPECT_EQ(parse_config(text, "t").to_yaml(), defaults) << text;
 }
 
 TEST(Config, AFolderIsNotAConfig) {

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/config.h"
+#include "core/limits.h"
 #include "datasets/episodes.h"
 #include "datasets/generate.h"
 #include "datasets/h5.h"
@@ -295,6 +296,29 @@ TEST(Episodes, CraftedIndicesAndValuesAreRefusedOnOpen) {
   });
   EXPECT_NE(e.find("dataset 'position' at episode 0, index 0: cell -1"), std::string::npos) << e;
   fs::remove_all(dir);
+}
+
+// The memory an episode file takes in memory is checked against limits.max_memory_mb from its
+// dataset shapes, before any dataset is read.
+TEST(Episodes, AFileOverTheMemoryBudgetIsRefusedBeforeItIsRead) {
+  const fs::path dir = temp_dir("budget");
+  const auto r = registry();
+  GenerateOptions o;
+  o.out = (dir / "e.h5").string();
+  o.progress = false;
+  generate_episodes(tiny(3), r, o);
+  const std::int64_t before = max_memory_mb();
+  set_max_memory_mb(0);
+  std::string what;
+  try {
+    EpisodeFile::open(o.out);
+  } catch (const ConfigError& e) {
+    what = e.what();
+  }
+  set_max_memory_mb(before);
+  EXPECT_NE(what.find("episode file '" + o.out + "' (3 episodes of 6 steps on 4x4) needs about"), std::string::npos) << what;
+  EXPECT_NE(what.find("limits.max_memory_mb = 0"), std::string::npos) << what;
+  EXPECT_EQ(EpisodeFile::open(o.out).episodes(), 3);
 }
 
 TEST(Episodes, UncommittedWriterLeavesNoFile) {

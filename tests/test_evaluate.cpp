@@ -84,7 +84,28 @@ TEST(Cli, ConfigErrorsExitWithTwoAndNameTheKey) {
   EXPECT_NE(read_file((dir / "log3").string()).find("sensing.sigma"), std::string::npos);
   EXPECT_EQ(run_cli("evaluate --set eval.policies=[eig,nope]", dir / "log4"), 2);
   EXPECT_NE(read_file((dir / "log4").string()).find("unknown policy 'nope'"), std::string::npos);
-  EXPECT_NE(run_cli("evaluate --no-such-flag", dir / "log5"), 0);
+  // Every kind of bad input exits 2: an unknown flag, a damaged file, shards that do not belong.
+  EXPECT_EQ(run_cli("evaluate --no-such-flag", dir / "log5"), 2);
+  EXPECT_EQ(run_cli("bench --reps 0", dir / "log6"), 2);
+  std::ofstream(dir / "not.h5") << "not hdf5";
+  EXPECT_EQ(run_cli("train --set train.data=" + (dir / "not.h5").string() + " --set train.out=" + (dir / "run").string(),
+                    dir / "log7"), 2);
+  EXPECT_NE(read_file((dir / "log7").string()).find((dir / "not.h5").string()), std::string::npos);
+  EXPECT_EQ(run_cli("merge-eval " + (dir / "nothing").string() + " -o " + (dir / "merged").string(), dir / "log8"), 2);
+  EXPECT_EQ(run_cli("evaluate --set limits.max_memory_mb=1", dir / "log9"), 2);
+  EXPECT_NE(read_file((dir / "log9").string()).find("limits.max_memory_mb"), std::string::npos);
+#ifdef CDAS_SOURCE_DIR
+  // A planner whose decision would not fit is refused before its first decision, naming the setting.
+  const std::string src = CDAS_SOURCE_DIR;
+  EXPECT_EQ(run_cli("evaluate -q --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.policies=[das] "
+                    "--set eval.trials=1 --set planner.samples=10000000 --set eval.out_dir=" + (dir / "das").string() +
+                    " --set planner.trajectory=" + src + "/checkpoints/8x8_sigma0.2_trajectory --set planner.return=" +
+                    src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
+                    "/checkpoints/8x8_sigma0.2_distance",
+                    dir / "log10"), 2);
+  EXPECT_NE(read_file((dir / "log10").string()).find("one das decision with planner.samples = 10000000 on a 8x8 grid needs about"),
+            std::string::npos) << read_file((dir / "log10").string());
+#endif
   fs::remove_all(dir);
 }
 
@@ -152,7 +173,7 @@ TEST(Cli, ThreeShardsMergeIntoTheOneGoResults) {
   EXPECT_EQ(run_cli("merge-eval -q " + (dir / "sh/shard0of3").string() + " " + (dir / "sh/shard2of3").string() +
                         " -o " + (dir / "bad").string(),
                     dir / "log"),
-            1);
+            2);  // bad input
   EXPECT_NE(read_file((dir / "log").string()).find("in no shard"), std::string::npos);
   fs::remove_all(dir);
 }

@@ -58,6 +58,39 @@ TEST(Models, ShapesAndGradientsOnEveryGrid) {
   }
 }
 
+// min_parameters bounds the built model from below (what lets a loader refuse a spec before
+// building it), and is not so loose that it misses a spec many times its file's size.
+TEST(Models, MinParametersIsALowerBoundWithinAFactorOfThree) {
+  auto count = [](const PlanModel& m) {
+    double n = 0;
+    for (const auto& p : m.module->parameters()) n += static_cast<double>(p.numel());
+    for (const auto& b : m.module->buffers()) n += static_cast<double>(b.numel());
+    return n;
+  };
+  std::vector<ModelSpec> specs;
+  for (auto [family, arch] : {std::pair<const char*, const char*>{"trajectory", "unet"}, {"return", "unet"},
+                              {"return", "gat"}, {"distance", "gat"}, {"diffuser", "unet"}})
+    for (auto [rows, cols] : {std::pair<int, int>{1, 16}, {8, 8}}) {
+      ModelSpec s = small_spec(family, arch, rows, cols, 4);
+      if (std::string(family) == "diffuser") s.frame_channels = 3;
+      specs.push_back(s);
+      s.unet.width = 32;
+      s.unet.multipliers = {1, 2, 4};
+      s.gat.dim = 32;
+      s.gat.heads = 4;
+      specs.push_back(s);
+    }
+  ModelSpec iql = small_spec("iql", "mlp", 8, 8, 4);
+  iql.actions = 256;
+  iql.mlp = {64, 64};
+  specs.push_back(iql);
+  for (const ModelSpec& s : specs) {
+    const double built = count(make_model(s));
+    EXPECT_LE(s.min_parameters(), built) << s.to_json();
+    EXPECT_GE(3 * s.min_parameters(), built) << s.to_json();
+  }
+}
+
 TEST(Models, GridsThatCannotBeHalvedAreRefused) {
   try {
     make_model(small_spec("trajectory", "unet", 7, 7, 4));

@@ -1,5 +1,6 @@
 #include "bench/decision_bench.h"
 
+#include "core/errors.h"
 #include "core/files.h"
 
 #include <dlfcn.h>
@@ -114,7 +115,7 @@ std::string bench_model(const std::string& dir, int rows, int cols, double sigma
     write_bundle(out, make_model(spec), BundleSource{"untrained, sizes of " + tmpl, 0, "{}"});
     return out;
   }
-  throw std::runtime_error("bench: no checkpoint '" + own + "', and no shipped '" + family +
+  throw InputError("bench: no checkpoint '" + own + "', and no shipped '" + family +
                            "' checkpoint to take an untrained model's sizes from (--checkpoints)");
 }
 

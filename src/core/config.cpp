@@ -357,17 +357,36 @@ std::string Config::to_string() const {
   return out.str();
 }
 
+namespace {
+// Documents in a YAML stream: a line that starts with "---" opens one, and content before the
+// first such line is one more. (yaml-cpp 0.7's LoadAll loops forever on some inputs, such as a
+// leading ",", so the stream is not split by it; fuzz_config found this.)
+int yaml_documents(const std::string& text) {
+  int markers = 0;
+  bool content_before = false;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("---", 0) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r')) {
+      ++markers;
+      continue;
+    }
+    const auto first = line.find_first_not_of(" \t\r");
+    if (markers == 0 && first != std::string::npos && line[first] != '#' && line.rfind("%", 0) != 0) content_before = true;
+  }
+  return markers + (content_before ? 1 : 0);
+}
+}  // namespace
+
 Config parse_config(const std::string& yaml_text, const std::string& source_name,
                     const std::vector<std::string>& overrides) {
   Config cfg;
   cfg.source = source_name;
   YAML::Node root;
+  const int docs = yaml_documents(yaml_text);
+  if (docs > 1)
+    throw ConfigError(source_name + ": holds " + std::to_string(docs) + " YAML documents (separated by ---); expected one");
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
-    if (docs.size() > 1)
-      throw ConfigError(source_name + ": holds " + std::to_string(docs.size()) +
-                        " YAML documents (separated by ---); expected one");
-    if (!docs.empty()) root = docs.front();
+    root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(source_name + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
                       std::to_string(e.mark.column + 1) + ": " + e.msg);

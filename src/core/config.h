@@ -3,6 +3,8 @@
 // visitors, so a field added to a struct is read, validated, written and printed everywhere.
 #pragma once
 
+#include "core/errors.h"
+
 #include <cstdint>
 #include <climits>
 #include <functional>
@@ -15,9 +17,9 @@ namespace cdas {
 
 // A config problem: names the source (file or --set), the key path and what was expected.
 // Command-line apps map it to exit status 2.
-class ConfigError : public std::runtime_error {
+class ConfigError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // Allowed values for a field, with the words used in error messages.
@@ -398,6 +400,14 @@ struct EvalConfig {
   }
 };
 
+struct LimitsConfig {
+  std::int64_t max_memory_mb = 8192;  // core/limits.h: kDefaultMaxMemoryMb
+  template <class V>
+  void visit(V& v) {
+    v.field("max_memory_mb", max_memory_mb, int64_range(16, std::int64_t(1) << 30));
+  }
+};
+
 struct Config {
   std::int64_t seed = 0;
   int threads = 0;  // 0 = all cores
@@ -422,6 +432,7 @@ struct Config {
   DiffusionPolicyConfig diffusion_policy;
   DiffuserConfig diffuser;
   EvalConfig eval;
+  LimitsConfig limits;
 
   // Where the values came from, for error messages ("configs/x.yaml" or "defaults").
   std::string source = "defaults";
@@ -451,6 +462,7 @@ struct Config {
     v.section("diffusion_policy", diffusion_policy);
     v.section("diffuser", diffuser);
     v.section("eval", eval);
+    v.section("limits", limits);
   }
 
   // Checks that involve several keys; throws ConfigError naming them.

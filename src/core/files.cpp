@@ -13,6 +13,8 @@
 #include <system_error>
 #include <vector>
 
+#include "core/errors.h"
+
 namespace cdas {
 namespace fs = std::filesystem;
 
@@ -112,7 +114,7 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 
 std::string read_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read '" + path + "': no such file or not readable");
+  if (!f) throw InputError("cannot read '" + path + "': no such file or not readable");
   std::ostringstream ss;
   ss << f.rdbuf();
   return ss.str();

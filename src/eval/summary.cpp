@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "core/files.h"
 #include "core/stats.h"
 
@@ -160,7 +161,7 @@ std::vector<TrialRecord> trials_from_json(const nlohmann::json& j, const std::st
     r.cost_to_recovery_s = t.at("cost_to_recovery_s").is_null() ? -1.0 : t.at("cost_to_recovery_s").get<double>();
     r.cost_at_end_s = t.at("cost_at_end_s").get<double>();
     for (char c : t.at("recovered").get<std::string>()) {
-      if (c != '0' && c != '1') throw std::runtime_error(where + ": 'recovered' of trial " + std::to_string(r.trial) + " is not a 0/1 string");
+      if (c != '0' && c != '1') throw InputError(where + ": 'recovered' of trial " + std::to_string(r.trial) + " is not a 0/1 string");
       r.recovered.push_back(c == '1');
     }
     r.decision_s = t.at("decision_s").get<std::vector<double>>();
@@ -277,7 +278,7 @@ std::string shard_identity(Config c) {
 }  // namespace
 
 MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
-  if (shard_dirs.empty()) throw std::runtime_error("merge-eval: no shard folders given");
+  if (shard_dirs.empty()) throw InputError("merge-eval: no shard folders given");
   MergedEvaluation merged;
   std::string identity;
   std::map<int, std::pair<std::string, ShardInfo>> by_first;
@@ -285,22 +286,22 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
   int count = -1;
   for (const auto& dir : shard_dirs) {
     const std::string path = dir + "/results.json";
-    if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no such file (expected a shard's results)");
+    if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such file (expected a shard's results)");
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(read_file(path));
     } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(path + ": not valid JSON (" + std::string(e.what()) + ")");
+      throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
     }
     if (j.value("schema", "") != "cdas.evaluate/2")
-      throw std::runtime_error(path + ": key 'schema': expected 'cdas.evaluate/2', got '" + j.value("schema", "") + "'");
+      throw InputError(path + ": key 'schema': expected 'cdas.evaluate/2', got '" + j.value("schema", "") + "'");
     const Config c = load_config(dir + "/config.yaml");
     const std::string id = shard_identity(c);
     if (identity.empty()) {
       identity = id;
       merged.config = c;
     } else if (id != identity) {
-      throw std::runtime_error(dir + "/config.yaml: differs from " + shard_dirs.front() +
+      throw InputError(dir + "/config.yaml: differs from " + shard_dirs.front() +
                                "/config.yaml (shards of one evaluation share every key but eval.out_dir and threads)");
     }
     ShardInfo s;
@@ -311,32 +312,32 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
       s.first_trial = sj.at("first_trial").get<int>();
       s.trials = sj.at("trials").get<int>();
       if (count >= 0 && s.count != count)
-        throw std::runtime_error(path + ": key 'shard.count' is " + std::to_string(s.count) + ", other shards have " +
+        throw InputError(path + ": key 'shard.count' is " + std::to_string(s.count) + ", other shards have " +
                                  std::to_string(count));
       count = s.count;
       if (!by_first.emplace(s.first_trial, std::make_pair(dir, s)).second)
-        throw std::runtime_error(path + ": shard " + std::to_string(s.index) + " of " + std::to_string(s.count) +
+        throw InputError(path + ": shard " + std::to_string(s.index) + " of " + std::to_string(s.count) +
                                  " given twice (also " + by_first[s.first_trial].first + ")");
       for (const auto& name : c.eval.policies) {
         auto records = trials_from_json(j.at("policies").at(name).at("trials"), path);
         if (static_cast<int>(records.size()) != s.trials)
-          throw std::runtime_error(path + ": policy '" + name + "' holds " + std::to_string(records.size()) +
+          throw InputError(path + ": policy '" + name + "' holds " + std::to_string(records.size()) +
                                    " trials, the shard " + std::to_string(s.trials));
         records_by_first[s.first_trial][name] = std::move(records);
       }
     } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(path + ": missing or malformed field (" + std::string(e.what()) + ")");
+      throw InputError(path + ": missing or malformed field (" + std::string(e.what()) + ")");
     }
   }
   int expect = 0;
   for (const auto& [first, entry] : by_first) {
     if (first != expect)
-      throw std::runtime_error("merge-eval: trials " + std::to_string(expect) + ".." + std::to_string(first - 1) +
+      throw InputError("merge-eval: trials " + std::to_string(expect) + ".." + std::to_string(first - 1) +
                                " are in no shard given");
     expect = first + entry.second.trials;
   }
   if (expect != merged.config.eval.trials)
-    throw std::runtime_error("merge-eval: the shards hold trials 0.." + std::to_string(expect - 1) + " of " +
+    throw InputError("merge-eval: the shards hold trials 0.." + std::to_string(expect - 1) + " of " +
                              std::to_string(merged.config.eval.trials) + " (eval.trials)");
   for (const auto& name : merged.config.eval.policies) {
     std::vector<TrialRecord> all;

@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 
+#include "core/limits.h"
 #include "core/config.h"
 #include "policies/learned/learned.h"
 #include "trainers/checkpoint.h"
@@ -103,6 +104,35 @@ SamplerOptions sampler_options(const Config& c, bool cost_aware, const PlanModel
   return o;
 }
 
+// Floats one plan keeps alive in a guided denoising step, per model: the forward activations the
+// guidance gradient needs (about eight maps per residual block, or per graph-attention layer its
+// node features and the n x n attention of each head) and the gradient's own buffers, about
+// three times that. An estimate for limits.max_memory_mb, checked before the first decision.
+double decision_floats_per_plan(const ModelSpec& s) {
+  const double n = static_cast<double>(s.rows) * s.cols;
+  double a = 0;
+  if (s.arch == "gat") {
+    a = s.gat.layers * (8.0 * n * s.gat.dim + 2.0 * s.gat.heads * n * n);
+  } else {
+    const bool full = s.family == "trajectory" || s.family == "diffuser";  // down, middle and up
+    double cells = n;
+    for (int m : s.unet.multipliers) {
+      a += (full ? 5 : 2) * 8.0 * static_cast<double>(s.unet.width) * m * cells;
+      cells /= s.rows == 1 ? 2 : 4;
+    }
+  }
+  return 3 * a;
+}
+
+void check_decision_memory(const Config& c, const PlannerModels& m, const std::string& name) {
+  double floats = decision_floats_per_plan(m.trajectory.spec) + decision_floats_per_plan(m.value.spec);
+  if (m.distance) floats += decision_floats_per_plan(m.distance->spec);
+  check_memory(4.0 * floats * c.planner.samples,
+               "one " + name + " decision with planner.samples = " + std::to_string(c.planner.samples) + " on a " +
+                   std::to_string(c.grid.rows) + "x" + std::to_string(c.grid.cols) + " grid",
+               "fewer planner.samples, or smaller models");
+}
+
 // Checkpoints are loaded once per registry and shared by every agent and trial.
 struct ModelCache {
   std::mutex mutex;
@@ -131,6 +161,7 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
           // are small, and on 2 cores two intra-op threads ran the U-Net 3.5x slower than one.
           set_compute_threads(1);
           auto models = cache->get(ctx.config, cost_aware);
+          check_decision_memory(ctx.config, *models, cost_aware ? "cdas" : "das");
           return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions,
                                                           sampler_options(ctx.config, cost_aware, models->trajectory),
                                                           ctx.config.cost.cell_size_m);

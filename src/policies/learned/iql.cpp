@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/errors.h"
 #include "core/config.h"
 #include "policies/learned/learned.h"
 
@@ -13,7 +14,7 @@ int IqlPolicy::decide(const AgentView& view, Rng& rng) {
   const torch::Device device = model_->module->parameters().front().device();
   auto logits = model_->forward(state.to(device), torch::Tensor(), torch::Tensor()).squeeze(0).to(torch::kFloat64).cpu();
   if (logits.size(0) != view.actions.size())
-    throw std::runtime_error("iql: the checkpoint scores " + std::to_string(logits.size(0)) + " actions, the grid has " +
+    throw InputError("iql: the checkpoint scores " + std::to_string(logits.size(0)) + " actions, the grid has " +
                              std::to_string(view.actions.size()));
   const double* l = logits.contiguous().data_ptr<double>();
   const int A = view.actions.size();
