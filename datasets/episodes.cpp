@@ -243,9 +243,9 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
   i.policy = f.attr_string("policy");
   if (i.shape.rows < 1 || i.shape.cols < 1 || i.shape.steps < 1 || i.shape.max_cells < 1 || i.agents < 1 ||
       i.shape.targets < 1 || i.shape.rows > 1024 || i.shape.cols > 1024 || i.fov_depth < 1 || i.fov_depth > 64 ||
-      i.shape.rows * i.shape.cols > 65536)
+      i.shape.rows * i.shape.cols > 65536 || i.agents > 1024 || i.shape.targets > i.shape.rows * i.shape.cols)
     throw bad("invalid shape attributes (grid_rows, grid_cols at most 1024 and 65536 cells, fov_depth in [1, 64], "
-              "steps, max_cells, agents, targets_k at least 1)");
+              "agents in [1, 1024], targets_k in [1, cells], steps and max_cells at least 1)");
   const ActionTable actions(Grid{i.shape.rows, i.shape.cols}, i.fov_depth);
   if (actions.max_cells() != i.shape.max_cells) throw bad("max_cells does not match the grid and fov_depth");
   const h5::Dims adims = f.dims("action_table");

@@ -140,6 +140,7 @@ Dims File::dims(const std::string& name) const {
 bool File::has_attr(const std::string& name) const { return H5Aexists(file_.id(), name.c_str()) > 0; }
 
 void File::set_attr(const std::string& name, const std::string& value) {
+  if (has_attr(name) && H5Adelete(file_.id(), name.c_str()) < 0) fail("cannot replace attribute '" + name + "'");
   Handle type = check(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy failed");
   H5Tset_size(type.id(), std::max<size_t>(1, value.size()));
   H5Tset_cset(type.id(), H5T_CSET_UTF8);
@@ -151,6 +152,7 @@ void File::set_attr(const std::string& name, const std::string& value) {
 }
 
 void File::set_attr(const std::string& name, std::int64_t value) {
+  if (has_attr(name) && H5Adelete(file_.id(), name.c_str()) < 0) fail("cannot replace attribute '" + name + "'");
   Handle space = check(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate failed");
   Handle a = check(H5Acreate2(file_.id(), name.c_str(), H5T_NATIVE_INT64, space.id(), H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose, "HDF5 file '" + path_ + "': cannot create attribute '" + name + "'");
@@ -158,6 +160,7 @@ void File::set_attr(const std::string& name, std::int64_t value) {
 }
 
 void File::set_attr(const std::string& name, double value) {
+  if (has_attr(name) && H5Adelete(file_.id(), name.c_str()) < 0) fail("cannot replace attribute '" + name + "'");
   Handle space = check(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate failed");
   Handle a = check(H5Acreate2(file_.id(), name.c_str(), H5T_NATIVE_DOUBLE, space.id(), H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose, "HDF5 file '" + path_ + "': cannot create attribute '" + name + "'");

@@ -91,6 +91,7 @@ class File {
   Dims dims(const std::string& name) const;
 
   bool has_attr(const std::string& name) const;
+  // set_attr creates the attribute, or replaces one of that name.
   void set_attr(const std::string& name, const std::string& value);
   void set_attr(const std::string& name, std::int64_t value);
   void set_attr(const std::string& name, double value);

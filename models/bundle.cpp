@@ -172,7 +172,8 @@ PlanModel load_bundle(const std::string& dir, const std::string& expected_family
   } catch (const nlohmann::json::exception& e) {
     throw InputError("bundle '" + dir + "': model.json is not valid JSON (" + e.what() + ")");
   }
-  if (j.value("format", std::string()) != kBundleFormat)
+  const auto format = j.is_object() ? j.find("format") : j.end();
+  if (!j.is_object() || format == j.end() || !format->is_string() || format->get<std::string>() != kBundleFormat)
     throw InputError("bundle '" + dir + "': model.json is not a " + std::string(kBundleFormat) + " bundle");
   ModelSpec spec;
   try {

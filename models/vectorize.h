@@ -4,7 +4,9 @@
 // -fopenmp-simd, so their "omp simd" reductions vectorise without -ffast-math.
 #pragma once
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+// Not under TSan: the clones' load-time resolver would run instrumented before TSan's runtime
+// starts, and crash every binary at start-up.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define CDAS_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define CDAS_VECTOR_CLONES

@@ -123,6 +123,13 @@ TEST(Bundle, CorruptOrMismatchedBundlesSaySo) {
   EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("bundle '" + dir + "'"), std::string::npos);
   write_file_atomic((fs::path(dir) / "model.json").string(), "{not json");
   EXPECT_NE(expect_throw([&] { load_model(dir, ""); }).find("model.json is not valid JSON"), std::string::npos);
+  // Found by fuzz_bundle: JSON that is not an object, or a format that is not a string, escaped as
+  // a raw nlohmann type_error.
+  for (const char* json : {"1\n", "{\"format\": 7}"}) {
+    write_file_atomic((fs::path(dir) / "model.json").string(), json);
+    const std::string e = expect_throw([&] { load_model(dir, ""); });
+    EXPECT_NE(e.find("model.json is not a cdas.bundle/1 bundle"), std::string::npos) << e;
+  }
   fs::remove_all(dir);
 }
 
@@ -218,11 +225,12 @@ TEST(Bundle, ExportNeverReplacesWhatIsNotABundle) {
   EXPECT_EQ(read_file(dir + "/notes.txt"), "mine");
   // An earlier bundle is replaced; the leftovers of a killed export (pid no longer running) go.
   const std::string out = dir + "/bundle";
-  write_bundle(out, m, BundleSource{});
   make_dirs(out + ".tmp.999999999");
-  write_bundle(out, m, BundleSource{});
+  write_bundle(out, m, BundleSource{});  // this process's first write of `out` clears them
   EXPECT_TRUE(is_bundle(out));
   EXPECT_FALSE(fs::exists(out + ".tmp.999999999"));
+  write_bundle(out, m, BundleSource{});
+  EXPECT_TRUE(is_bundle(out));
   // A swap killed after moving the old bundle aside: the next run puts it back before writing.
   fs::rename(out, out + ".old.999999999");
   EXPECT_EQ(clean_stale_siblings(out), 1);

@@ -154,10 +154,11 @@ TEST(Files, AKilledWritersLeftoversAreRemovedByTheNextWrite) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string target = (dir / "metrics.jsonl").string();
-  // pid 999999999 does not run; our own pid's temporary is someone at work (this process).
-  cdas::write_file_atomic(target, "first\n");
-  cdas::write_file_atomic(target + ".tmp.999999999", "half");
-  cdas::write_file_atomic(target + ".old.999999999", "older");
+  // pid 999999999 does not run; our own pid's temporary is someone at work (this process). The
+  // leftovers go at this process's first write of the target (later writes do not scan again).
+  std::ofstream(target) << "first\n";
+  std::ofstream(target + ".tmp.999999999") << "half";
+  std::ofstream(target + ".old.999999999") << "older";
   cdas::write_file_atomic(target, "whole\n");
   EXPECT_EQ(cdas::read_file(target), "whole\n");
   EXPECT_FALSE(fs::exists(target + ".tmp.999999999"));

@@ -295,6 +295,11 @@ TEST(Episodes, CraftedIndicesAndValuesAreRefusedOnOpen) {
     f.write_rows("position", 0, 1, row.data());
   });
   EXPECT_NE(e.find("dataset 'position' at episode 0, index 0: cell -1"), std::string::npos) << e;
+  // Found by fuzz_episodes: agents = 2^31 made the training windows allocate one list per agent.
+  e = crafted("agents", [&](h5::File& f) { f.set_attr("agents", std::int64_t(1) << 31); });
+  EXPECT_NE(e.find("agents in [1, 1024]"), std::string::npos) << e;
+  e = crafted("fov", [&](h5::File& f) { f.set_attr("fov_depth", std::int64_t(1) << 40); });
+  EXPECT_NE(e.find("fov_depth in [1, 64]"), std::string::npos) << e;
   fs::remove_all(dir);
 }
 

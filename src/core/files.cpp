@@ -8,6 +8,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -82,7 +84,16 @@ int remove_stale_scratch(const std::string& folder, const std::string& prefix) {
 AtomicPath::AtomicPath(std::string path) : target_(std::move(path)) {
   const fs::path parent = fs::path(target_).parent_path();
   if (!parent.empty()) make_dirs(parent.string());
-  clean_stale_siblings(target_);
+  // A killed run's leftovers beside a target are cleared the first time this process writes it;
+  // later writes (a checkpoint every few hundred steps) need not scan the folder again.
+  static std::mutex mutex;
+  static std::set<std::string> cleaned;
+  bool first = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    first = cleaned.insert(target_).second;
+  }
+  if (first) clean_stale_siblings(target_);
   tmp_ = target_ + ".tmp." + std::to_string(::getpid());
 }
 

@@ -28,15 +28,14 @@ Progress::Progress(std::string label, std::int64_t total, std::string unit, doub
       total_(total),
       log_every_s_(log_every_s),
       tty_(::isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info),
-      start_(std::chrono::steady_clock::now()),
-      last_draw_(start_) {}
+      start_(std::chrono::steady_clock::now()) {}
 
 Progress::~Progress() { finish(); }
 
 void Progress::advance(std::int64_t n) {
   const std::int64_t done = done_.fetch_add(n) + n;
-  const auto now = std::chrono::steady_clock::now();
-  const double since = std::chrono::duration<double>(now - last_draw_).count();
+  const auto now = (std::chrono::steady_clock::now() - start_).count();
+  const double since = std::chrono::duration<double>(std::chrono::steady_clock::duration(now - last_draw_.load())).count();
   const double min_gap = tty_ ? 0.1 : log_every_s_;
   if (since < min_gap && done < total_) return;
   std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);

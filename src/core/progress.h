@@ -28,7 +28,8 @@ class Progress {
   std::atomic<std::int64_t> done_{0};
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_;
-  std::chrono::steady_clock::time_point last_draw_;
+  // Read by every worker without the lock (to skip drawing cheaply), so atomic: ticks since start_.
+  std::atomic<std::chrono::steady_clock::rep> last_draw_{0};
 };
 
 }  // namespace cdas

@@ -293,8 +293,10 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
     } catch (const nlohmann::json::exception& e) {
       throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
     }
-    if (j.value("schema", "") != "cdas.evaluate/2")
-      throw InputError(path + ": key 'schema': expected 'cdas.evaluate/2', got '" + j.value("schema", "") + "'");
+    const auto schema = j.is_object() ? j.find("schema") : j.end();
+    if (schema == j.end() || !schema->is_string() || schema->get<std::string>() != "cdas.evaluate/2")
+      throw InputError(path + ": key 'schema': expected 'cdas.evaluate/2', got " +
+                       (schema == j.end() ? std::string("none") : schema->dump()));
     const Config c = load_config(dir + "/config.yaml");
     const std::string id = shard_identity(c);
     if (identity.empty()) {
