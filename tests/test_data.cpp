@@ -324,6 +324,7 @@ TEST(Episodes, AFileOverTheMemoryBudgetIsRefusedBeforeItIsRead) {
   EXPECT_NE(what.find("episode file '" + o.out + "' (3 episodes of 6 steps on 4x4) needs about"), std::string::npos) << what;
   EXPECT_NE(what.find("limits.max_memory_mb = 0"), std::string::npos) << what;
   EXPECT_EQ(EpisodeFile::open(o.out).episodes(), 3);
+  fs::remove_all(dir);
 }
 
 TEST(Episodes, UncommittedWriterLeavesNoFile) {

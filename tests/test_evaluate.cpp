@@ -103,8 +103,19 @@ TEST(Cli, ConfigErrorsExitWithTwoAndNameTheKey) {
                     src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
                     "/checkpoints/8x8_sigma0.2_distance",
                     dir / "log10"), 2);
-  EXPECT_NE(read_file((dir / "log10").string()).find("one das decision with planner.samples = 10000000 on a 8x8 grid needs about"),
+  EXPECT_NE(read_file((dir / "log10").string())
+                .find("one das decision with planner.samples = 10000000 on a 8x8 grid (one plan per model call) needs about"),
             std::string::npos) << read_file((dir / "log10").string());
+  // Within a tight budget that one plan at a time fits, the plans go through the models in chunks.
+  EXPECT_EQ(run_cli("evaluate --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.policies=[das,eig] "
+                    "--set eval.trials=1 --set eval.max_measurements=2 --set limits.max_memory_mb=32 --set eval.plots=false "
+                    "--set eval.out_dir=" + (dir / "das_chunked").string() +
+                    " --set planner.trajectory=" + src + "/checkpoints/8x8_sigma0.2_trajectory --set planner.return=" +
+                    src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
+                    "/checkpoints/8x8_sigma0.2_distance",
+                    dir / "log11"), 0) << read_file((dir / "log11").string());
+  EXPECT_NE(read_file((dir / "log11").string()).find("over limits.max_memory_mb = 32; the models take"), std::string::npos)
+      << read_file((dir / "log11").string());
 #endif
   fs::remove_all(dir);
 }

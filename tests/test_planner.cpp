@@ -174,5 +174,33 @@ TEST(Sampler, WorkersSplitTheBatchWithoutChangingThePlans) {
     const auto one = run(1), two = run(2), again = run(2);
     EXPECT_TRUE(torch::equal(two, again));  // same seed, same plans, run after run
     EXPECT_TRUE(torch::allclose(one, two, 1e-4, 1e-4)) << (one - two).abs().max().item<float>();
+    // Chunks of at most 2 plans a model call (what a tight limits.max_memory_mb sets): same plans.
+    o.max_batch = 2;
+    const auto chunked = run(1), chunked_two = run(2);
+    o.max_batch = 0;
+    EXPECT_TRUE(torch::allclose(one, chunked, 1e-4, 1e-4)) << (one - chunked).abs().max().item<float>();
+    EXPECT_TRUE(torch::allclose(one, chunked_two, 1e-4, 1e-4)) << (one - chunked_two).abs().max().item<float>();
   }
+}
+
+// A decision scored in chunks picks the same plan as one scored at once.
+TEST(Planner, ChunkedDecisionsPickTheSamePlan) {
+  const ActionTable actions(Grid{8, 8}, 3);
+  const KalmanBelief b(64, 0.0625);
+  const CostModel cost;
+  const AgentView v{actions, b, cost, 0, 1, 3, 0.0, 0};
+  std::vector<int> picked;
+  for (int max_batch : {0, 3}) {
+    SamplerOptions o;
+    o.samples = 10;
+    o.steps = 4;
+    o.lambda = 0.5;
+    o.max_batch = max_batch;
+    DiffusionPlannerPolicy p(tiny_models(8, 8, 6), actions, o, 1.0);
+    Rng rng(3);
+    picked.push_back(p.decide(v, rng));
+    picked.push_back(p.last().best);
+  }
+  EXPECT_EQ(picked[0], picked[2]);
+  EXPECT_EQ(picked[1], picked[3]);
 }

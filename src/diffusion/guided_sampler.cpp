@@ -39,7 +39,11 @@ torch::Tensor GuidedSampler::guidance_gradient(const torch::Tensor& states, cons
   return torch::autograd::grad({objective}, {xi})[0];
 }
 
-void GuidedSampler::for_slices(int64_t n, const std::function<void(int64_t, int64_t)>& fn) const {
+void GuidedSampler::for_slices(int64_t n, const std::function<void(int64_t, int64_t)>& fn_all) const {
+  const std::function<void(int64_t, int64_t)> fn = [&](int64_t b, int64_t e) {
+    const int64_t chunk = opt_.max_batch > 0 ? opt_.max_batch : e - b;
+    for (int64_t c = b; c < e; c += chunk) fn_all(c, std::min(e, c + chunk));
+  };
   const int64_t W = std::clamp<int64_t>(opt_.workers, 1, n);
   if (W == 1) {
     fn(0, n);

@@ -32,6 +32,10 @@ struct SamplerOptions {
   int t_stopgrad = 2;
   bool clip = true;
   int workers = 1;  // threads that each take a contiguous slice of the N plans (one LibTorch thread each)
+  // Plans per model call within a worker's slice (0 = the whole slice). The activations, and so
+  // the peak memory of a decision, grow with this rather than with N; the planner sets it from
+  // limits.max_memory_mb when all N plans at once would not fit.
+  int max_batch = 0;
   // The return model sees the plan's diffusion step (Diffuser's value model, trained on noised
   // plans) instead of step 0 (nu, trained on clean plans).
   bool value_at_step = false;
@@ -62,8 +66,8 @@ class GuidedSampler {
   torch::Tensor guidance_gradient(const torch::Tensor& states, const torch::Tensor& x, float t = 0) const;
 
  private:
-  // Runs fn(begin, end) on `workers` contiguous slices of [0, n): the plans are independent, so
-  // slicing changes no result; each slice's guidance gradient is still one autograd call.
+  // Runs fn(begin, end) on `workers` contiguous slices of [0, n), each in chunks of at most
+  // max_batch plans: the plans are independent, so slicing changes no result (up to rounding).
   void for_slices(int64_t n, const std::function<void(int64_t, int64_t)>& fn) const;
   PlanModel trajectory_;
   std::optional<PlanModel> value_, distance_;

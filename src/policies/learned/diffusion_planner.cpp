@@ -3,6 +3,7 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -73,8 +74,16 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   const int N = static_cast<int>(plans.size(0)), H = static_cast<int>(plans.size(1));
   decoder_.decode(plans, view.position, last_.actions, last_.travel_cells);
   auto frames = decoder_.frames_of(last_.actions, N, H).to(device);
-  auto states = state.unsqueeze(0).expand({N, 2, g.rows, g.cols}).contiguous();
-  auto value = models_->value.forward(states, frames, torch::zeros({N}, frames.options())).cpu().contiguous();
+  auto states = state.unsqueeze(0).expand({N, 2, g.rows, g.cols});
+  // Scored in the sampler's chunks, so this call stays within the same memory.
+  const int64_t chunk = sampler_.options().max_batch > 0 ? sampler_.options().max_batch : N;
+  auto value = torch::empty({N}, frames.options());
+  for (int64_t b = 0; b < N; b += chunk) {
+    const int64_t e = std::min<int64_t>(N, b + chunk);
+    value.narrow(0, b, e - b).copy_(models_->value.forward(states.narrow(0, b, e - b).contiguous(), frames.narrow(0, b, e - b),
+                                                            torch::zeros({e - b}, frames.options())));
+  }
+  value = value.cpu().contiguous();
   const float* v = value.data_ptr<float>();
   const double lambda = sampler_.options().lambda;
   last_.scores.resize(static_cast<size_t>(N));
@@ -124,13 +133,30 @@ double decision_floats_per_plan(const ModelSpec& s) {
   return 3 * a;
 }
 
-void check_decision_memory(const Config& c, const PlannerModels& m, const std::string& name) {
-  double floats = decision_floats_per_plan(m.trajectory.spec) + decision_floats_per_plan(m.value.spec);
-  if (m.distance) floats += decision_floats_per_plan(m.distance->spec);
-  check_memory(4.0 * floats * c.planner.samples,
-               "one " + name + " decision with planner.samples = " + std::to_string(c.planner.samples) + " on a " +
-                   std::to_string(c.grid.rows) + "x" + std::to_string(c.grid.cols) + " grid",
-               "fewer planner.samples, or smaller models");
+// The plans per model call that keep one decision within limits.max_memory_mb: 0 (all of them)
+// when they fit, else the largest chunk that does. Throws naming planner.samples and the size
+// needed when not even one plan at a time fits beside the N plans' own buffers.
+int decision_max_batch(const Config& c, const PlannerModels& m, const std::string& name) {
+  double per_plan = decision_floats_per_plan(m.trajectory.spec) + decision_floats_per_plan(m.value.spec);
+  if (m.distance) per_plan += decision_floats_per_plan(m.distance->spec);
+  per_plan *= 4.0;
+  const auto& s = m.trajectory.spec;
+  const double N = c.planner.samples;
+  const double buffers = 4.0 * N * s.horizon * s.frame_channels * s.rows * s.cols * 6;  // x, mean, noise, frames, ...
+  const double budget = static_cast<double>(max_memory_mb()) * 1024 * 1024;
+  const std::string what = "one " + name + " decision with planner.samples = " + std::to_string(c.planner.samples) +
+                           " on a " + std::to_string(c.grid.rows) + "x" + std::to_string(c.grid.cols) + " grid";
+  if (buffers + per_plan * N <= budget) return 0;
+  const int workers = std::max(1, c.planner.workers);
+  const double chunk = std::floor((budget - buffers) / (per_plan * workers));
+  if (!(chunk >= 1)) check_memory(buffers + per_plan * workers, what + " (one plan per model call)", "fewer planner.samples");
+  static std::once_flag said;
+  std::call_once(said, [&] {
+    spdlog::info("{}: all {} plans at once would need about {:.0f} MB, over limits.max_memory_mb = {}; the models "
+                 "take {} plans a call", name, c.planner.samples, (buffers + per_plan * N) / (1024.0 * 1024.0),
+                 max_memory_mb(), static_cast<long long>(chunk));
+  });
+  return static_cast<int>(std::min(chunk, N));
 }
 
 // Checkpoints are loaded once per registry and shared by every agent and trial.
@@ -161,10 +187,9 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
           // are small, and on 2 cores two intra-op threads ran the U-Net 3.5x slower than one.
           set_compute_threads(1);
           auto models = cache->get(ctx.config, cost_aware);
-          check_decision_memory(ctx.config, *models, cost_aware ? "cdas" : "das");
-          return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions,
-                                                          sampler_options(ctx.config, cost_aware, models->trajectory),
-                                                          ctx.config.cost.cell_size_m);
+          SamplerOptions options = sampler_options(ctx.config, cost_aware, models->trajectory);
+          options.max_batch = decision_max_batch(ctx.config, *models, cost_aware ? "cdas" : "das");
+          return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions, options, ctx.config.cost.cell_size_m);
         });
   }
 }
