@@ -108,7 +108,8 @@ TEST(Cli, ConfigErrorsExitWithTwoAndNameTheKey) {
             std::string::npos) << read_file((dir / "log10").string());
   // Within a tight budget that one plan at a time fits, the plans go through the models in chunks.
   EXPECT_EQ(run_cli("evaluate --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.policies=[das,eig] "
-                    "--set eval.trials=1 --set eval.max_measurements=2 --set limits.max_memory_mb=32 --set eval.plots=false "
+                    "--set eval.trials=1 --set eval.max_measurements=1 --set limits.max_memory_mb=32 --set eval.plots=false "
+                    "--set planner.samples=1000 --set planner.steps=4 "
                     "--set eval.out_dir=" + (dir / "das_chunked").string() +
                     " --set planner.trajectory=" + src + "/checkpoints/8x8_sigma0.2_trajectory --set planner.return=" +
                     src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
