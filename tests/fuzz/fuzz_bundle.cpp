@@ -74,11 +74,7 @@ void edit(Tensors& ts, cdas::fuzz::ByteReader& in) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::vector<Base> bases = make_bases();
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  const std::string mark = "\n#--edits\n";
-  const std::size_t at = text.find(mark);
-  const std::string json = text.substr(0, at);
-  const std::string edits = at == std::string::npos ? std::string() : text.substr(at + mark.size());
+  const auto [json, edits] = cdas::fuzz::split_input(data, size, "#--edits");
   cdas::fuzz::ByteReader in(reinterpret_cast<const std::uint8_t*>(edits.data()), edits.size());
   Base b = bases[in.byte() % bases.size()];
   for (int n = in.byte() % 4; n > 0; --n) {

@@ -90,11 +90,7 @@ void write_state(torch::serialize::OutputArchive& out, const torch::nn::Module& 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  const std::string mark = "\n#--edits\n";
-  const std::size_t at = text.find(mark);
-  const std::string spec_json = text.substr(0, at);
-  const std::string edits = at == std::string::npos ? std::string() : text.substr(at + mark.size());
+  const auto [spec_json, edits] = cdas::fuzz::split_input(data, size, "#--edits");
   cdas::fuzz::ByteReader in(reinterpret_cast<const std::uint8_t*>(edits.data()), edits.size());
   Run& run = runs()[in.byte() % runs().size()];
   const std::uint8_t missing = in.byte();  // bit k: leave out key k

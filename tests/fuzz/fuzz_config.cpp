@@ -6,17 +6,13 @@
 #include <vector>
 
 #include "core/config.h"
+#include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  const std::string mark = "\n#--set\n";
-  const std::size_t at = text.find(mark);
-  const std::string yaml = text.substr(0, at);
+  const auto [yaml, rest] = cdas::fuzz::split_input(data, size, "#--set");
   std::vector<std::string> sets;
-  if (at != std::string::npos) {
-    std::istringstream lines(text.substr(at + mark.size()));
-    for (std::string line; std::getline(lines, line);) sets.push_back(line);
-  }
+  std::istringstream lines(rest);
+  for (std::string line; std::getline(lines, line);) sets.push_back(line);
   try {
     const cdas::Config c = cdas::parse_config(yaml, "fuzz.yaml", sets);
     (void)c;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 namespace cdas::fuzz {
 
@@ -24,6 +25,14 @@ inline const std::filesystem::path& scratch() {
 inline void write_file(const std::filesystem::path& p, const std::string& bytes) {
   std::ofstream f(p, std::ios::binary | std::ios::trunc);
   f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// An input "TEXT\n<mark>\nREST" split into its text and the rest (empty without the mark).
+inline std::pair<std::string, std::string> split_input(const std::uint8_t* data, std::size_t size, const std::string& mark) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string sep = "\n" + mark + "\n";
+  const std::size_t at = text.find(sep);
+  return {text.substr(0, at), at == std::string::npos ? std::string() : text.substr(at + sep.size())};
 }
 
 // Reads fuzz bytes as a stream of small integers; past the end it yields zeros, so every input
