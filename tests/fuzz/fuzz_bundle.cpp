@@ -92,7 +92,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   cdas::write_safetensors((dir / "reference.safetensors").string(), b.reference);
   try {
     (void)cdas::bundle_reference_error(dir.string());  // loads, then runs the reference input
-  } catch (const std::runtime_error&) {
+  } catch (const std::runtime_error& e) {
+    cdas::fuzz::rejected(e);
   }
   return 0;
 }

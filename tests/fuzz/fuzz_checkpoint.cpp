@@ -120,7 +120,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Run fresh{cdas::make_model(run.model.spec), cdas::make_model(run.model.spec), nullptr};
     fresh.optimizer = std::make_unique<torch::optim::AdamW>(fresh.model.module->parameters(), torch::optim::AdamWOptions(1e-3));
     cdas::load_checkpoint(path.string(), meta.spec.family, fresh.model, &fresh.ema, fresh.optimizer.get());
-  } catch (const std::runtime_error&) {
+  } catch (const std::runtime_error& e) {
+    cdas::fuzz::rejected(e);
   }
   return 0;
 }

@@ -163,7 +163,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<std::size_t> idx;
     for (std::size_t i = 0; i < windows.size() && i < 4; ++i) idx.push_back(i);
     if (!idx.empty()) (void)windows.batch(idx, true);
-  } catch (const std::runtime_error&) {
+  } catch (const std::runtime_error& e) {
+    cdas::fuzz::rejected(e);
   }
   return 0;
 }

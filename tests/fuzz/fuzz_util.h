@@ -5,6 +5,9 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -25,6 +28,13 @@ inline const std::filesystem::path& scratch() {
 inline void write_file(const std::filesystem::path& p, const std::string& bytes) {
   std::ofstream f(p, std::ios::binary | std::ios::trunc);
   f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// With CDAS_FUZZ_VERBOSE set, a target prints each clean rejection (to check that its seeds reach
+// the code past the first checks).
+inline void rejected(const std::exception& e) {
+  static const bool verbose = std::getenv("CDAS_FUZZ_VERBOSE") != nullptr;
+  if (verbose) std::fprintf(stderr, "rejected: %s\n", e.what());
 }
 
 // An input "TEXT\n<mark>\nREST" split into its text and the rest (empty without the mark).
