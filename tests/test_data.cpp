@@ -300,6 +300,13 @@ TEST(Episodes, CraftedIndicesAndValuesAreRefusedOnOpen) {
   EXPECT_NE(e.find("agents in [1, 1024]"), std::string::npos) << e;
   e = crafted("fov", [&](h5::File& f) { f.set_attr("fov_depth", std::int64_t(1) << 40); });
   EXPECT_NE(e.find("fov_depth in [1, 64]"), std::string::npos) << e;
+  // Found by fuzz_episodes: a 1024x64 grid at depth 64 in a small file took over 10 s to enumerate.
+  e = crafted("big_grid", [&](h5::File& f) {
+    f.set_attr("grid_rows", std::int64_t(1024));
+    f.set_attr("grid_cols", std::int64_t(64));
+    f.set_attr("fov_depth", std::int64_t(64));
+  });
+  EXPECT_NE(e.find("1024x64 with fov_depth 64 does not fit the action_table"), std::string::npos) << e;
   fs::remove_all(dir);
 }
 
