@@ -44,12 +44,14 @@ test-tsan: deps
 # libFuzzer targets (clang, ASan + UBSan) over the config reader, safetensors, bundles, checkpoints
 # and episode files; `make fuzz` runs each for FUZZ_SECONDS, CI for FUZZ_CI_SECONDS. New inputs go
 # to runs/fuzz/<name>/, crashes to runs/fuzz/crash-<name>-*; the seeds are tests/fuzz/corpus/<name>/.
+# -O1 with line tables only: stack traces keep their lines, and the LibTorch sources build faster.
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 600
 FUZZ_CI_SECONDS ?= 30
 FUZZ_TARGETS := config safetensors bundle checkpoint episodes
 fuzz-build: deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDAS_SANITIZE=fuzzer \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
 	  -DCDAS_BUILD_TESTS=OFF -DCDAS_BUILD_BENCH=OFF -DCDAS_BUILD_APPS=OFF
 	cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
 
