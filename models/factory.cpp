@@ -4,6 +4,7 @@
 #include <malloc.h>
 
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -37,32 +38,52 @@ std::string ModelSpec::to_json() const {
   return j.dump();
 }
 
+namespace {
+// An integer field: a float or an out-of-range number is refused by name (nlohmann's own
+// conversion of 4e51 to int is undefined behaviour; fuzz_bundle found it).
+int spec_int(const nlohmann::json& v, const std::string& key) {
+  if (!v.is_number_integer()) throw std::invalid_argument("spec key '" + key + "': expected an integer, got " + v.dump());
+  const std::int64_t x = v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t(INT32_MAX) ? std::int64_t(INT32_MAX) + 1
+                                                                                                     : v.get<std::int64_t>();
+  if (x < INT32_MIN || x > INT32_MAX) throw std::invalid_argument("spec key '" + key + "': " + v.dump() + " is out of range");
+  return static_cast<int>(x);
+}
+std::vector<int> spec_ints(const nlohmann::json& v, const std::string& key) {
+  if (!v.is_array()) throw std::invalid_argument("spec key '" + key + "': expected a list of integers, got " + v.dump());
+  std::vector<int> out;
+  for (const auto& x : v) out.push_back(spec_int(x, key));
+  return out;
+}
+}  // namespace
+
 ModelSpec ModelSpec::from_json(const std::string& text) {
   const auto j = nlohmann::json::parse(text);
   ModelSpec s;
   s.family = j.at("family");
   s.arch = j.at("arch");
-  s.horizon = j.at("horizon");
-  s.rows = j.at("rows");
-  s.cols = j.at("cols");
-  s.fov_depth = j.at("fov_depth");
+  s.horizon = spec_int(j.at("horizon"), "horizon");
+  s.rows = spec_int(j.at("rows"), "rows");
+  s.cols = spec_int(j.at("cols"), "cols");
+  s.fov_depth = spec_int(j.at("fov_depth"), "fov_depth");
   s.sigma = j.at("sigma");
-  s.diffusion_steps = j.at("diffusion_steps");
+  s.diffusion_steps = spec_int(j.at("diffusion_steps"), "diffusion_steps");
   s.schedule = j.at("schedule");
   s.clip = j.at("clip");
   // Added with the learned baselines; older checkpoints predate them.
   s.prediction = j.value("prediction", std::string("x0"));
-  s.actions = j.value("actions", 0);
-  s.frame_channels = j.value("frame_channels", 1);
-  s.mlp = j.value("mlp", std::vector<int>{});
-  s.unet.width = j.at("unet").at("width");
-  s.unet.multipliers = j.at("unet").at("multipliers").get<std::vector<int>>();
-  s.unet.time_dim = j.at("unet").at("time_dim");
-  s.unet.state_dim = j.at("unet").at("state_dim");
-  s.unet.groups = j.at("unet").at("groups");
-  s.gat.dim = j.at("gat").at("dim");
-  s.gat.heads = j.at("gat").at("heads");
-  s.gat.layers = j.at("gat").at("layers");
+  s.actions = j.contains("actions") ? spec_int(j.at("actions"), "actions") : 0;
+  s.frame_channels = j.contains("frame_channels") ? spec_int(j.at("frame_channels"), "frame_channels") : 1;
+  s.mlp = j.contains("mlp") ? spec_ints(j.at("mlp"), "mlp") : std::vector<int>{};
+  const auto& u = j.at("unet");
+  s.unet.width = spec_int(u.at("width"), "unet.width");
+  s.unet.multipliers = spec_ints(u.at("multipliers"), "unet.multipliers");
+  s.unet.time_dim = spec_int(u.at("time_dim"), "unet.time_dim");
+  s.unet.state_dim = spec_int(u.at("state_dim"), "unet.state_dim");
+  s.unet.groups = spec_int(u.at("groups"), "unet.groups");
+  const auto& g = j.at("gat");
+  s.gat.dim = spec_int(g.at("dim"), "gat.dim");
+  s.gat.heads = spec_int(g.at("heads"), "gat.heads");
+  s.gat.layers = spec_int(g.at("layers"), "gat.layers");
   s.check();
   return s;
 }

@@ -155,6 +155,15 @@ TEST(Bundle, CraftedSpecsWeightsAndDtypesAreRefused) {
     const std::string e = expect_throw([&] { load_model(dir, ""); });
     EXPECT_NE(e.find("spec key '" + std::string(name) + "'"), std::string::npos) << e;
   }
+  // Found by fuzz_bundle: a float where an integer belongs (4e51) was converted with undefined
+  // behaviour; it is refused by name.
+  for (const nlohmann::json& value : {nlohmann::json(4.1e51), nlohmann::json(2.5), nlohmann::json("8")}) {
+    auto j = nlohmann::json::parse(good_json);
+    j["spec"]["gat"]["dim"] = value;
+    write_file_atomic(json_path, j.dump());
+    const std::string e = expect_throw([&] { load_model(dir, ""); });
+    EXPECT_NE(e.find("spec key 'gat.dim': expected an integer"), std::string::npos) << e;
+  }
   write_file_atomic(json_path, good_json);
   const std::string w = (fs::path(dir) / "model.safetensors").string();
   const SafetensorsFile weights = read_safetensors(w);
