@@ -91,6 +91,24 @@ SafetensorsFile read_bundle_file(const std::string& dir, const std::string& name
   return f;
 }
 
+void check_spec_fits(const ModelSpec& spec, const std::string& weights_file, const std::string& what,
+                     const std::string& holder) {
+  std::error_code ec;
+  const auto bytes = fs::file_size(weights_file, ec);
+  if (!ec && 4.0 * spec.min_parameters() > static_cast<double>(bytes))
+    throw InputError(what + " needs at least " + std::to_string(static_cast<long long>(spec.min_parameters())) +
+                     " weights, but " + holder + " holds only " + std::to_string(bytes) +
+                     " bytes (the spec and the weights do not belong together)");
+}
+
+PlanModel make_model_from(const ModelSpec& spec, const std::string& where) {
+  try {
+    return make_model(spec);
+  } catch (const std::invalid_argument& e) {  // sizes the architecture cannot take (a grid it cannot halve)
+    throw InputError(where + ": " + e.what());
+  }
+}
+
 bool is_bundle(const std::string& path) {
   return fs::is_directory(path) && fs::exists(fs::path(path) / "model.json");
 }
@@ -186,21 +204,9 @@ PlanModel load_bundle(const std::string& dir, const std::string& expected_family
   if (!expected_family.empty() && spec.family != expected_family)
     throw InputError("bundle '" + dir + "' holds a '" + spec.family + "' model, expected a '" + expected_family +
                              "' model");
-  {  // a spec that does not fit its weights is refused before its model is built
-    std::error_code ec;
-    const auto bytes = fs::file_size(d / "model.safetensors", ec);
-    if (!ec && 4.0 * spec.min_parameters() > static_cast<double>(bytes))
-      throw InputError("bundle '" + dir + "': model.json's spec needs at least " +
-                       std::to_string(static_cast<long long>(spec.min_parameters())) +
-                       " weights, but model.safetensors holds only " + std::to_string(bytes) +
-                       " bytes (the spec and the weights do not belong together)");
-  }
-  PlanModel model;
-  try {
-    model = make_model(spec);
-  } catch (const std::invalid_argument& e) {  // sizes the architecture cannot take (a grid it cannot halve)
-    throw InputError("bundle '" + dir + "': model.json: " + e.what());
-  }
+  check_spec_fits(spec, (d / "model.safetensors").string(), "bundle '" + dir + "': model.json's spec",
+                  "model.safetensors");
+  PlanModel model = make_model_from(spec, "bundle '" + dir + "': model.json");
   const SafetensorsFile w = read_bundle_file(dir, "model.safetensors");
   {
     const SafetensorsFile t = read_bundle_file(dir, "tables.safetensors");

@@ -27,6 +27,14 @@ void write_bundle(const std::string& dir, const PlanModel& model, const BundleSo
                   std::uint64_t reference_seed = 0);
 
 bool is_bundle(const std::string& path);
+
+// For a spec read from a file (a bundle's model.json, a checkpoint): refuses it before its model is
+// built when `weights_file` is too small to hold the weights it describes, and builds the model,
+// a size the architecture cannot take becoming an InputError. `what` begins each message
+// ("bundle 'dir': model.json's spec"), `holder` names the file ("model.safetensors").
+void check_spec_fits(const ModelSpec& spec, const std::string& weights_file, const std::string& what,
+                     const std::string& holder);
+PlanModel make_model_from(const ModelSpec& spec, const std::string& where);
 // Refuses an export target that is a file or a non-empty folder that is not a bundle (throws
 // naming it); a missing folder, an empty one or an earlier bundle is fine.
 void check_bundle_target(const std::string& dir);

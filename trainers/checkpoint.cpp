@@ -154,12 +154,7 @@ namespace {
 ModelSpec spec_of(torch::serialize::InputArchive& in, const std::string& path) {
   try {
     ModelSpec spec = ModelSpec::from_json(read_string(in, "spec", path));
-    std::error_code ec;
-    const auto bytes = std::filesystem::file_size(path, ec);
-    if (!ec && 4.0 * spec.min_parameters() > static_cast<double>(bytes))
-      throw InputError("checkpoint '" + path + "': its spec needs at least " +
-                       std::to_string(static_cast<long long>(spec.min_parameters())) + " weights, but the file holds only " +
-                       std::to_string(bytes) + " bytes (a damaged or edited spec)");
+    check_spec_fits(spec, path, "checkpoint '" + path + "': its spec", "the file");
     return spec;
   } catch (const nlohmann::json::exception& e) {
     throw InputError("checkpoint '" + path + "': 'spec' is not a valid model spec (" + e.what() + ")");
@@ -223,12 +218,7 @@ PlanModel load_model(const std::string& p, const std::string& expected_family) {
   if (!expected_family.empty() && meta.spec.family != expected_family)
     throw InputError("checkpoint '" + path + "' holds a '" + meta.spec.family + "' model, expected a '" +
                              expected_family + "' model");
-  PlanModel model;
-  try {
-    model = make_model(meta.spec);
-  } catch (const std::invalid_argument& e) {  // sizes the architecture cannot take (a grid it cannot halve)
-    throw InputError("checkpoint '" + path + "': " + e.what());
-  }
+  PlanModel model = make_model_from(meta.spec, "checkpoint '" + path + "'");
   torch::serialize::InputArchive in;
   open_archive(in, path);
   torch::serialize::InputArchive e;
