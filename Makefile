@@ -8,7 +8,7 @@ CDAS := $(BUILD_DIR)/bin/cdas
 DEMO_1D := configs/eval/1x16_sigma0.0625.yaml
 DEMO_2D := configs/eval/8x8_sigma0.0625.yaml
 
-.PHONY: deps configure build test test-all test-sanitize test-tsan fuzz fuzz-build fuzz-ci demo bench clean
+.PHONY: deps configure build test test-all test-sanitize test-tsan fuzz fuzz-build fuzz-ci fuzz-long fuzz-long-build demo bench clean
 
 deps:
 	./scripts/install-deps.sh
@@ -57,6 +57,20 @@ fuzz-build: deps
 
 fuzz: fuzz-build
 	for t in $(FUZZ_TARGETS); do scripts/run_fuzz.sh $(FUZZ_DIR) $$t $(FUZZ_SECONDS) || exit 1; done
+
+# The long campaigns (FUZZ_RUNS execs a target, FUZZ_JOBS processes) run without ASan, several
+# times faster; everything they found is then replayed once under ASan + UBSan (build-fuzz).
+FUZZ_FAST_DIR ?= build-fuzz-ubsan
+FUZZ_RUNS ?= 1000000
+FUZZ_JOBS ?= $(JOBS)
+fuzz-long-build: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_FAST_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDAS_SANITIZE=fuzzer-ubsan \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
+	  -DCDAS_BUILD_TESTS=OFF -DCDAS_BUILD_BENCH=OFF -DCDAS_BUILD_APPS=OFF
+	cmake --build $(FUZZ_FAST_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+
+fuzz-long: fuzz-long-build fuzz-build
+	for t in $(FUZZ_TARGETS); do scripts/run_fuzz_long.sh $(FUZZ_FAST_DIR) $(FUZZ_DIR) $$t $(FUZZ_RUNS) $(FUZZ_JOBS) || exit 1; done
 
 fuzz-ci: fuzz-build
 	for t in $(FUZZ_TARGETS); do scripts/run_fuzz.sh $(FUZZ_DIR) $$t $(FUZZ_CI_SECONDS) || exit 1; done

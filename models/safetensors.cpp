@@ -59,11 +59,19 @@ const torch::Tensor& SafetensorsFile::at(const std::string& name) const {
 
 std::string encode_safetensors(const std::vector<std::pair<std::string, torch::Tensor>>& tensors,
                                std::map<std::string, std::string> metadata) {
-  std::string data;
-  nlohmann::ordered_json header;
+  std::vector<torch::Tensor> contiguous;
+  size_t total = 0;
   for (const auto& [name, tensor] : tensors) {
     if (name == "__metadata__") throw std::invalid_argument("safetensors: '__metadata__' is not a tensor name");
-    const auto t = tensor.detach().cpu().contiguous();
+    contiguous.push_back(tensor.detach().cpu().contiguous());
+    total += static_cast<size_t>(contiguous.back().numel()) * contiguous.back().element_size();
+  }
+  std::string data;
+  data.reserve(total);
+  nlohmann::ordered_json header;
+  for (size_t i = 0; i < tensors.size(); ++i) {
+    const std::string& name = tensors[i].first;
+    const torch::Tensor& t = contiguous[i];
     const size_t bytes = static_cast<size_t>(t.numel()) * t.element_size();
     const size_t begin = data.size();
     data.append(static_cast<const char*>(t.data_ptr()), bytes);
@@ -79,7 +87,8 @@ std::string encode_safetensors(const std::vector<std::pair<std::string, torch::T
   std::string out(8, '\0');
   std::uint64_t n = h.size();
   for (int i = 0; i < 8; ++i) out[static_cast<size_t>(i)] = static_cast<char>((n >> (8 * i)) & 0xff);
-  return out + h + data;
+  out.reserve(8 + h.size() + data.size());
+  return out.append(h).append(data);
 }
 
 void write_safetensors(const std::string& path, const std::vector<std::pair<std::string, torch::Tensor>>& tensors,

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@ namespace {
 
 struct Base {
   Tensors model, tables, reference;
+  std::string model_bytes, tables_bytes, reference_bytes;  // as written by write_bundle
 };
 
 std::vector<Base> make_bases() {
@@ -37,6 +39,9 @@ std::vector<Base> make_bases() {
     b.model = cdas::read_safetensors((dir / "model.safetensors").string()).tensors;
     b.tables = cdas::read_safetensors((dir / "tables.safetensors").string()).tensors;
     b.reference = cdas::read_safetensors((dir / "reference.safetensors").string()).tensors;
+    b.model_bytes = cdas::fuzz::read_file(dir / "model.safetensors");
+    b.tables_bytes = cdas::fuzz::read_file(dir / "tables.safetensors");
+    b.reference_bytes = cdas::fuzz::read_file(dir / "reference.safetensors");
     bases.push_back(std::move(b));
   }
   return bases;
@@ -76,20 +81,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const std::vector<Base> bases = make_bases();
   const auto [json, edits] = cdas::fuzz::split_input(data, size, "#--edits");
   cdas::fuzz::ByteReader in(reinterpret_cast<const std::uint8_t*>(edits.data()), edits.size());
-  Base b = bases[in.byte() % bases.size()];
+  const Base& base = bases[in.byte() % bases.size()];
+  // Only the edited files are re-encoded; the others are written as the base's bytes.
+  std::optional<Tensors> edited[3];
   for (int n = in.byte() % 4; n > 0; --n) {
-    switch (in.byte() % 3) {
-      case 0: edit(b.model, in); break;
-      case 1: edit(b.tables, in); break;
-      default: edit(b.reference, in); break;
-    }
+    const int which = in.byte() % 3;
+    if (!edited[which]) edited[which] = which == 0 ? base.model : which == 1 ? base.tables : base.reference;
+    edit(*edited[which], in);
   }
-  const fs::path dir = cdas::fuzz::scratch() / "bundle";
-  fs::create_directories(dir);
+  static const fs::path dir = [] {
+    const fs::path d = cdas::fuzz::scratch() / "bundle";
+    fs::create_directories(d);
+    return d;
+  }();
   cdas::fuzz::write_file(dir / "model.json", json);
-  cdas::write_safetensors((dir / "model.safetensors").string(), b.model);
-  cdas::write_safetensors((dir / "tables.safetensors").string(), b.tables);
-  cdas::write_safetensors((dir / "reference.safetensors").string(), b.reference);
+  const std::string* bytes[3] = {&base.model_bytes, &base.tables_bytes, &base.reference_bytes};
+  const char* names[3] = {"model.safetensors", "tables.safetensors", "reference.safetensors"};
+  for (int i = 0; i < 3; ++i)
+    cdas::fuzz::write_file(dir / names[i], edited[i] ? cdas::encode_safetensors(*edited[i]) : *bytes[i]);
   try {
     (void)cdas::bundle_reference_error(dir.string());  // loads, then runs the reference input
   } catch (const std::runtime_error& e) {
