@@ -51,102 +51,113 @@ find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# core: config, logging, progress, files (no LibTorch, no Eigen).
-add_library(cdas_core STATIC
-  src/core/config.cpp
-  src/core/files.cpp
-  src/core/limits.cpp
-  src/core/logging.cpp
-  src/core/progress.cpp
-  src/core/stats.cpp
-  src/bench/report.cpp)
-target_include_directories(cdas_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
-target_link_libraries(cdas_core PUBLIC yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+# One library per layer, each compiled against a view of its own folders only
+# (build/layers/<library>/<folder> -> the folder), and linked to the layers below it, whose views
+# it inherits. An #include of a layer above is then "No such file" (tests/layers checks this).
+# Data flows upward:
+#   core -> sim -> policies -> eval ---------------------------.
+#                           -> datasets -> models -> trainers  -> config -> explain, bench -> apps
+#                                          models -> planner --'
+# config composes every layer's config sections (config/config.h).
+function(cdas_layer name)
+  cmake_parse_arguments(L "" "" "FOLDERS;SOURCES;DEPS" ${ARGN})
+  set(view ${CMAKE_BINARY_DIR}/layers/${name})
+  file(REMOVE_RECURSE ${view})
+  file(MAKE_DIRECTORY ${view})
+  foreach(folder IN LISTS L_FOLDERS)
+    get_filename_component(leaf ${folder} NAME)
+    file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${folder} ${view}/${leaf} SYMBOLIC)
+  endforeach()
+  add_library(${name} STATIC ${L_SOURCES})
+  target_include_directories(${name} PUBLIC ${view})
+  target_link_libraries(${name} PUBLIC ${L_DEPS})
+endfunction()
 
-# sim + search policies + evaluation: Eigen only.
-add_library(cdas_sim STATIC
-  src/sim/actions.cpp
-  src/sim/belief.cpp
-  src/sim/team.cpp
-  src/policies/registry.cpp
-  src/policies/random.cpp
-  src/policies/eig.cpp
-  src/policies/ts.cpp
-  src/policies/cast.cpp
-  src/eval/evaluate.cpp
-  src/eval/summary.cpp
-  src/explain/coverage_bound.cpp)
-target_link_libraries(cdas_sim PUBLIC cdas_core Eigen3::Eigen)
+# core: config fields and their reader/writers, errors, limits, logging, progress, files,
+# statistics (no LibTorch, no Eigen).
+cdas_layer(cdas_core FOLDERS src/core
+  SOURCES src/core/config_fields.cpp src/core/files.cpp src/core/limits.cpp src/core/logging.cpp src/core/progress.cpp
+          src/core/stats.cpp
+  DEPS yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
 
-# episodes: HDF5 files, reward labels, generation (no LibTorch).
+# sim: grid, actions, Kalman belief, costs, the team simulator and the Policy interface it calls.
+cdas_layer(cdas_sim FOLDERS src/sim
+  SOURCES src/sim/sim_config.cpp src/sim/actions.cpp src/sim/belief.cpp src/sim/policy.cpp src/sim/team.cpp
+  DEPS cdas_core Eigen3::Eigen)
+
+# policies: the search policies that need only the simulator (random, EIG, TS, CAST).
+cdas_layer(cdas_policies FOLDERS src/policies
+  SOURCES src/policies/registry.cpp src/policies/random.cpp src/policies/eig.cpp src/policies/ts.cpp
+          src/policies/cast.cpp
+  DEPS cdas_sim)
+
+# eval: trials of any registered policy, the censored metrics and paired differences.
+cdas_layer(cdas_eval FOLDERS src/eval
+  SOURCES src/eval/eval_config.cpp src/eval/evaluate.cpp src/eval/summary.cpp
+  DEPS cdas_policies)
+
+# datasets: HDF5 episode files, reward labels, generation, and the training windows (LibTorch).
 find_package(HDF5 REQUIRED COMPONENTS C)
-add_library(cdas_data STATIC
-  datasets/h5.cpp
-  datasets/episodes.cpp
-  datasets/labels.cpp
-  datasets/generate.cpp)
-target_link_libraries(cdas_data PUBLIC cdas_sim hdf5::hdf5)
+find_package(Torch REQUIRED)
+set(CDAS_TORCH ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
+cdas_layer(cdas_datasets FOLDERS datasets
+  SOURCES datasets/h5.cpp datasets/episodes.cpp datasets/labels.cpp datasets/generate.cpp datasets/windows.cpp
+  DEPS cdas_policies hdf5::hdf5 ${CDAS_TORCH})
 
-# LibTorch part: windowed datasets, models, trainers, diffusion sampler.
-option(CDAS_WITH_TORCH "Build the LibTorch parts (datasets windows, models, trainers, planner)" ON)
-if(CDAS_WITH_TORCH)
-  find_package(Torch REQUIRED)
-  add_library(cdas_learn STATIC
-    datasets/windows.cpp
-    models/layers.cpp
-    models/unet.cpp
-    models/gat.cpp
-    models/iql.cpp
-    models/schedule.cpp
-    models/factory.cpp
-    models/safetensors.cpp
-    models/bundle.cpp
-    trainers/checkpoint.cpp
-    trainers/trajectory.cpp
-    trainers/return.cpp
-    trainers/distance.cpp
-    trainers/iql.cpp
-    trainers/diffuser.cpp
-    trainers/trainer.cpp
-    trainers/distributed.cpp
-    src/diffusion/decode.cpp
-    src/diffusion/guided_sampler.cpp
-    src/diffusion/joint_frames.cpp
-    src/policies/learned/learned.cpp
-    src/policies/learned/diffusion_planner.cpp
-    src/policies/learned/iql.cpp
-    src/policies/learned/diffusion_policy.cpp
-    src/policies/learned/diffuser.cpp
-    src/bench/decision_bench.cpp
-    src/explain/optimism_bias.cpp)
-  target_link_libraries(cdas_learn PUBLIC cdas_data ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
-  # Data-parallel training on CUDA uses c10d's NCCL group when this LibTorch carries one (the CUDA
-  # builds of PyTorch do; Debian's CPU LibTorch does not, and then Gloo is the only group).
-  option(CDAS_NCCL "Use LibTorch's NCCL process group for data-parallel training on CUDA when it has one" ON)
-  if(CDAS_NCCL AND TORCH_CUDA_LIBRARIES)
-    find_file(CDAS_NCCL_HEADER torch/csrc/distributed/c10d/ProcessGroupNCCL.hpp PATHS ${TORCH_INCLUDE_DIRS} NO_DEFAULT_PATH)
-    if(CDAS_NCCL_HEADER)
-      target_compile_definitions(cdas_learn PRIVATE CDAS_WITH_NCCL USE_C10D_NCCL)
-      message(STATUS "cdas: data-parallel training on CUDA uses NCCL (${CDAS_NCCL_HEADER})")
-    endif()
+# models: layers, U-Net, GAT, IQL nets, noise schedule, specs, and every way a trained model is
+# read (checkpoints, bundles, safetensors).
+cdas_layer(cdas_models FOLDERS models
+  SOURCES models/layers.cpp models/unet.cpp models/gat.cpp models/iql.cpp models/schedule.cpp models/spec.cpp
+          models/factory.cpp models/compute.cpp models/flops.cpp models/safetensors.cpp models/bundle.cpp
+          models/checkpoint.cpp models/joint_frames.cpp
+  DEPS cdas_datasets)
+
+# trainers: one per model family, the training loop, checkpoint writing, data parallelism.
+cdas_layer(cdas_trainers FOLDERS trainers
+  SOURCES trainers/model_spec.cpp trainers/trajectory.cpp trainers/return.cpp trainers/distance.cpp trainers/iql.cpp
+          trainers/diffuser.cpp trainers/checkpoint.cpp trainers/trainer.cpp trainers/distributed.cpp
+  DEPS cdas_models)
+# Data-parallel training on CUDA uses c10d's NCCL group when this LibTorch carries one (the CUDA
+# builds of PyTorch do; Debian's CPU LibTorch does not, and then Gloo is the only group).
+option(CDAS_NCCL "Use LibTorch's NCCL process group for data-parallel training on CUDA when it has one" ON)
+if(CDAS_NCCL AND TORCH_CUDA_LIBRARIES)
+  find_file(CDAS_NCCL_HEADER torch/csrc/distributed/c10d/ProcessGroupNCCL.hpp PATHS ${TORCH_INCLUDE_DIRS} NO_DEFAULT_PATH)
+  if(CDAS_NCCL_HEADER)
+    target_compile_definitions(cdas_trainers PRIVATE CDAS_WITH_NCCL USE_C10D_NCCL)
+    message(STATUS "cdas: data-parallel training on CUDA uses NCCL (${CDAS_NCCL_HEADER})")
   endif()
 endif()
 
+# planner: the guided sampler, plan decoding, and the policies that run trained models (D-AS,
+# CD-AS, IQL, Diffusion Policy, Diffuser). It loads models; it never sees the trainers.
+cdas_layer(cdas_planner FOLDERS src/planner
+  SOURCES src/planner/decode.cpp src/planner/guided_sampler.cpp src/planner/learned.cpp
+          src/planner/diffusion_planner.cpp src/planner/iql.cpp src/planner/diffusion_policy.cpp
+          src/planner/diffuser.cpp
+  DEPS cdas_models)
+
+# config: the whole configuration, composed of every layer's sections (config/config.h).
+cdas_layer(cdas_config FOLDERS src/config
+  SOURCES src/config/config.cpp
+  DEPS cdas_trainers cdas_planner cdas_eval)
+
+# explain and bench: analyses and decision benchmarks over everything below.
+cdas_layer(cdas_explain FOLDERS src/explain
+  SOURCES src/explain/coverage_bound.cpp src/explain/optimism_bias.cpp
+  DEPS cdas_config)
+cdas_layer(cdas_bench FOLDERS src/bench
+  SOURCES src/bench/report.cpp src/bench/decision_bench.cpp
+  DEPS cdas_config)
+
 # The fused CPU loops (graph attention, group norm + Mish; models/vectorize.h) carry "omp simd"
 # reductions, vectorised without -ffast-math.
-if(CDAS_WITH_TORCH)
-  set_source_files_properties(models/gat.cpp models/layers.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-Wno-psabi")
-endif()
+set_source_files_properties(models/gat.cpp models/layers.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-Wno-psabi")
 
 if(CDAS_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_executable(cdas apps/cdas.cpp)
   target_compile_definitions(cdas PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(cdas PRIVATE cdas_sim cdas_data CLI11::CLI11)
-  if(TARGET cdas_learn)
-    target_link_libraries(cdas PRIVATE cdas_learn)
-    target_compile_definitions(cdas PRIVATE CDAS_WITH_TORCH)
-  endif()
+  target_link_libraries(cdas PRIVATE cdas_explain cdas_bench CLI11::CLI11)
 endif()
 
 if(CDAS_BUILD_TESTS)
@@ -160,10 +171,8 @@ endif()
 if(CDAS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(bench_sim bench/bench_sim.cpp)
-  target_link_libraries(bench_sim PRIVATE cdas_sim benchmark::benchmark)
-  if(TARGET cdas_learn)
-    add_executable(bench_planner bench/bench_planner.cpp)
-    target_compile_definitions(bench_planner PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    target_link_libraries(bench_planner PRIVATE cdas_learn benchmark::benchmark)
-  endif()
+  target_link_libraries(bench_sim PRIVATE cdas_policies benchmark::benchmark)
+  add_executable(bench_planner bench/bench_planner.cpp)
+  target_compile_definitions(bench_planner PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(bench_planner PRIVATE cdas_planner benchmark::benchmark)
 endif()

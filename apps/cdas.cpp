@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "core/limits.h"
 #include "core/files.h"
 #include "core/logging.h"
@@ -17,17 +17,15 @@
 #include "datasets/generate.h"
 #include "eval/evaluate.h"
 #include "trainers/trainer.h"
-#ifdef CDAS_WITH_TORCH
 #include "bench/decision_bench.h"
 #include "explain/coverage_bound.h"
 #include "explain/optimism_bias.h"
 #include "models/bundle.h"
-#include "trainers/checkpoint.h"
-#endif
-#include "policies/policy.h"
-#ifdef CDAS_WITH_TORCH
-#include "policies/learned/learned.h"
-#endif
+#include "models/checkpoint.h"
+#include "sim/policy.h"
+#include "planner/learned.h"
+#include "policies/builtin.h"
+#include "eval/eval_config.h"
 
 #ifndef CDAS_SOURCE_DIR
 #define CDAS_SOURCE_DIR "."
@@ -61,13 +59,11 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
 cdas::PolicyRegistry make_registry() {
   cdas::PolicyRegistry registry;
   cdas::register_search_policies(registry);
-#ifdef CDAS_WITH_TORCH
   cdas::register_learned_policies(registry);
-#endif
   return registry;
 }
 
-void report_evaluation(const cdas::Config& config, const std::vector<cdas::PolicySummary>& summaries,
+void report_evaluation(const cdas::EvalLayerConfig& config, const std::vector<cdas::PolicySummary>& summaries,
                        const std::string& dir) {
   std::cout << cdas::summary_table(config, summaries);
   spdlog::info("results in {}/ (results.json, curves.csv, config.yaml)", dir);
@@ -99,9 +95,9 @@ int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_co
 }
 
 int run_merge_eval(const std::vector<std::string>& dirs, const std::string& out) {
-  const auto merged = cdas::merge_evaluations(dirs, out);
-  spdlog::info("merged {} shards ({} trials)", dirs.size(), merged.config.eval.trials);
-  report_evaluation(merged.config, merged.summaries, out);
+  const auto merged = cdas::merge_evaluations(dirs, out, cdas::config_parser());
+  spdlog::info("merged {} shards ({} trials)", dirs.size(), merged.config->eval.trials);
+  report_evaluation(*merged.config, merged.summaries, out);
   return 0;
 }
 
@@ -162,13 +158,12 @@ int run_train(const CommonOptions& o, bool resume, bool overwrite, long long sto
 }
 
 int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
-  cdas::merge_episode_files(inputs, out);
+  cdas::merge_episode_files(inputs, out, cdas::config_parser());
   const auto f = cdas::EpisodeFile::open(out);
   spdlog::info("merged {} files into {} ({} episodes)", inputs.size(), out, f.episodes());
   return 0;
 }
 
-#ifdef CDAS_WITH_TORCH
 int run_export(const std::string& checkpoint, const std::string& out) {
   cdas::export_bundle(checkpoint, out);
   const double err = cdas::bundle_reference_error(out);
@@ -258,7 +253,6 @@ int run_bench(const BenchArgs& a) {
   }
   return 0;
 }
-#endif
 
 }  // namespace
 
@@ -376,17 +370,9 @@ int main(int argc, char** argv) {
     if (*generate) return run_generate(gen_opts, shard, gen_out);
     if (*merge) return run_merge(merge_inputs, merge_out);
     if (*train) return run_train(train_opts, resume, overwrite, stop_after);
-    if (*bench) {
-#ifdef CDAS_WITH_TORCH
-      return run_bench(bench_args);
-#else
-      spdlog::error("bench needs the LibTorch build (CDAS_WITH_TORCH)");
-      return 1;
-#endif
-    }
+    if (*bench) return run_bench(bench_args);
     if (*coverage) return run_coverage_bound(coverage_opts);
     if (*bias) {
-#ifdef CDAS_WITH_TORCH
       const cdas::Config config = load_config(explain_opts.config_path, explain_opts.overrides);
       const auto s = cdas::explain_optimism_bias(config, bias_opts, scripts_dir());
       std::printf("optimism bias over %d frames of %d decisions: belief mean at the target generated %.3f, real %.3f; "
@@ -394,19 +380,8 @@ int main(int argc, char** argv) {
                   s.frames, s.decisions, s.generated_target_mean, s.real_target_mean, s.generated_peak, s.real_peak);
       spdlog::info("wrote {}{}", s.json, s.png.empty() ? std::string() : " and " + s.png);
       return 0;
-#else
-      spdlog::error("explain needs the LibTorch build (CDAS_WITH_TORCH)");
-      return 1;
-#endif
     }
-    if (*exporter) {
-#ifdef CDAS_WITH_TORCH
-      return run_export(export_ckpt, export_out);
-#else
-      spdlog::error("export needs the LibTorch build (CDAS_WITH_TORCH)");
-      return 1;
-#endif
-    }
+    if (*exporter) return run_export(export_ckpt, export_out);
     if (*show) {
       std::cout << cdas::load_config(show_opts.config_path, show_opts.overrides).to_yaml();
       return 0;

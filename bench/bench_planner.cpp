@@ -3,8 +3,10 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <benchmark/benchmark.h>
 
-#include "policies/learned/diffusion_planner.h"
-#include "trainers/checkpoint.h"
+#include "planner/diffusion_planner.h"
+#include "models/checkpoint.h"
+#include "models/compute.h"
+#include "models/flops.h"
 
 #ifndef CDAS_SOURCE_DIR
 #define CDAS_SOURCE_DIR "."

@@ -7,7 +7,7 @@
 
 #include "core/errors.h"
 #include "core/limits.h"
-#include "core/config.h"
+#include "datasets/data_config.h"
 #include "core/files.h"
 #include "datasets/h5.h"
 
@@ -312,29 +312,29 @@ EpisodeRecord EpisodeFile::episode(std::int64_t e) const {
 namespace {
 // A shard's config with what may differ between the shards of one dataset blanked: the thread
 // count changes how fast a shard is written, never what it holds.
-std::string shard_identity(const std::string& yaml, const std::string& path) {
+std::string shard_identity(const std::string& yaml, const std::string& path, const ConfigParser& parse) {
   try {
-    Config c = parse_config(yaml, path);
-    c.threads = 0;
-    return c.to_yaml();
+    const auto c = parse(yaml, path);
+    c->threads = 0;
+    return c->to_yaml();
   } catch (const std::exception&) {
     return yaml;  // a config this build cannot read: compared as written
   }
 }
 }  // namespace
 
-void merge_episode_files(const std::vector<std::string>& inputs, const std::string& out) {
+void merge_episode_files(const std::vector<std::string>& inputs, const std::string& out, const ConfigParser& parse) {
   if (inputs.empty()) throw InputError("merge: no input files");
   std::vector<EpisodeFile> files;
   for (const auto& p : inputs) files.push_back(EpisodeFile::open(p));
   std::sort(files.begin(), files.end(),
             [](const EpisodeFile& a, const EpisodeFile& b) { return a.info().first_episode < b.info().first_episode; });
   const EpisodeFileInfo& first = files.front().info();
-  const std::string identity = shard_identity(first.config_yaml, files.front().path());
+  const std::string identity = shard_identity(first.config_yaml, files.front().path(), parse);
   std::int64_t next = 0;
   for (const auto& f : files) {
     const auto& i = f.info();
-    if (shard_identity(i.config_yaml, f.path()) != identity || i.seed != first.seed || i.episodes_total != first.episodes_total)
+    if (shard_identity(i.config_yaml, f.path(), parse) != identity || i.seed != first.seed || i.episodes_total != first.episodes_total)
       throw InputError("merge: '" + f.path() + "' comes from another config or seed than '" +
                                files.front().path() + "'");
     if (i.first_episode != next)

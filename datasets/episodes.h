@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "datasets/data_config.h"
 #include "sim/actions.h"
 
 namespace cdas {
@@ -97,6 +97,6 @@ class EpisodeFile {
 
 // Joins shards of one dataset into `out`; they must share their config and together cover
 // every episode exactly once. The result equals the file generated in one go.
-void merge_episode_files(const std::vector<std::string>& inputs, const std::string& out);
+void merge_episode_files(const std::vector<std::string>& inputs, const std::string& out, const ConfigParser& parse);
 
 }  // namespace cdas

@@ -11,6 +11,7 @@
 #include "core/rng.h"
 #include "datasets/labels.h"
 #include "sim/team.h"
+#include "datasets/data_config.h"
 
 namespace cdas {
 
@@ -22,7 +23,7 @@ constexpr std::uint64_t kLabelStream = 5;
 // position at the time it decided, and its reward label.
 class EpisodeRecorder final : public TeamObserver {
  public:
-  EpisodeRecorder(const Config& c, const ActionTable& actions, std::uint64_t episode_seed, EpisodeRecord& rec,
+  EpisodeRecorder(const DataLayerConfig& c, const ActionTable& actions, std::uint64_t episode_seed, EpisodeRecord& rec,
                   const EpisodeShape& shape)
       : actions_(actions),
         rec_(rec),
@@ -90,7 +91,7 @@ class EpisodeRecorder final : public TeamObserver {
   std::uint64_t decisions_ = 0;
 };
 
-EpisodeShape shape_of(const Config& c, const ActionTable& actions) {
+EpisodeShape shape_of(const DataLayerConfig& c, const ActionTable& actions) {
   EpisodeShape s;
   s.rows = c.grid.rows;
   s.cols = c.grid.cols;
@@ -127,7 +128,7 @@ std::string shard_path(const std::string& out, int index, int count) {
       .string();
 }
 
-void simulate_episode(const Config& c, const PolicyRegistry& registry, const ActionTable& actions,
+void simulate_episode(const DataLayerConfig& c, const PolicyRegistry& registry, const ActionTable& actions,
                       std::int64_t episode, EpisodeRecord& rec) {
   const EpisodeShape shape = shape_of(c, actions);
   rec.resize(shape);
@@ -150,7 +151,7 @@ void simulate_episode(const Config& c, const PolicyRegistry& registry, const Act
   rec.recovered[0] = res.recovered[0];
 }
 
-GenerateSummary generate_episodes(const Config& c, const PolicyRegistry& registry, const GenerateOptions& o) {
+GenerateSummary generate_episodes(const DataLayerConfig& c, const PolicyRegistry& registry, const GenerateOptions& o) {
   if (!registry.contains(c.data.policy)) {
     std::string known;
     for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <string>
 
-#include "core/config.h"
+#include "datasets/data_config.h"
 #include "datasets/episodes.h"
-#include "policies/policy.h"
+#include "sim/policy.h"
 
 namespace cdas {
 
@@ -33,9 +33,9 @@ void parse_shard(const std::string& text, int& index, int& count);
 std::string shard_path(const std::string& out, int index, int count);
 
 // Simulates one episode and fills `record` (exposed for tests).
-void simulate_episode(const Config& config, const PolicyRegistry& registry, const ActionTable& actions,
+void simulate_episode(const DataLayerConfig& config, const PolicyRegistry& registry, const ActionTable& actions,
                       std::int64_t episode, EpisodeRecord& record);
 
-GenerateSummary generate_episodes(const Config& config, const PolicyRegistry& registry, const GenerateOptions& options);
+GenerateSummary generate_episodes(const DataLayerConfig& config, const PolicyRegistry& registry, const GenerateOptions& options);
 
 }  // namespace cdas

@@ -1,45 +1,45 @@
+# One test executable per layer, from the folder of the layer it tests (tests/<layer>/), linked to
+# that layer's library and what its fixtures need: every test builds its configs with
+# parse_config (config/config.h), the team tests drive search policies, the planner and explain
+# tests train tiny models. Shared helpers are in support/.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(test_sim
-  test_config.cpp
-  test_actions.cpp
-  test_belief.cpp
-  test_policies.cpp
-  test_team.cpp
-  test_evaluate.cpp
-  test_cast.cpp
-  test_bench.cpp)
-target_link_libraries(test_sim PRIVATE cdas_sim GTest::gtest_main)
-if(TARGET cdas)
-  target_compile_definitions(test_sim PRIVATE CDAS_BIN="$<TARGET_FILE:cdas>"
-                                              CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  add_dependencies(test_sim cdas)
-endif()
-gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60)
+function(cdas_layer_test layer)
+  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(test_${layer} ${T_SOURCES})
+  target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(test_${layer} PRIVATE ${T_LIBS} cdas_config GTest::gtest_main)
+  target_compile_definitions(test_${layer} PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(TARGET cdas)
+    target_compile_definitions(test_${layer} PRIVATE CDAS_BIN="$<TARGET_FILE:cdas>")
+    add_dependencies(test_${layer} cdas)
+  endif()
+  gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 120)
+endfunction()
 
-add_executable(test_data test_data.cpp)
-target_link_libraries(test_data PRIVATE cdas_data GTest::gtest_main)
-gtest_discover_tests(test_data DISCOVERY_TIMEOUT 60)
+cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_stats.cpp)
+cdas_layer_test(sim LIBS cdas_sim cdas_policies SOURCES sim/test_actions.cpp sim/test_belief.cpp sim/test_team.cpp)
+cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp)
+cdas_layer_test(eval LIBS cdas_eval SOURCES eval/test_evaluate.cpp)
+cdas_layer_test(datasets LIBS cdas_datasets SOURCES datasets/test_data.cpp datasets/test_windows.cpp)
 
 # h5py (Debian's /usr/bin/python3) reads a generated file: shapes and a few values.
 if(TARGET cdas)
   add_test(NAME EpisodesReadableWithH5py
-           COMMAND sh -c "$<TARGET_FILE:cdas> generate -q --set grid.rows=8 --set grid.cols=8 --set data.episodes=20 --set data.steps=12 -o h5py_check.h5 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_episodes.py h5py_check.h5 20 12 8 8"
+           COMMAND sh -c "$<TARGET_FILE:cdas> generate -q --set grid.rows=8 --set grid.cols=8 --set data.episodes=20 --set data.steps=12 -o h5py_check.h5 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/support/check_episodes.py h5py_check.h5 20 12 8 8"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
-if(TARGET cdas_learn)
-  add_executable(test_learn test_windows.cpp test_models.cpp test_planner.cpp test_bundle.cpp test_baselines.cpp
-                            test_distributed.cpp)
-  target_link_libraries(test_learn PRIVATE cdas_learn GTest::gtest_main)
-  if(TARGET cdas)
-    target_compile_definitions(test_learn PRIVATE CDAS_BIN="$<TARGET_FILE:cdas>")
-    add_dependencies(test_learn cdas)
-  endif()
-  gtest_discover_tests(test_learn DISCOVERY_TIMEOUT 120)
-  # numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.
-  add_test(NAME BundleReadableWithNumpy
-           COMMAND sh -c "CDAS_PY_CHECK_DIR=${CMAKE_CURRENT_BINARY_DIR}/py_check $<TARGET_FILE:test_learn> --gtest_filter=Bundle.WritesABundleForThePythonCheck && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bundle.py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py.expected.json"
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-endif()
+cdas_layer_test(models LIBS cdas_models cdas_planner SOURCES models/test_models.cpp models/test_bundle.cpp)
+cdas_layer_test(trainers LIBS cdas_trainers SOURCES trainers/test_training.cpp trainers/test_distributed.cpp)
+cdas_layer_test(planner LIBS cdas_planner cdas_trainers SOURCES planner/test_planner.cpp planner/test_baselines.cpp)
+cdas_layer_test(explain LIBS cdas_explain cdas_trainers SOURCES explain/test_coverage_bound.cpp explain/test_optimism_bias.cpp)
+cdas_layer_test(bench LIBS cdas_bench SOURCES bench/test_bench.cpp)
+
+# numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.
+add_test(NAME BundleReadableWithNumpy
+         COMMAND sh -c "CDAS_PY_CHECK_DIR=${CMAKE_CURRENT_BINARY_DIR}/py_check $<TARGET_FILE:test_models> --gtest_filter=Bundle.WritesABundleForThePythonCheck && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/support/check_bundle.py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py.expected.json"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+add_subdirectory(layers)

@@ -1,44 +1,16 @@
-// Checkpoints: one file, checkpoints/<run>/checkpoint.pt, written atomically, holding the model
-// architecture (JSON), the weights, the EMA weights, the optimiser state, the step, the resolved
-// config (JSON) and the identity of the training dataset. Loading checks the family and every
-// parameter's shape and names what does not match.
+// Writing checkpoints (read by models/checkpoint.h): written atomically, so a killed run leaves
+// the previous checkpoint in place.
 #pragma once
 
 #include <torch/torch.h>
 
-#include <cstdint>
 #include <string>
 
-#include "models/factory.h"
+#include "models/checkpoint.h"
 
 namespace cdas {
 
-struct CheckpointMeta {
-  ModelSpec spec;
-  std::string config_json;
-  std::string dataset_json;
-  std::int64_t step = 0;
-  std::int64_t world = 1;  // processes of the data-parallel run that wrote it (stored when > 1)
-};
-
 void save_checkpoint(const std::string& path, const CheckpointMeta& meta, const PlanModel& model, const PlanModel& ema,
                      torch::optim::Optimizer& optimizer);
-
-CheckpointMeta read_checkpoint_meta(const std::string& path);
-
-// Loads weights into models built from a spec; `expected_family` empty = any. Throws
-// std::runtime_error naming the file and the parameter when a family or a shape differs.
-void load_checkpoint(const std::string& path, const std::string& expected_family, PlanModel& model, PlanModel* ema,
-                     torch::optim::Optimizer* optimizer);
-
-// Rebuilds the model a checkpoint holds and loads its EMA weights, frozen (requires_grad false),
-// for sampling and evaluation.
-// `path` is a checkpoint file, a run folder holding checkpoint.pt, or an exported bundle folder.
-PlanModel load_model(const std::string& path, const std::string& expected_family);
-
-std::string checkpoint_file(const std::string& path_or_dir);
-
-// `cdas export`: the checkpoint's EMA model as an inference bundle (models/bundle.h) at `out`.
-void export_bundle(const std::string& checkpoint, const std::string& out);
 
 }  // namespace cdas

@@ -1,11 +1,12 @@
-// Diffuser (Janner et al. 2022) on joint state-action plans (diffusion/joint_frames.h):
+// Diffuser (Janner et al. 2022) on joint state-action plans (models/joint_frames.h):
 //   diffuser:       x0-prediction loss ||tau - f(s, tau_t, t)||^2 over the whole joint plan, the
 //                   current belief inpainted into frame 0 of the noised input and of the output
 //                   (as in Diffuser's p_losses), t uniform;
 //   diffuser_value: its value model, ||R - V(s, tau_t, t)||^2 on noised joint plans (Diffuser's
 //                   ValueDiffusion), normalised by the return's variance.
-#include "diffusion/joint_frames.h"
+#include "models/joint_frames.h"
 #include "trainers/family.h"
+#include "trainers/train_config.h"
 
 namespace cdas {
 
@@ -13,7 +14,7 @@ namespace {
 
 class DiffuserFamily final : public ModelFamily {
  public:
-  DiffuserFamily(const Config& c, bool value)
+  DiffuserFamily(const TrainLayerConfig& c, bool value)
       : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)), value_(value) {}
   bool with_states() const override { return true; }
   void fit_targets(PlanModel& model, const WindowIndex& train) const override {
@@ -44,7 +45,7 @@ class DiffuserFamily final : public ModelFamily {
 
 }  // namespace
 
-std::unique_ptr<ModelFamily> make_diffuser_family(const Config& c, bool value) {
+std::unique_ptr<ModelFamily> make_diffuser_family(const TrainLayerConfig& c, bool value) {
   return std::make_unique<DiffuserFamily>(c, value);
 }
 

@@ -1,5 +1,6 @@
 // d_phi: the travel distance (in cells) between consecutive actions of a plan, from the plan alone.
 #include "trainers/family.h"
+#include "trainers/train_config.h"
 
 namespace cdas {
 namespace {
@@ -18,6 +19,6 @@ class DistanceFamily final : public ModelFamily {
 
 }  // namespace
 
-std::unique_ptr<ModelFamily> make_distance_family(const Config&) { return std::make_unique<DistanceFamily>(); }
+std::unique_ptr<ModelFamily> make_distance_family(const TrainLayerConfig&) { return std::make_unique<DistanceFamily>(); }
 
 }  // namespace cdas

@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "core/config.h"
+#include "trainers/train_config.h"
 
 namespace cdas {
 

@@ -10,7 +10,7 @@
 
 #include <memory>
 
-#include "core/config.h"
+#include "trainers/train_config.h"
 #include "datasets/windows.h"
 #include "models/factory.h"
 #include "models/schedule.h"
@@ -38,12 +38,12 @@ class ModelFamily {
                                    const GradientSync& sync = {}) const;
 };
 
-std::unique_ptr<ModelFamily> make_trajectory_family(const Config& config);
-std::unique_ptr<ModelFamily> make_return_family(const Config& config);
-std::unique_ptr<ModelFamily> make_distance_family(const Config& config);
-std::unique_ptr<ModelFamily> make_iql_family(const Config& config);
-std::unique_ptr<ModelFamily> make_diffuser_family(const Config& config, bool value);
-std::unique_ptr<ModelFamily> make_family(const Config& config);
+std::unique_ptr<ModelFamily> make_trajectory_family(const TrainLayerConfig& config);
+std::unique_ptr<ModelFamily> make_return_family(const TrainLayerConfig& config);
+std::unique_ptr<ModelFamily> make_distance_family(const TrainLayerConfig& config);
+std::unique_ptr<ModelFamily> make_iql_family(const TrainLayerConfig& config);
+std::unique_ptr<ModelFamily> make_diffuser_family(const TrainLayerConfig& config, bool value);
+std::unique_ptr<ModelFamily> make_family(const TrainLayerConfig& config);
 
 // IQL's pieces (trainers/iql.cpp): the expectile loss mean(|tau - 1[u < 0]| u^2) and the
 // advantage weights min(exp(beta * advantage), cap).

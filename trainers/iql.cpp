@@ -13,6 +13,7 @@
 
 #include "models/iql.h"
 #include "trainers/family.h"
+#include "trainers/train_config.h"
 
 namespace cdas {
 
@@ -42,7 +43,7 @@ void drop_grads(torch::optim::Optimizer& optimizer) {
 
 class IqlFamily final : public ModelFamily {
  public:
-  explicit IqlFamily(const Config& c) : c_(c.iql), gamma_(c.windows.gamma), base_lr_(c.train.lr) {}
+  explicit IqlFamily(const TrainLayerConfig& c) : c_(c.iql), gamma_(c.windows.gamma), base_lr_(c.train.lr) {}
 
   bool with_states() const override { return true; }
 
@@ -136,7 +137,7 @@ class IqlFamily final : public ModelFamily {
 
 }  // namespace
 
-std::unique_ptr<ModelFamily> make_iql_family(const Config& c) {
+std::unique_ptr<ModelFamily> make_iql_family(const TrainLayerConfig& c) {
   if (c.windows.horizon < 2)
     throw ConfigError(c.source + ": key 'windows.horizon': train.model iql needs windows of length 2 (s_t, s_t+1), got " +
                       std::to_string(c.windows.horizon));

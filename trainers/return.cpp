@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "trainers/family.h"
+#include "trainers/train_config.h"
 
 namespace cdas {
 
@@ -33,7 +34,7 @@ namespace {
 
 class ReturnFamily final : public ModelFamily {
  public:
-  explicit ReturnFamily(const Config& c)
+  explicit ReturnFamily(const TrainLayerConfig& c)
       : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)), noise_(c.train.noise_return) {}
   void fit_targets(PlanModel& model, const WindowIndex& train) const override {
     const auto [mean, std] = target_stats(train, false);
@@ -57,6 +58,6 @@ class ReturnFamily final : public ModelFamily {
 
 }  // namespace
 
-std::unique_ptr<ModelFamily> make_return_family(const Config& c) { return std::make_unique<ReturnFamily>(c); }
+std::unique_ptr<ModelFamily> make_return_family(const TrainLayerConfig& c) { return std::make_unique<ReturnFamily>(c); }
 
 }  // namespace cdas

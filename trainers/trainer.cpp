@@ -19,6 +19,10 @@
 #include "trainers/checkpoint.h"
 #include "trainers/distributed.h"
 #include "trainers/family.h"
+#include "models/compute.h"
+#include "models/flops.h"
+#include "trainers/model_spec.h"
+#include "trainers/train_config.h"
 
 namespace cdas {
 
@@ -126,7 +130,7 @@ std::string dataset_identity(const std::string& dataset_json) {
 
 // --resume continues the same run: the keys that shape the batches, the schedule and the
 // optimiser must be those the checkpoint was trained with.
-void check_resume_config(const std::string& ckpt, const std::string& old_json, const Config& c) {
+void check_resume_config(const std::string& ckpt, const std::string& old_json, const TrainLayerConfig& c) {
   const auto old = nlohmann::json::parse(old_json, nullptr, false);
   const auto now = nlohmann::json::parse(c.to_json());
   if (old.is_discarded()) throw ConfigError("--resume: checkpoint '" + ckpt + "' holds no readable config");
@@ -148,7 +152,7 @@ void check_resume_config(const std::string& ckpt, const std::string& old_json, c
 
 }  // namespace
 
-TrainSummary train_model(const Config& c, const TrainOptions& o) {
+TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   {
     const std::string ckpt = (std::filesystem::path(c.train.out) / "checkpoint.pt").string();
     if (!o.resume && !o.overwrite && std::filesystem::exists(ckpt))

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "core/config.h"
+#include "trainers/train_config.h"
 
 namespace cdas {
 
@@ -28,7 +28,7 @@ struct TrainSummary {
   std::int64_t train_windows = 0, val_windows = 0;
 };
 
-TrainSummary train_model(const Config& config, const TrainOptions& options = {});
+TrainSummary train_model(const TrainLayerConfig& config, const TrainOptions& options = {});
 
 // Learning rate at a step: linear warm-up, then cosine decay to lr * lr_min_ratio at train.steps.
 double learning_rate(const TrainConfig& t, std::int64_t step);

@@ -2,6 +2,7 @@
 // With diffusion.prediction: epsilon (Diffusion Policy) it predicts the noise instead,
 // ||eps - eps_theta(s, tau_t, t)||^2.
 #include "trainers/family.h"
+#include "trainers/train_config.h"
 
 namespace cdas {
 
@@ -44,7 +45,7 @@ namespace {
 
 class TrajectoryFamily final : public ModelFamily {
  public:
-  explicit TrajectoryFamily(const Config& c)
+  explicit TrajectoryFamily(const TrainLayerConfig& c)
       : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)),
         epsilon_(c.diffusion.prediction == "epsilon") {}
   torch::Tensor loss(PlanModel& model, const PlanWindow& b, at::Generator& gen) const override {
@@ -60,9 +61,9 @@ class TrajectoryFamily final : public ModelFamily {
 
 }  // namespace
 
-std::unique_ptr<ModelFamily> make_trajectory_family(const Config& c) { return std::make_unique<TrajectoryFamily>(c); }
+std::unique_ptr<ModelFamily> make_trajectory_family(const TrainLayerConfig& c) { return std::make_unique<TrajectoryFamily>(c); }
 
-std::unique_ptr<ModelFamily> make_family(const Config& c) {
+std::unique_ptr<ModelFamily> make_family(const TrainLayerConfig& c) {
   if (c.train.model == "trajectory") return make_trajectory_family(c);
   if (c.train.model == "return") return make_return_family(c);
   if (c.train.model == "iql") return make_iql_family(c);

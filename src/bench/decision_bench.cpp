@@ -15,11 +15,13 @@
 #include <map>
 #include <optional>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "models/bundle.h"
-#include "policies/learned/diffusion_planner.h"
-#include "policies/policy.h"
-#include "trainers/checkpoint.h"
+#include "planner/diffusion_planner.h"
+#include "sim/policy.h"
+#include "models/checkpoint.h"
+#include "models/compute.h"
+#include "models/flops.h"
 
 namespace cdas {
 

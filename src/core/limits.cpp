@@ -3,7 +3,7 @@
 #include <atomic>
 #include <cmath>
 
-#include "core/config.h"
+#include "core/config_fields.h"
 
 namespace cdas {
 

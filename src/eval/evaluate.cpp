@@ -14,6 +14,7 @@
 #include "core/progress.h"
 #include "core/rng.h"
 #include "sim/team.h"
+#include "eval/eval_config.h"
 
 namespace cdas {
 
@@ -75,7 +76,7 @@ ShardInfo shard_trials(int trials, int shard_index, int shard_count) {
 
 namespace {
 
-void check_policies(const Config& config, const PolicyRegistry& registry) {
+void check_policies(const EvalLayerConfig& config, const PolicyRegistry& registry) {
   for (const auto& name : config.eval.policies)
     if (!registry.contains(name)) {
       std::string known;
@@ -102,13 +103,14 @@ TrialRecord record_of(int trial, EpisodeResult&& e) {
 
 }  // namespace
 
-std::vector<PolicySummary> evaluate_policies(const Config& config, const PolicyRegistry& registry,
+std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, const PolicyRegistry& registry,
                                              const EvaluateOptions& options) {
   check_policies(config, registry);
   const ShardInfo shard = shard_trials(config.eval.trials, options.shard_index, options.shard_count);
   const Grid grid{config.grid.rows, config.grid.cols};
   const ActionTable actions(grid, config.sensing.fov_depth);
-  const TeamSettings settings = TeamSettings::from_config(config);
+  TeamSettings settings = TeamSettings::from_config(config);
+  settings.stop_at_recovery = config.eval.stop_at_recovery;
   const TeamSimulator sim(actions, settings);
   const int P = static_cast<int>(config.eval.policies.size());
   const int N = shard.trials;

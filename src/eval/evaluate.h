@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "eval/eval_config.h"
 #include "eval/summary.h"
-#include "policies/policy.h"
+#include "sim/policy.h"
 
 namespace cdas {
 
@@ -24,7 +24,7 @@ ShardInfo shard_trials(int trials, int shard_index, int shard_count);
 // Runs every policy of config.eval.policies on config.eval.trials trials (or the shard's part of
 // them). Trial i has the same targets, start cells and random streams for every policy, whatever
 // the thread count or sharding. The summaries are paired against config.eval.reference.
-std::vector<PolicySummary> evaluate_policies(const Config& config, const PolicyRegistry& registry,
+std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, const PolicyRegistry& registry,
                                              const EvaluateOptions& options = {});
 
 // Draws recovery.png and cost.png beside results.json with /usr/bin/python3 and matplotlib.

@@ -12,6 +12,7 @@
 #include "core/errors.h"
 #include "core/files.h"
 #include "core/stats.h"
+#include "eval/eval_config.h"
 
 namespace cdas {
 
@@ -201,7 +202,7 @@ nlohmann::ordered_json policy_json(const PolicySummary& s) {
 
 }  // namespace
 
-void write_evaluation(const Config& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
+void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
                       const ShardInfo& shard) {
   make_dirs(dir);
   nlohmann::ordered_json j;
@@ -227,13 +228,13 @@ void write_evaluation(const Config& config, const std::vector<PolicySummary>& su
   write_file_atomic(dir + "/config.yaml", config.to_yaml());
 }
 
-void write_evaluation(const Config& config, const std::vector<PolicySummary>& summaries) {
+void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries) {
   ShardInfo whole;
   whole.trials = config.eval.trials;
   write_evaluation(config, summaries, config.eval.out_dir, whole);
 }
 
-std::string summary_table(const Config& config, const std::vector<PolicySummary>& summaries) {
+std::string summary_table(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries) {
   std::ostringstream out;
   const std::string& ref = summaries.empty() || std::none_of(summaries.begin(), summaries.end(), [](const PolicySummary& s) {
                              return !s.paired.reference.empty();
@@ -269,15 +270,28 @@ std::string summary_table(const Config& config, const std::vector<PolicySummary>
 namespace {
 
 // The config of a shard with what may differ between shards of one evaluation blanked.
-std::string shard_identity(Config c) {
+std::string shard_identity(EvalLayerConfig& c) {
+  const std::string out_dir = c.eval.out_dir;
+  const int threads = c.threads;
   c.eval.out_dir = "-";
   c.threads = 0;
-  return c.to_yaml();
+  std::string id = c.to_yaml();
+  c.eval.out_dir = out_dir;
+  c.threads = threads;
+  return id;
+}
+
+std::shared_ptr<EvalLayerConfig> read_shard_config(const std::string& path, const ConfigParser& parse) {
+  std::shared_ptr<CoreLayerConfig> c = parse(read_config_file(path), path);
+  auto eval = std::dynamic_pointer_cast<EvalLayerConfig>(c);
+  if (!eval) throw std::logic_error("merge-eval: the config parser did not give an evaluation config");
+  return eval;
 }
 
 }  // namespace
 
-MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+                                   const ConfigParser& parse) {
   if (shard_dirs.empty()) throw InputError("merge-eval: no shard folders given");
   MergedEvaluation merged;
   std::string identity;
@@ -297,11 +311,12 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
     if (schema == j.end() || !schema->is_string() || schema->get<std::string>() != "cdas.evaluate/2")
       throw InputError(path + ": key 'schema': expected 'cdas.evaluate/2', got " +
                        (schema == j.end() ? std::string("none") : schema->dump()));
-    const Config c = load_config(dir + "/config.yaml");
-    const std::string id = shard_identity(c);
+    const std::shared_ptr<EvalLayerConfig> shard_config = read_shard_config(dir + "/config.yaml", parse);
+    const EvalLayerConfig& c = *shard_config;
+    const std::string id = shard_identity(*shard_config);
     if (identity.empty()) {
       identity = id;
-      merged.config = c;
+      merged.config = shard_config;
     } else if (id != identity) {
       throw InputError(dir + "/config.yaml: differs from " + shard_dirs.front() +
                                "/config.yaml (shards of one evaluation share every key but eval.out_dir and threads)");
@@ -338,18 +353,18 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
                                " are in no shard given");
     expect = first + entry.second.trials;
   }
-  if (expect != merged.config.eval.trials)
+  if (expect != merged.config->eval.trials)
     throw InputError("merge-eval: the shards hold trials 0.." + std::to_string(expect - 1) + " of " +
-                             std::to_string(merged.config.eval.trials) + " (eval.trials)");
-  for (const auto& name : merged.config.eval.policies) {
+                             std::to_string(merged.config->eval.trials) + " (eval.trials)");
+  for (const auto& name : merged.config->eval.policies) {
     std::vector<TrialRecord> all;
     for (auto& [first, shard] : records_by_first)  // in trial order
       all.insert(all.end(), std::make_move_iterator(shard[name].begin()), std::make_move_iterator(shard[name].end()));
     merged.summaries.push_back(summarize_policy(name, std::move(all)));
   }
-  pair_against(merged.summaries, merged.config.eval.reference);
-  merged.config.eval.out_dir = out_dir;
-  write_evaluation(merged.config, merged.summaries);
+  pair_against(merged.summaries, merged.config->eval.reference);
+  merged.config->eval.out_dir = out_dir;
+  write_evaluation(*merged.config, merged.summaries);
   return merged;
 }
 

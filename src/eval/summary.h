@@ -5,10 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "eval/eval_config.h"
 
 namespace cdas {
 
@@ -77,20 +78,21 @@ struct ShardInfo {
 };
 
 // Writes results.json, curves.csv and config.yaml to `dir` (atomically).
-void write_evaluation(const Config& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
+void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
                       const ShardInfo& shard);
-void write_evaluation(const Config& config, const std::vector<PolicySummary>& summaries);
+void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries);
 
 // A markdown table of the summaries, for the terminal and the README.
-std::string summary_table(const Config& config, const std::vector<PolicySummary>& summaries);
+std::string summary_table(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries);
 
 // Reads the results.json of shards (any order), checks that they share their config and cover
 // every trial once, and writes the merged results, curves and config to out_dir. Returns the
 // resolved config and the merged summaries.
 struct MergedEvaluation {
-  Config config;
+  std::shared_ptr<EvalLayerConfig> config;  // as read by `parse` (config/config.h: a Config)
   std::vector<PolicySummary> summaries;
 };
-MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+                                   const ConfigParser& parse);
 
 }  // namespace cdas

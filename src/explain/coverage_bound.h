@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "sim/grid.h"
 
 namespace cdas {

@@ -10,9 +10,10 @@
 
 #include "core/files.h"
 #include "core/rng.h"
-#include "policies/learned/diffuser.h"
-#include "policies/learned/learned.h"
+#include "planner/diffuser.h"
+#include "planner/learned.h"
 #include "sim/team.h"
+#include "models/compute.h"
 
 namespace cdas {
 
@@ -60,7 +61,8 @@ OptimismBiasSummary explain_optimism_bias(const Config& c, const OptimismBiasOpt
   SharedModels store;
   auto [trajectory, value] = load_diffuser_models(c, store);
   DiffuserPolicy policy(trajectory, value, actions, diffuser_sampler_options(c, *trajectory));
-  const TeamSettings settings = TeamSettings::from_config(c);
+  TeamSettings settings = TeamSettings::from_config(c);
+  settings.stop_at_recovery = c.eval.stop_at_recovery;
   const TeamSimulator sim(actions, settings);
   // The trial's scenario and seed, as `cdas evaluate` draws them.
   const auto seed = static_cast<std::uint64_t>(c.seed);

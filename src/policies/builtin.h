@@ -1,9 +1,13 @@
-// Registration hooks of the simulator-only policies, one per file.
+// The search policies: they need only the simulator. One file each, each with its registration hook.
 #pragma once
 
-#include "policies/policy.h"
+#include "sim/policy.h"
 
 namespace cdas {
+
+// random, eig, eig_bernoulli, ts, cast.
+void register_search_policies(PolicyRegistry& registry);
+
 void register_random_policy(PolicyRegistry& registry);
 void register_eig_policy(PolicyRegistry& registry);
 void register_ts_policy(PolicyRegistry& registry);

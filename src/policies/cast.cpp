@@ -5,7 +5,7 @@
 #include <limits>
 #include <numeric>
 
-#include "core/config.h"
+#include "policies/policy_config.h"
 #include "policies/builtin.h"
 
 namespace cdas {
@@ -74,7 +74,7 @@ void pareto_front(const std::vector<Objectives>& p, std::vector<int>& front, std
   std::sort(front.begin(), front.end());
 }
 
-CastOptions cast_options_from_config(const Config& c) {
+CastOptions cast_options_from_config(const PolicyLayerConfig& c) {
   CastOptions o;
   o.depth = c.cast.depth;
   o.rollouts = c.cast.rollouts;
@@ -340,7 +340,7 @@ std::vector<CastPolicy::ChildStats> CastPolicy::root_children() const {
 
 void register_cast_policy(PolicyRegistry& registry) {
   registry.add("cast", "Pareto MCTS with a Thompson sample as the simulated truth (cast.*)",
-               [](const PolicyContext& ctx) { return std::make_unique<CastPolicy>(cast_options_from_config(ctx.config)); });
+               [](const PolicyContext& ctx) { return std::make_unique<CastPolicy>(cast_options_from_config(ctx.config_as<PolicyLayerConfig>())); });
 }
 
 }  // namespace cdas

@@ -10,10 +10,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "policies/policy.h"
+#include "sim/policy.h"
 #include "policies/ts.h"
+#include "policies/policy_config.h"
 
 namespace cdas {
+
+struct PolicyLayerConfig;
 
 struct CastOptions {
   int depth = 2;
@@ -94,6 +97,6 @@ class CastPolicy final : public Policy {
   int last_child_ = -1;
 };
 
-CastOptions cast_options_from_config(const Config& config);
+CastOptions cast_options_from_config(const PolicyLayerConfig& config);
 
 }  // namespace cdas

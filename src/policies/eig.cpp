@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/config.h"
+#include "policies/policy_config.h"
 #include "policies/builtin.h"
 
 namespace cdas {
@@ -71,7 +71,7 @@ int EigPolicy::decide(const AgentView& view, Rng& rng) {
 void register_eig_policy(PolicyRegistry& registry) {
   registry.add("eig", "greedy expected information gain (eig.form: gaussian | bernoulli)",
                [](const PolicyContext& ctx) {
-                 return std::make_unique<EigPolicy>(ctx.config.eig.form == "bernoulli" ? EigForm::kBernoulli
+                 return std::make_unique<EigPolicy>(ctx.config_as<PolicyLayerConfig>().eig.form == "bernoulli" ? EigForm::kBernoulli
                                                                                        : EigForm::kGaussian);
                });
   // The observation-aware form under its own name, so one table can show both forms.

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "policies/policy.h"
+#include "sim/policy.h"
 
 namespace cdas {
 

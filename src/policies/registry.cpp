@@ -1,51 +1,12 @@
-#include <stdexcept>
-
-#include "policies/policy.h"
-
-namespace cdas {
-
-int argmax_cell_sum(const ActionTable& actions, const double* cell_value, Rng& rng) {
-  ArgmaxTies best(rng);
-  for (int a = 0; a < actions.size(); ++a) {
-    double s = 0;
-    for (int c : actions.cells(a)) s += cell_value[c];
-    best.offer(a, s);
-  }
-  return best.best();
-}
-
-void PolicyRegistry::add(const std::string& name, std::string summary, PolicyFactory factory) {
-  if (entries_.count(name)) throw std::logic_error("policy '" + name + "' registered twice");
-  entries_[name] = Entry{std::move(summary), std::move(factory)};
-}
-
-std::unique_ptr<Policy> PolicyRegistry::create(const std::string& name, const PolicyContext& ctx) const {
-  auto it = entries_.find(name);
-  if (it == entries_.end()) {
-    std::string known;
-    for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown policy '" + name + "'; known policies: " + known);
-  }
-  return it->second.factory(ctx);
-}
-
-std::vector<std::string> PolicyRegistry::names() const {
-  std::vector<std::string> out;
-  for (const auto& kv : entries_) out.push_back(kv.first);
-  return out;
-}
-
-const std::string& PolicyRegistry::summary(const std::string& name) const { return entries_.at(name).summary; }
-
-}  // namespace cdas
-
 #include "policies/builtin.h"
 
 namespace cdas {
+
 void register_search_policies(PolicyRegistry& registry) {
   register_random_policy(registry);
   register_eig_policy(registry);
   register_ts_policy(registry);
   register_cast_policy(registry);
 }
+
 }  // namespace cdas

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/config.h"
+#include "policies/policy_config.h"
 #include "policies/builtin.h"
 
 namespace cdas {
@@ -38,7 +38,7 @@ int TsPolicy::decide(const AgentView& view, Rng& rng) {
 void register_ts_policy(PolicyRegistry& registry) {
   registry.add("ts", "Thompson sampling with the closed-form expected squared error (ts.sampler)",
                [](const PolicyContext& ctx) {
-                 return std::make_unique<TsPolicy>(parse_ts_sampler(ctx.config.ts.sampler));
+                 return std::make_unique<TsPolicy>(parse_ts_sampler(ctx.config_as<PolicyLayerConfig>().ts.sampler));
                });
 }
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/config.h"
+#include "sim/sim_config.h"
 
 namespace cdas {
 
@@ -26,7 +26,7 @@ Scenario sample_scenario(const Grid& grid, int k, int agents, Rng& rng) {
   return s;
 }
 
-TeamSettings TeamSettings::from_config(const Config& c) {
+TeamSettings TeamSettings::from_config(const SimLayerConfig& c) {
   TeamSettings s;
   s.sigma = c.sensing.sigma;
   s.rule = parse_recovery_rule(c.recovery.rule);
@@ -36,7 +36,6 @@ TeamSettings TeamSettings::from_config(const Config& c) {
   s.agents = c.team.agents;
   s.p_drop = c.team.p_drop;
   s.delay_s = c.team.delay_s;
-  s.stop_at_recovery = c.eval.stop_at_recovery;
   return s;
 }
 

@@ -8,14 +8,14 @@
 #include <vector>
 
 #include "core/rng.h"
-#include "policies/policy.h"
+#include "sim/policy.h"
 #include "sim/actions.h"
 #include "sim/belief.h"
 #include "sim/cost.h"
 
 namespace cdas {
 
-struct Config;
+struct SimLayerConfig;
 
 // The hidden truth of one trial and where the agents start.
 struct Scenario {
@@ -36,7 +36,7 @@ struct TeamSettings {
   // End the episode at the first full recovery (the recovery curve is then 1 from there on).
   bool stop_at_recovery = false;
 
-  static TeamSettings from_config(const Config& config);
+  static TeamSettings from_config(const SimLayerConfig& config);
 };
 
 // One completed measurement, as the observer sees it. The pointers are valid only during the

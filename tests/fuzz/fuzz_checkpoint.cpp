@@ -14,7 +14,7 @@
 
 #include "fuzz_util.h"
 #include "tiny_models.h"
-#include "trainers/checkpoint.h"
+#include "models/checkpoint.h"
 
 namespace fs = std::filesystem;
 
@@ -59,8 +59,9 @@ c10::IValue any_value(cdas::fuzz::ByteReader& in, c10::IValue good) {
 void write_state(torch::serialize::OutputArchive& out, const torch::nn::Module& m, cdas::fuzz::ByteReader& in, bool edit) {
   std::vector<std::pair<std::string, torch::Tensor>> ts;
   std::vector<bool> buffer;
-  for (const auto& p : m.named_parameters(true)) ts.emplace_back(p.key(), p.value().detach().clone()), buffer.push_back(false);
-  for (const auto& b : m.named_buffers(true)) ts.emplace_back(b.key(), b.value().detach().clone()), buffer.push_back(true);
+  // Not cloned: the one edit that writes into a tensor clones it first.
+  for (const auto& p : m.named_parameters(true)) ts.emplace_back(p.key(), p.value().detach()), buffer.push_back(false);
+  for (const auto& b : m.named_buffers(true)) ts.emplace_back(b.key(), b.value().detach()), buffer.push_back(true);
   bool names_as_tensor = false;
   for (int n = edit ? in.byte() % 4 : 0; n > 0 && !ts.empty(); --n) {
     const std::size_t i = in.byte() % ts.size();
@@ -70,7 +71,10 @@ void write_state(torch::serialize::OutputArchive& out, const torch::nn::Module& 
       case 1: t = t.reshape({-1}); break;
       case 2: t = t.to(in.byte() % 2 ? torch::kInt32 : torch::kFloat64); break;
       case 3:
-        if (t.numel() > 0 && t.is_floating_point()) t.reshape({-1})[0] = in.byte() % 2 ? std::nan("") : INFINITY;
+        if (t.numel() > 0 && t.is_floating_point()) {
+          t = t.clone();
+          t.reshape({-1})[0] = in.byte() % 2 ? std::nan("") : INFINITY;
+        }
         break;
       case 4: ts[i].first.clear(); break;
       case 5: names_as_tensor = true; break;
@@ -87,12 +91,31 @@ void write_state(torch::serialize::OutputArchive& out, const torch::nn::Module& 
   else out.write("names", c10::IValue(names));
 }
 
+Run fresh_run(const cdas::ModelSpec& spec) {
+  Run fresh{cdas::make_model(spec), cdas::make_model(spec), nullptr};
+  fresh.optimizer = std::make_unique<torch::optim::AdamW>(fresh.model.module->parameters(), torch::optim::AdamWOptions(1e-3));
+  return fresh;
+}
+
+// Models and an optimizer of each base's spec to resume into. A load that succeeds overwrites all
+// of them, so they are kept for the next input; after a refused load they are built again, so
+// that no input sees what an earlier one left half-loaded.
+std::vector<Run>& targets() {
+  static std::vector<Run> t = [] {
+    std::vector<Run> out;
+    for (const Run& run : runs()) out.push_back(fresh_run(run.model.spec));
+    return out;
+  }();
+  return t;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto [spec_json, edits] = cdas::fuzz::split_input(data, size, "#--edits");
   cdas::fuzz::ByteReader in(reinterpret_cast<const std::uint8_t*>(edits.data()), edits.size());
-  Run& run = runs()[in.byte() % runs().size()];
+  const std::size_t base = in.byte() % runs().size();
+  Run& run = runs()[base];
   const std::uint8_t missing = in.byte();  // bit k: leave out key k
   const bool edit_model = in.byte() % 2, edit_ema = in.byte() % 2;
 
@@ -113,15 +136,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const fs::path path = cdas::fuzz::scratch() / "checkpoint.pt";
   out.save_to(path.string());
 
+  bool resuming = false;
   try {
     const cdas::CheckpointMeta meta = cdas::read_checkpoint_meta(path.string());
     const cdas::PlanModel loaded = cdas::load_model(path.string(), "");
     (void)loaded;
-    Run fresh{cdas::make_model(run.model.spec), cdas::make_model(run.model.spec), nullptr};
-    fresh.optimizer = std::make_unique<torch::optim::AdamW>(fresh.model.module->parameters(), torch::optim::AdamWOptions(1e-3));
+    Run& fresh = targets()[base];
+    resuming = true;
     cdas::load_checkpoint(path.string(), meta.spec.family, fresh.model, &fresh.ema, fresh.optimizer.get());
   } catch (const std::runtime_error& e) {
     cdas::fuzz::rejected(e);
+    if (resuming) targets()[base] = fresh_run(run.model.spec);
   }
   return 0;
 }

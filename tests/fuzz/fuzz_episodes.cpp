@@ -9,13 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "config/config.h"
 #include "datasets/episodes.h"
 #include "datasets/generate.h"
 #include "datasets/h5.h"
 #include "datasets/windows.h"
 #include "fuzz_util.h"
-#include "policies/policy.h"
+#include "sim/policy.h"
+#include "policies/builtin.h"
 
 namespace fs = std::filesystem;
 

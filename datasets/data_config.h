@@ -1,0 +1,59 @@
+// The episode data's config sections: generation (data.*), reward labels (label.*) and the
+// training windows cut from episodes (windows.*).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "policies/policy_config.h"
+
+namespace cdas {
+
+struct DataConfig {
+  int episodes = 1000;         // episodes of the behaviour policy
+  int steps = 16;              // team measurements per episode
+  std::string out = "datasets/episodes.h5";
+  int label_samples = 64;      // Monte Carlo samples per reward label
+  std::string policy = "eig";  // behaviour policy (a registered name)
+  template <class V>
+  void visit(V& v) {
+    v.field("episodes", episodes, int_range(1, 100000000));
+    v.field("steps", steps, int_range(1, 100000));
+    v.field("out", out, nonempty_string("a non-empty path"));
+    v.field("label_samples", label_samples, int_range(1, 10000000));
+    v.field("policy", policy, nonempty_string("a policy name"));
+  }
+};
+
+struct LabelConfig {
+  // The truth drawn for the reward label r_t: bernoulli = per-cell Bernoulli(p_i); gaussian = a
+  // posterior draw binarised at 1/2 (paper-literal; almost never contains a target).
+  std::string sampler = "bernoulli";
+  template <class V>
+  void visit(V& v) {
+    v.field("sampler", sampler, one_of({"bernoulli", "gaussian"}));
+  }
+};
+
+struct WindowsConfig {
+  int horizon = 8;            // H: actions per plan window
+  double gamma = 0.99;        // discount of the window return R_t
+  double val_fraction = 0.1;  // share of episodes held out for validation (split by episode)
+  template <class V>
+  void visit(V& v) {
+    v.field("horizon", horizon, int_range(1, 1024));
+    v.field("gamma", gamma, real_range(0.0, 1.0));
+    v.field("val_fraction", val_fraction, real_range(0.0, 0.9));
+  }
+};
+
+struct DataLayerConfig : virtual PolicyLayerConfig {
+  DataLayerConfig() = default;
+  DataLayerConfig(const DataLayerConfig&) = default;  // copied, never moved (see CoreLayerConfig)
+  DataLayerConfig& operator=(const DataLayerConfig&) = default;
+  DataConfig data;
+  LabelConfig label;
+  WindowsConfig windows;
+};
+
+}  // namespace cdas

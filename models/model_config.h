@@ -1,0 +1,98 @@
+// The networks' config sections (model.*, diffusion.* for the noise schedule, iql.* for IQL's
+// networks, losses and policy). Each maps one to one onto a model's Options struct.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "datasets/data_config.h"
+
+namespace cdas {
+
+struct UNetConfig {
+  int width = 32;                     // channels at the first level
+  std::vector<int> multipliers = {1, 2};  // channels per level = width * multiplier; one halving between levels
+  int time_dim = 32;                  // diffusion-step embedding size
+  int state_dim = 64;                 // encoded belief size (FiLM condition = time + state)
+  int groups = 8;                     // GroupNorm groups
+  template <class V>
+  void visit(V& v) {
+    v.field("width", width, int_range(4, 1024));
+    v.field("multipliers", multipliers, positive_int_list());
+    v.field("time_dim", time_dim, int_range(4, 1024));
+    v.field("state_dim", state_dim, int_range(4, 4096));
+    v.field("groups", groups, int_range(1, 64));
+  }
+};
+
+struct GatConfig {
+  int dim = 32;    // node feature size inside the attention layers
+  int heads = 4;   // attention heads (dim must be divisible by heads)
+  int layers = 2;  // attention layers
+  template <class V>
+  void visit(V& v) {
+    v.field("dim", dim, int_range(4, 1024));
+    v.field("heads", heads, int_range(1, 64));
+    v.field("layers", layers, int_range(1, 16));
+  }
+};
+
+struct ModelConfig {
+  std::string return_arch = "gat";  // return model nu: gat | unet
+  UNetConfig unet;
+  GatConfig gat;
+  template <class V>
+  void visit(V& v) {
+    v.field("return_arch", return_arch, one_of({"gat", "unet"}));
+    v.section("unet", unet);
+    v.section("gat", gat);
+  }
+};
+
+struct DiffusionConfig {
+  int steps = 64;                    // T_diff, training steps of the noise schedule
+  std::string schedule = "cosine";   // cosine (s = 0.008) | linear
+  bool clip = true;                  // clamp predicted x0 to [-1, 1]
+  // What the denoiser outputs: x0 (the clean plan; the paper's rho and Diffuser) or epsilon (the
+  // noise; Diffusion Policy).
+  std::string prediction = "x0";
+  template <class V>
+  void visit(V& v) {
+    v.field("steps", steps, int_range(1, 10000));
+    v.field("schedule", schedule, one_of({"cosine", "linear"}));
+    v.field("clip", clip, any_bool());
+    v.field("prediction", prediction, one_of({"x0", "epsilon"}));
+  }
+};
+
+// IQL (Kostrikov et al.) with discrete actions: training constants and the policy (key iql.*).
+struct IqlConfig {
+  std::string checkpoint = "checkpoints/8x8_sigma0.0625_iql";  // for the iql policy
+  std::vector<int> hidden = {256, 256};  // MLP widths of Q1, Q2, V and the actor
+  double expectile = 0.7;    // tau of the expectile loss on Q - V
+  double temperature = 3.0;  // beta: advantage weight exp(beta * (Q - V))
+  double max_weight = 100.0; // cap on the advantage weight
+  double polyak = 0.005;     // target critics move this far toward the critics per step
+  bool sample = false;       // policy: false = argmax of the actor, true = sample from it
+  template <class V>
+  void visit(V& v) {
+    v.field("checkpoint", checkpoint, nonempty_string("a checkpoint path"));
+    v.field("hidden", hidden, positive_int_list(65536, "[256, 256]"));
+    v.field("expectile", expectile, real_range(0.0, 1.0, /*lo_open=*/true));
+    v.field("temperature", temperature, real_range(0.0, 1e6));
+    v.field("max_weight", max_weight, real_range(0.0, 1e12, /*lo_open=*/true));
+    v.field("polyak", polyak, real_range(0.0, 1.0));
+    v.field("sample", sample, any_bool());
+  }
+};
+
+struct ModelLayerConfig : virtual DataLayerConfig {
+  ModelLayerConfig() = default;
+  ModelLayerConfig(const ModelLayerConfig&) = default;  // copied, never moved (see CoreLayerConfig)
+  ModelLayerConfig& operator=(const ModelLayerConfig&) = default;
+  ModelConfig model;
+  DiffusionConfig diffusion;
+  IqlConfig iql;
+};
+
+}  // namespace cdas

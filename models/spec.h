@@ -1,0 +1,42 @@
+// A model's architecture spec: what is stored in every checkpoint and bundle, so that a
+// checkpoint alone is enough to rebuild its model. Checked before anything is built.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "models/model_config.h"
+
+namespace cdas {
+
+struct ModelSpec {
+  // trajectory | return | distance | iql | diffuser (joint state-action frames) | diffuser_value
+  std::string family = "trajectory";
+  std::string arch = "unet";          // unet | gat | mlp (iql)
+  int horizon = 8, rows = 1, cols = 16, fov_depth = 3;
+  double sigma = 0.0625;
+  int diffusion_steps = 64;
+  std::string schedule = "cosine";
+  bool clip = true;
+  std::string prediction = "x0";  // trajectory: x0 | epsilon
+  int actions = 0;                // iql: size of the action table
+  int frame_channels = 1;         // channels per plan frame: 3 for the diffuser families
+  std::vector<int> mlp;           // iql: hidden widths
+  UNetConfig unet;
+  GatConfig gat;
+
+  std::string to_json() const;
+  // Parses and check()s; throws std::invalid_argument naming the key.
+  static ModelSpec from_json(const std::string& text);
+  // Every size within the bounds a model of this project can have, checked before anything is
+  // built: a crafted spec ("gat.heads: 0", "gat.layers: 100000") fails here, naming the key.
+  void check() const;
+  // A lower bound on the parameters and buffers of the model this spec builds (its larger weight
+  // matrices and the GAT's n x n distance table; biases, norms and resampling layers are left
+  // out), computed without building it: what a spec read from a file is checked against (the
+  // file's size, limits.max_memory_mb) before anything is allocated.
+  double min_parameters() const;
+  bool operator==(const ModelSpec& o) const { return to_json() == o.to_json(); }
+};
+
+}  // namespace cdas

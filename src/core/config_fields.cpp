@@ -1,0 +1,413 @@
+#include "core/config_fields.h"
+
+#include <filesystem>
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <climits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "core/files.h"
+
+namespace cdas {
+
+namespace {
+
+std::string format_real(double x) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a float when read back
+  return s;
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
+  return out;
+}
+
+std::string show(const YAML::Node& v) {
+  if (v.IsNull()) return "null (no value)";
+  if (v.IsScalar()) return "'" + v.Scalar() + "'";
+  YAML::Emitter e;
+  e << YAML::Flow << v;
+  return std::string(e.c_str());
+}
+
+template <typename T>
+bool convert_node(const YAML::Node& v, T& out) {
+  if (!v.IsScalar()) return false;
+  try {
+    out = v.as<T>();
+    return true;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+bool convert_node(const YAML::Node& v, std::vector<std::string>& out) {
+  if (!v.IsSequence()) return false;
+  std::vector<std::string> items;
+  for (const auto& item : v) {
+    if (!item.IsScalar()) return false;
+    items.push_back(item.Scalar());
+  }
+  out = std::move(items);
+  return true;
+}
+
+bool convert_node(const YAML::Node& v, std::vector<int>& out) {
+  if (!v.IsSequence()) return false;
+  std::vector<int> items;
+  for (const auto& item : v) {
+    int x = 0;
+    if (!convert_node(item, x)) return false;
+    items.push_back(x);
+  }
+  out = std::move(items);
+  return true;
+}
+
+// Reads fields from one YAML mapping, remembering which keys it knows so that the rest can be
+// reported as unknown.
+class Reader final : public ConfigVisitor {
+ public:
+  Reader(YAML::Node node, std::string prefix, const std::string& source)
+      : node_(std::move(node)), prefix_(std::move(prefix)), source_(source) {}
+
+  void field(const char* name, int& v, const Constraint<int>& c) override { read(name, v, c); }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>& c) override { read(name, v, c); }
+  void field(const char* name, double& v, const Constraint<double>& c) override { read(name, v, c); }
+  void field(const char* name, bool& v, const Constraint<bool>& c) override { read(name, v, c); }
+  void field(const char* name, std::string& v, const Constraint<std::string>& c) override { read(name, v, c); }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>& c) override {
+    read(name, v, c);
+  }
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>& c) override { read(name, v, c); }
+
+  void check_unknown() const {
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.Scalar();
+      if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
+        const std::string where =
+            prefix_.empty() ? "at the top level" : "in '" + prefix_.substr(0, prefix_.size() - 1) + "'";
+        throw ConfigError(source_ + ": unknown key '" + prefix_ + key + "'; known keys " + where + ": " +
+                          join(known_, ", "));
+      }
+    }
+  }
+
+ protected:
+  std::unique_ptr<ConfigVisitor> open_section(const char* name) override {
+    known_.emplace_back(name);
+    const YAML::Node& cnode = node_;
+    const YAML::Node v = cnode[name];
+    if (!v) return nullptr;
+    if (!v.IsMap())
+      throw ConfigError(source_ + ": key '" + prefix_ + name + "': expected a section (a mapping of keys), got " +
+                        show(v));
+    return std::make_unique<Reader>(v, prefix_ + name + ".", source_);
+  }
+  void close_section(const char*, ConfigVisitor& inner) override { static_cast<Reader&>(inner).check_unknown(); }
+
+ private:
+  template <typename T>
+  void read(const char* name, T& member, const Constraint<T>& c) {
+    known_.emplace_back(name);
+    const YAML::Node& cnode = node_;
+    const YAML::Node v = cnode[name];
+    if (!v) return;
+    T value{};
+    if (!convert_node(v, value) || !c.ok(value))
+      throw ConfigError(source_ + ": key '" + prefix_ + name + "': expected " + c.expected + ", got " + show(v));
+    member = value;
+  }
+
+  YAML::Node node_;
+  std::string prefix_;
+  const std::string& source_;
+  std::vector<std::string> known_;
+};
+
+// yaml-cpp keeps both entries of a repeated key and looks up the first; a config that says a
+// key twice is refused instead.
+void check_duplicate_keys(const YAML::Node& node, const std::string& prefix, const std::string& source) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : show(kv.first);
+      const std::string path = prefix.empty() ? key : prefix + "." + key;
+      if (!seen.insert(key).second) throw ConfigError(source + ": key '" + path + "' is given twice");
+      check_duplicate_keys(kv.second, path, source);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) check_duplicate_keys(item, prefix, source);
+  }
+}
+
+void apply_yaml(CoreLayerConfig& cfg, const YAML::Node& root, const std::string& source) {
+  if (!root || root.IsNull()) return;
+  check_duplicate_keys(root, "", source);
+  if (!root.IsMap()) throw ConfigError(source + ": expected a mapping of keys at the top level, got " + show(root));
+  Reader reader(root, "", source);
+  cfg.visit(reader);
+  reader.check_unknown();
+}
+
+void apply_override(CoreLayerConfig& cfg, const std::string& text) {
+  const std::string source = "--set " + text;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(source + ": expected key=value, for example --set grid.rows=8");
+  const std::string key = text.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ": the value is not valid YAML: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw ConfigError(source + ": key '" + key + "' has an empty component");
+    parts.push_back(part);
+  }
+  // Wrap the value in fresh maps from the innermost key outwards (no node is reassigned, which
+  // avoids yaml-cpp's reference semantics on assignment).
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    YAML::Node wrapper(YAML::NodeType::Map);
+    wrapper[*it] = value;
+    value = wrapper;
+  }
+  apply_yaml(cfg, value, source);
+}
+
+class YamlWriter final : public ConfigVisitor {
+ public:
+  explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
+  void field(const char* name, int& v, const Constraint<int>&) override { out_ << YAML::Key << name << YAML::Value << v; }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&) override {
+    out_ << YAML::Key << name << YAML::Value << v;
+  }
+  void field(const char* name, double& v, const Constraint<double>&) override {
+    out_ << YAML::Key << name << YAML::Value << format_real(v);
+  }
+  void field(const char* name, bool& v, const Constraint<bool>&) override {
+    out_ << YAML::Key << name << YAML::Value << (v ? "true" : "false");
+  }
+  void field(const char* name, std::string& v, const Constraint<std::string>&) override {
+    out_ << YAML::Key << name << YAML::Value << YAML::DoubleQuoted << v;
+  }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&) override {
+    out_ << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& s : v) out_ << s;
+    out_ << YAML::EndSeq;
+  }
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&) override {
+    out_ << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int x : v) out_ << x;
+    out_ << YAML::EndSeq;
+  }
+
+ protected:
+  std::unique_ptr<ConfigVisitor> open_section(const char* name) override {
+    out_ << YAML::Key << name << YAML::Value << YAML::BeginMap;
+    return std::make_unique<YamlWriter>(out_);
+  }
+  void close_section(const char*, ConfigVisitor&) override { out_ << YAML::EndMap; }
+
+ private:
+  YAML::Emitter& out_;
+};
+
+class JsonWriter final : public ConfigVisitor {
+ public:
+  JsonWriter() : out_(nlohmann::json::object()) {}
+  const nlohmann::json& json() const { return out_; }
+  void field(const char* name, int& v, const Constraint<int>&) override { out_[name] = v; }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&) override { out_[name] = v; }
+  void field(const char* name, double& v, const Constraint<double>&) override { out_[name] = v; }
+  void field(const char* name, bool& v, const Constraint<bool>&) override { out_[name] = v; }
+  void field(const char* name, std::string& v, const Constraint<std::string>&) override { out_[name] = v; }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&) override {
+    out_[name] = v;
+  }
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&) override { out_[name] = v; }
+
+ protected:
+  std::unique_ptr<ConfigVisitor> open_section(const char*) override { return std::make_unique<JsonWriter>(); }
+  void close_section(const char* name, ConfigVisitor& inner) override {
+    out_[name] = static_cast<JsonWriter&>(inner).out_;
+  }
+
+ private:
+  nlohmann::json out_;
+};
+
+class LinePrinter final : public ConfigVisitor {
+ public:
+  LinePrinter(std::ostringstream& out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
+  void field(const char* name, int& v, const Constraint<int>&) override { line(name) << v << "\n"; }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&) override { line(name) << v << "\n"; }
+  void field(const char* name, double& v, const Constraint<double>&) override { line(name) << format_real(v) << "\n"; }
+  void field(const char* name, bool& v, const Constraint<bool>&) override { line(name) << (v ? "true" : "false") << "\n"; }
+  void field(const char* name, std::string& v, const Constraint<std::string>&) override { line(name) << v << "\n"; }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&) override {
+    line(name) << "[" << join(v, ", ") << "]\n";
+  }
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&) override {
+    line(name) << "[";
+    for (size_t i = 0; i < v.size(); ++i) out_ << (i ? ", " : "") << v[i];
+    out_ << "]\n";
+  }
+
+ protected:
+  std::unique_ptr<ConfigVisitor> open_section(const char* name) override {
+    return std::make_unique<LinePrinter>(out_, prefix_ + name + ".");
+  }
+  void close_section(const char*, ConfigVisitor&) override {}
+
+ private:
+  std::ostringstream& line(const char* name) {
+    out_ << prefix_ << name << " = ";
+    return out_;
+  }
+  std::ostringstream& out_;
+  std::string prefix_;
+};
+
+}  // namespace
+
+Constraint<int> int_range(int lo, int hi) {
+  return {[lo, hi](const int& x) { return x >= lo && x <= hi; },
+          "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
+}
+
+Constraint<std::int64_t> int64_range(std::int64_t lo, std::int64_t hi) {
+  return {[lo, hi](const std::int64_t& x) { return x >= lo && x <= hi; },
+          "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
+}
+
+Constraint<double> real_range(double lo, double hi, bool lo_open) {
+  return {[lo, hi, lo_open](const double& x) { return (lo_open ? x > lo : x >= lo) && x <= hi; },
+          std::string("a number in ") + (lo_open ? "(" : "[") + format_real(lo) + ", " + format_real(hi) + "]"};
+}
+
+Constraint<std::string> one_of(std::vector<std::string> choices) {
+  const std::string words = "one of " + join(choices, ", ");
+  return {[choices = std::move(choices)](const std::string& s) {
+            return std::find(choices.begin(), choices.end(), s) != choices.end();
+          },
+          words};
+}
+
+Constraint<bool> any_bool() {
+  return {[](const bool&) { return true; }, "true or false"};
+}
+
+Constraint<std::vector<std::string>> nonempty_list() {
+  return {[](const std::vector<std::string>& v) { return !v.empty(); }, "a non-empty list of names, e.g. [eig, ts]"};
+}
+
+Constraint<std::vector<int>> positive_int_list(int hi, const std::string& example) {
+  return {[hi](const std::vector<int>& v) {
+            return !v.empty() && std::all_of(v.begin(), v.end(), [hi](int x) { return x >= 1 && x <= hi; });
+          },
+          "a non-empty list of integers in [1, " + std::to_string(hi) + "], e.g. " + example};
+}
+
+Constraint<std::string> nonempty_string(const std::string& what) {
+  return {[](const std::string& s) { return !s.empty(); }, what};
+}
+
+int CoreLayerConfig::resolved_threads() const {
+  if (threads > 0) return threads;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 0 ? static_cast<int>(hw) : 1;
+}
+
+// The writers only read the fields; `visit` takes them by reference for the reader's sake.
+std::string CoreLayerConfig::to_yaml() const {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  YamlWriter w(out);
+  const_cast<CoreLayerConfig&>(*this).visit(w);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string CoreLayerConfig::to_json() const {
+  JsonWriter w;
+  const_cast<CoreLayerConfig&>(*this).visit(w);
+  return w.json().dump(2);
+}
+
+std::string CoreLayerConfig::to_string() const {
+  std::ostringstream out;
+  LinePrinter p(out, "");
+  const_cast<CoreLayerConfig&>(*this).visit(p);
+  return out.str();
+}
+
+namespace {
+// Documents in a YAML stream: a line that starts with "---" opens one, and content before the
+// first such line is one more. (yaml-cpp 0.7's LoadAll loops forever on some inputs, such as a
+// leading ",", so the stream is not split by it; fuzz_config found this.)
+int yaml_documents(const std::string& text) {
+  int markers = 0;
+  bool content_before = false;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("---", 0) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r')) {
+      ++markers;
+      continue;
+    }
+    const auto first = line.find_first_not_of(" \t\r");
+    if (markers == 0 && first != std::string::npos && line[first] != '#' && line.rfind("%", 0) != 0) content_before = true;
+  }
+  return markers + (content_before ? 1 : 0);
+}
+}  // namespace
+
+void read_config_text(CoreLayerConfig& cfg, const std::string& yaml_text, const std::string& source_name,
+                      const std::vector<std::string>& overrides) {
+  cfg.source = source_name;
+  YAML::Node root;
+  const int docs = yaml_documents(yaml_text);
+  if (docs > 1)
+    throw ConfigError(source_name + ": holds " + std::to_string(docs) + " YAML documents (separated by ---); expected one");
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source_name + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
+                      std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  apply_yaml(cfg, root, source_name);
+  for (const auto& o : overrides) apply_override(cfg, o);
+  // Checks across keys name the overrides too: the value at fault may come from either.
+  if (!overrides.empty()) {
+    std::string sets;
+    for (const auto& o : overrides) sets += (sets.empty() ? "" : " ") + std::string("--set ") + o;
+    cfg.source = source_name + " with " + sets;
+  }
+  cfg.validate();
+  cfg.source = source_name;
+}
+
+std::string read_config_file(const std::string& path) {
+  if (std::filesystem::is_directory(path))
+    throw ConfigError(path + ": is a folder; expected a YAML config file");
+  try {
+    return read_file(path);
+  } catch (const std::exception&) {
+    throw ConfigError(path + ": config file not found or not readable");
+  }
+}
+
+}  // namespace cdas

@@ -1,0 +1,139 @@
+// The pieces every layer's configuration is made of. A layer keeps its sections (plain structs
+// with defaults and a `visit` template that lists their fields once) in a header of its own
+// (sim/sim_config.h, policies/policy_config.h, ..., planner/planner_config.h), gathered in a
+// `<Layer>LayerConfig` that derives from the layer configs below it; config/config.h composes
+// them all into `Config`, the one the YAML files describe. The reader, the writers and the
+// printer are ConfigVisitors defined once (core/config_fields.cpp), so a field added to a
+// section is read, validated, written and printed everywhere, and a new key of one layer
+// recompiles that layer and the ones above it only.
+#pragma once
+
+#include "core/errors.h"
+
+#include <cstdint>
+#include <climits>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cdas {
+
+// A config problem: names the source (file or --set), the key path and what was expected.
+// Command-line apps map it to exit status 2.
+class ConfigError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// Allowed values for a field, with the words used in error messages.
+template <typename T>
+struct Constraint {
+  std::function<bool(const T&)> ok;
+  std::string expected;
+};
+
+Constraint<int> int_range(int lo, int hi);
+Constraint<std::int64_t> int64_range(std::int64_t lo, std::int64_t hi);
+Constraint<double> real_range(double lo, double hi, bool lo_open = false);
+Constraint<std::string> one_of(std::vector<std::string> choices);
+Constraint<bool> any_bool();
+Constraint<std::vector<std::string>> nonempty_list();
+Constraint<std::string> nonempty_string(const std::string& what);
+Constraint<std::vector<int>> positive_int_list(int hi = 64, const std::string& example = "[1, 2]");
+
+// What a section's `visit` calls for each of its fields and subsections.
+class ConfigVisitor {
+ public:
+  virtual ~ConfigVisitor() = default;
+  virtual void field(const char* name, int& v, const Constraint<int>& c) = 0;
+  virtual void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>& c) = 0;
+  virtual void field(const char* name, double& v, const Constraint<double>& c) = 0;
+  virtual void field(const char* name, bool& v, const Constraint<bool>& c) = 0;
+  virtual void field(const char* name, std::string& v, const Constraint<std::string>& c) = 0;
+  virtual void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>& c) = 0;
+  virtual void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>& c) = 0;
+
+  template <class S>
+  void section(const char* name, S& s) {
+    std::unique_ptr<ConfigVisitor> inner = open_section(name);
+    if (!inner) return;
+    s.visit(*inner);
+    close_section(name, *inner);
+  }
+
+ protected:
+  // The visitor of a section's fields, or null to skip it (a section the YAML does not have).
+  virtual std::unique_ptr<ConfigVisitor> open_section(const char* name) = 0;
+  virtual void close_section(const char* name, ConfigVisitor& inner) = 0;
+};
+
+struct LimitsConfig {
+  std::int64_t max_memory_mb = 8192;  // core/limits.h: kDefaultMaxMemoryMb
+  template <class V>
+  void visit(V& v) {
+    v.field("max_memory_mb", max_memory_mb, int64_range(16, std::int64_t(1) << 30));
+  }
+};
+
+// The root of every layer's config: the top-level keys, the limits, and where the values came
+// from. Reading and writing go through `visit`, which the full Config (config/config.h)
+// overrides to list every layer's keys in file order.
+struct CoreLayerConfig {
+  // Copied, never moved: the layer configs are virtual bases of Config, and a defaulted move
+  // would move a shared base once per path to it, the second time from a moved-from one.
+  CoreLayerConfig() = default;
+  CoreLayerConfig(const CoreLayerConfig&) = default;
+  CoreLayerConfig& operator=(const CoreLayerConfig&) = default;
+  virtual ~CoreLayerConfig() = default;
+
+  std::int64_t seed = 0;
+  int threads = 0;  // 0 = all cores
+  std::string device = "cpu";  // cpu | cuda | auto (CUDA when present, else CPU)
+  LimitsConfig limits;
+  // Where the values came from, for error messages ("configs/x.yaml" or "defaults").
+  std::string source = "defaults";
+
+  // Every key, in file order; at this layer: seed, threads, device, limits.
+  virtual void visit(ConfigVisitor& v) {
+    visit_core_keys(v);
+    visit_core_limits(v);
+  }
+  // Checks that involve several keys; throws ConfigError naming them.
+  virtual void validate() const {}
+
+  // Threads to use: `threads`, or all hardware threads when it is 0.
+  int resolved_threads() const;
+  // The resolved config as YAML that `--config` reads back to the same values.
+  std::string to_yaml() const;
+  // The resolved config as a JSON object (for results files).
+  std::string to_json() const;
+  // One line per key: "grid.rows = 1".
+  std::string to_string() const;
+
+ protected:
+  void visit_core_keys(ConfigVisitor& v) {  // first in the file
+    v.field("seed", seed, int64_range(0, INT64_MAX));
+    v.field("threads", threads, int_range(0, 4096));
+    v.field("device", device, one_of({"cpu", "cuda", "auto"}));
+  }
+  void visit_core_limits(ConfigVisitor& v) { v.section("limits", limits); }  // last
+};
+
+// Reads YAML text into `cfg` (through its visit), applies `overrides` ("key.path=yaml-value"),
+// validates. Throws ConfigError naming the source or the --set override, the key path and what
+// was expected. config/config.h's parse_config and load_config call these for a Config.
+void read_config_text(CoreLayerConfig& cfg, const std::string& yaml_text, const std::string& source_name,
+                      const std::vector<std::string>& overrides);
+// The text of a config file; ConfigError when it is a folder or cannot be read.
+std::string read_config_file(const std::string& path);
+
+// Reads a whole config (every layer's keys) from YAML text. Layers below the one that composes
+// the config (config/config.h: config_parser()) take one where they read the config stored with
+// a file, to compare shards before merging them.
+using ConfigParser =
+    std::function<std::unique_ptr<CoreLayerConfig>(const std::string& yaml_text, const std::string& source)>;
+
+}  // namespace cdas

@@ -1,0 +1,48 @@
+// The evaluation's config section (eval.*).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "policies/policy_config.h"
+
+namespace cdas {
+
+struct EvalConfig {
+  int trials = 20;
+  int max_measurements = 16;
+  std::vector<std::string> policies = {"eig", "ts", "random"};
+  std::string out_dir = "runs/eval";
+  bool plots = true;  // draw PNGs with /usr/bin/python3 + matplotlib when available
+  // Policies are compared against this one by paired differences over the same trials; empty:
+  // none. Hyper-parameters are chosen on tuning seeds (seed: 1), tables report test seeds (seed: 0).
+  std::string reference = "eig";
+  // Stop a trial at its first full recovery. The censored measurements and cost are unchanged;
+  // the recovery curve (and its area) then counts a recovered trial as recovered from there on,
+  // which is exact unless a later look would have lost the estimate. Saves most of a learned
+  // planner's decisions.
+  bool stop_at_recovery = false;
+  template <class V>
+  void visit(V& v) {
+    v.field("trials", trials, int_range(1, 1000000));
+    v.field("max_measurements", max_measurements, int_range(1, 1000000));
+    v.field("policies", policies, nonempty_list());
+    v.field("out_dir", out_dir, nonempty_string("a non-empty path"));
+    v.field("plots", plots, any_bool());
+    v.field("stop_at_recovery", stop_at_recovery, any_bool());
+    v.field("reference", reference,
+            Constraint<std::string>{[](const std::string&) { return true; }, "a policy name, or empty for none"});
+  }
+};
+
+struct EvalLayerConfig : virtual PolicyLayerConfig {
+  EvalLayerConfig() = default;
+  EvalLayerConfig(const EvalLayerConfig&) = default;  // copied, never moved (see CoreLayerConfig)
+  EvalLayerConfig& operator=(const EvalLayerConfig&) = default;
+  EvalConfig eval;
+
+  // No policy listed twice; throws ConfigError naming eval.policies.
+  void validate_eval() const;
+};
+
+}  // namespace cdas

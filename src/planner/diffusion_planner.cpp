@@ -1,0 +1,201 @@
+#include "planner/diffusion_planner.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "core/limits.h"
+#include "planner/planner_config.h"
+#include "planner/learned.h"
+#include "models/checkpoint.h"
+#include "models/compute.h"
+
+namespace cdas {
+
+int select_best(const std::vector<double>& scores) {
+  int best = -1;
+  for (size_t i = 0; i < scores.size(); ++i)
+    if (best < 0 || scores[i] > scores[static_cast<size_t>(best)]) best = static_cast<int>(i);
+  return best;
+}
+
+std::shared_ptr<const PlannerModels> load_planner_models(const PlannerLayerConfig& c, bool cost_aware) {
+  auto models = std::make_shared<PlannerModels>();
+  auto check = [&](const PlanModel& m, const std::string& key, const std::string& path) {
+    check_model_world(c, m, key, path);
+  };
+  models->trajectory = load_model(c.planner.trajectory, "trajectory");
+  check(models->trajectory, "planner.trajectory", c.planner.trajectory);
+  if (c.planner.horizon != 0 && c.planner.horizon != models->trajectory.spec.horizon)
+    throw ConfigError(c.source + ": key 'planner.horizon': " + std::to_string(c.planner.horizon) +
+                      ", but checkpoint '" + c.planner.trajectory + "' plans " +
+                      std::to_string(models->trajectory.spec.horizon) + " steps (use 0 to take it from the checkpoint)");
+  models->value = load_model(c.planner.return_model, "return");
+  check(models->value, "planner.return", c.planner.return_model);
+  if (models->value.spec.horizon != models->trajectory.spec.horizon)
+    throw ConfigError(c.source + ": key 'planner.return': checkpoint horizon " +
+                      std::to_string(models->value.spec.horizon) + " differs from the trajectory model's " +
+                      std::to_string(models->trajectory.spec.horizon));
+  if (cost_aware && c.planner.lambda > 0 && c.planner.guidance != "none") {
+    if (c.planner.distance.empty())
+      throw ConfigError(c.source + ": key 'planner.distance': cdas with lambda > 0 needs a distance checkpoint");
+    models->distance = load_model(c.planner.distance, "distance");
+    check(*models->distance, "planner.distance", c.planner.distance);
+  }
+  // device: auto takes CUDA when present; the CPU is the fallback.
+  const torch::Device device = resolve_device(c.device);
+  if (!device.is_cpu()) {
+    models->trajectory.module->to(device);
+    models->value.module->to(device);
+    if (models->distance) models->distance->module->to(device);
+  }
+  return models;
+}
+
+DiffusionPlannerPolicy::DiffusionPlannerPolicy(std::shared_ptr<const PlannerModels> models, const ActionTable& actions,
+                                               SamplerOptions options, double cell_size_m)
+    : models_(std::move(models)),
+      decoder_(actions),
+      sampler_(models_->trajectory, models_->value, models_->distance, options),
+      cell_size_m_(cell_size_m) {}
+
+int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
+  torch::NoGradGuard no_grad;
+  const Grid& g = view.actions.grid();
+  auto state = belief_state(view.belief, g);
+  // Noise always comes from a CPU generator (the same plans on any device, up to rounding).
+  at::Generator gen = at::detail::createCPUGenerator(rng.next_u64());
+  const torch::Device device = models_->trajectory.module->parameters().front().device();
+  if (!device.is_cpu()) state = state.to(device);
+  const torch::Tensor plans = sampler_.sample(state, gen, &timing_).cpu().contiguous();
+  const int N = static_cast<int>(plans.size(0)), H = static_cast<int>(plans.size(1));
+  decoder_.decode(plans, view.position, last_.actions, last_.travel_cells);
+  auto frames = decoder_.frames_of(last_.actions, N, H).to(device);
+  auto states = state.unsqueeze(0).expand({N, 2, g.rows, g.cols});
+  // Scored in the sampler's chunks, so this call stays within the same memory.
+  const int64_t chunk = sampler_.options().max_batch > 0 ? sampler_.options().max_batch : N;
+  auto value = torch::empty({N}, frames.options());
+  for (int64_t b = 0; b < N; b += chunk) {
+    const int64_t e = std::min<int64_t>(N, b + chunk);
+    value.narrow(0, b, e - b).copy_(models_->value.forward(states.narrow(0, b, e - b).contiguous(), frames.narrow(0, b, e - b),
+                                                            torch::zeros({e - b}, frames.options())));
+  }
+  value = value.cpu().contiguous();
+  const float* v = value.data_ptr<float>();
+  const double lambda = sampler_.options().lambda;
+  last_.scores.resize(static_cast<size_t>(N));
+  for (int p = 0; p < N; ++p)
+    last_.scores[static_cast<size_t>(p)] = v[p] - lambda * last_.travel_cells[static_cast<size_t>(p)] * cell_size_m_;
+  last_.best = select_best(last_.scores);
+  return last_.actions[static_cast<size_t>(last_.best) * static_cast<size_t>(H)];
+}
+
+namespace {
+
+SamplerOptions sampler_options(const PlannerLayerConfig& c, bool cost_aware, const PlanModel& trajectory) {
+  SamplerOptions o;
+  o.samples = c.planner.samples;
+  o.steps = c.planner.steps;
+  o.alpha = c.planner.alpha;
+  o.lambda = cost_aware ? c.planner.lambda : 0.0;
+  o.guidance = parse_guidance(c.planner.guidance);
+  o.n_guide_steps = c.planner.n_guide_steps;
+  o.t_stopgrad = c.planner.t_stopgrad;
+  o.clip = trajectory.spec.clip;
+  o.workers = c.planner.workers;
+  if (c.planner.steps > trajectory.spec.diffusion_steps)
+    throw ConfigError(c.source + ": key 'planner.steps': " + std::to_string(c.planner.steps) +
+                      " sampling steps, but the trajectory model was trained with " +
+                      std::to_string(trajectory.spec.diffusion_steps));
+  return o;
+}
+
+// Floats one plan keeps alive in a guided denoising step, per model. The trajectory model runs in
+// inference mode, so only a few of its largest maps exist at once; the return and distance models
+// keep their activations for the guidance gradient: about eight maps per residual block, or per
+// graph-attention layer its node features and each head's n x n attention. Measured with
+// /usr/bin/time on 8x8 (N = 1000 -> 2000, 4 steps): D-AS 0.155 MB a plan (this gives 0.17),
+// CD-AS 0.19 MB (this gives 0.30).
+double decision_floats_per_plan(const ModelSpec& s, bool with_gradient) {
+  const double n = static_cast<double>(s.rows) * s.cols;
+  if (s.arch == "gat")
+    return s.gat.layers * (with_gradient ? 8.0 * n * s.gat.dim + 2.0 * s.gat.heads * n * n
+                                         : 4.0 * n * s.gat.dim + 1.0 * s.gat.heads * n * n);
+  const double c0 = static_cast<double>(s.unet.width) * s.unet.multipliers.front();
+  if (!with_gradient) return 6.0 * c0 * n;
+  const bool full = s.family == "trajectory" || s.family == "diffuser";  // down, middle and up
+  double a = 0, cells = n;
+  for (int m : s.unet.multipliers) {
+    a += (full ? 5 : 2) * 8.0 * static_cast<double>(s.unet.width) * m * cells;
+    cells /= s.rows == 1 ? 2 : 4;
+  }
+  return a;
+}
+
+// The plans per model call that keep one decision within limits.max_memory_mb: 0 (all of them)
+// when they fit, else the largest chunk that does. Throws naming planner.samples and the size
+// needed when not even one plan at a time fits beside the N plans' own buffers.
+int decision_max_batch(const PlannerLayerConfig& c, const PlannerModels& m, const std::string& name) {
+  double per_plan = decision_floats_per_plan(m.trajectory.spec, false) + decision_floats_per_plan(m.value.spec, true);
+  if (m.distance) per_plan += decision_floats_per_plan(m.distance->spec, true);
+  per_plan *= 4.0;
+  const auto& s = m.trajectory.spec;
+  const double N = c.planner.samples;
+  const double buffers = 4.0 * N * s.horizon * s.frame_channels * s.rows * s.cols * 6;  // x, mean, noise, frames, ...
+  const double budget = static_cast<double>(max_memory_mb()) * 1024 * 1024;
+  const std::string what = "one " + name + " decision with planner.samples = " + std::to_string(c.planner.samples) +
+                           " on a " + std::to_string(c.grid.rows) + "x" + std::to_string(c.grid.cols) + " grid";
+  if (buffers + per_plan * N <= budget) return 0;
+  const int workers = std::max(1, c.planner.workers);
+  const double chunk = std::floor((budget - buffers) / (per_plan * workers));
+  if (!(chunk >= 1)) check_memory(buffers + per_plan * workers, what + " (one plan per model call)", "fewer planner.samples");
+  static std::once_flag said;
+  std::call_once(said, [&] {
+    spdlog::info("{}: all {} plans at once would need about {:.0f} MB, over limits.max_memory_mb = {}; the models "
+                 "take {} plans a call", name, c.planner.samples, (buffers + per_plan * N) / (1024.0 * 1024.0),
+                 max_memory_mb(), static_cast<long long>(chunk));
+  });
+  return static_cast<int>(std::min(chunk, N));
+}
+
+// Checkpoints are loaded once per registry and shared by every agent and trial.
+struct ModelCache {
+  std::mutex mutex;
+  std::map<std::string, std::shared_ptr<const PlannerModels>> loaded;
+  std::shared_ptr<const PlannerModels> get(const PlannerLayerConfig& c, bool cost_aware) {
+    const std::string key = c.planner.trajectory + "|" + c.planner.return_model + "|" +
+                            (cost_aware ? c.planner.distance : std::string()) + "|" + c.grid_key();
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = loaded.find(key);
+    if (it == loaded.end()) it = loaded.emplace(key, load_planner_models(c, cost_aware)).first;
+    return it->second;
+  }
+};
+
+}  // namespace
+
+void register_diffusion_planner_policies(PolicyRegistry& registry) {
+  auto cache = std::make_shared<ModelCache>();
+  for (bool cost_aware : {false, true}) {
+    registry.add(
+        cost_aware ? "cdas" : "das",
+        cost_aware ? "cost-aware diffusion active search: guided plans, score nu - lambda * travel (planner.*)"
+                   : "diffusion active search: guided plans scored by nu (planner.*, lambda = 0)",
+        [cache, cost_aware](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
+          // One LibTorch thread per trial, trials in parallel on `threads` workers: the networks
+          // are small, and on 2 cores two intra-op threads ran the U-Net 3.5x slower than one.
+          set_compute_threads(1);
+          const auto& c = ctx.config_as<PlannerLayerConfig>();
+          auto models = cache->get(c, cost_aware);
+          SamplerOptions options = sampler_options(c, cost_aware, models->trajectory);
+          options.max_batch = decision_max_batch(c, *models, cost_aware ? "cdas" : "das");
+          return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions, options, c.cost.cell_size_m);
+        });
+  }
+}
+
+}  // namespace cdas

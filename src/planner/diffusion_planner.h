@@ -1,0 +1,55 @@
+// D-AS / CD-AS (Algorithm 1 and, per agent, Algorithm 2): sample N plans with the guided
+// sampler from the agent's own belief, decode each frame to a valid action, score every decoded
+// plan by nu(s, plan, 0) - lambda * (true travel in metres from the agent's cell), execute the
+// best plan's first action, replan at the next decision. `das` is lambda = 0.
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include "planner/decode.h"
+#include "planner/guided_sampler.h"
+#include "sim/policy.h"
+#include "planner/planner_config.h"
+
+namespace cdas {
+
+struct PlannerModels {
+  PlanModel trajectory;
+  PlanModel value;
+  std::optional<PlanModel> distance;
+};
+
+// Loads the planner's checkpoints and checks them against the config's grid and horizon.
+std::shared_ptr<const PlannerModels> load_planner_models(const PlannerLayerConfig& config, bool cost_aware);
+
+class DiffusionPlannerPolicy final : public Policy {
+ public:
+  DiffusionPlannerPolicy(std::shared_ptr<const PlannerModels> models, const ActionTable& actions,
+                         SamplerOptions options, double cell_size_m);
+  int decide(const AgentView& view, Rng& rng) override;
+
+  // The last decision's plans and scores (for tests and tools).
+  struct Decision {
+    std::vector<int> actions;  // [N * H]
+    std::vector<double> travel_cells, scores;
+    int best = -1;
+  };
+  const Decision& last() const { return last_; }
+  const SamplerTiming& timing() const { return timing_; }  // summed over decisions
+  const GuidedSampler& sampler() const { return sampler_; }
+  const PlannerModels& models() const { return *models_; }
+
+ private:
+  std::shared_ptr<const PlannerModels> models_;
+  ActionDecoder decoder_;
+  GuidedSampler sampler_;
+  double cell_size_m_;
+  Decision last_;
+  SamplerTiming timing_;
+};
+
+// Picks the index of the best score (the first on ties).
+int select_best(const std::vector<double>& scores);
+
+}  // namespace cdas

@@ -1,0 +1,91 @@
+// The planner's config sections: the guided diffusion planner (planner.*), Diffusion Policy
+// (diffusion_policy.*) and Diffuser (diffuser.*).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "models/model_config.h"
+
+namespace cdas {
+
+struct PlannerConfig {
+  std::string trajectory = "checkpoints/1x16_sigma0.0625_trajectory";  // rho checkpoint (folder or file)
+  std::string return_model = "checkpoints/1x16_sigma0.0625_return";    // nu checkpoint (key planner.return)
+  std::string distance = "";           // d checkpoint, needed by cdas when lambda > 0 for guidance
+  int samples = 1000;                  // N_diff plans per decision
+  int horizon = 0;                     // H; 0 = the trajectory checkpoint's
+  int steps = 32;                      // sampling steps (respaced from the training steps)
+  // Guidance scale alpha of Algorithm 1: the posterior mean moves by alpha * Sigma_t * grad.
+  // Diffuser's diffuser.scale is a different quantity (a step on x_t, n_guide_steps times per
+  // sampling step, as in its code), so the two keys stay apart.
+  double alpha = 10.0;
+  double lambda = 0.0;                 // cost weight per metre of travel (cdas; das uses 0)
+  std::string guidance = "posterior";  // posterior (Algorithm 1) | diffuser (steps on x_t) | none
+  int n_guide_steps = 2;               // diffuser mode
+  int t_stopgrad = 2;                  // diffuser mode: no guidance below this step
+  // Threads that share one decision's plans (each denoises and guides a slice of the batch).
+  // `cdas evaluate` already runs trials in parallel on `threads`: raise this with threads: 1.
+  int workers = 1;
+  template <class V>
+  void visit(V& v) {
+    v.field("trajectory", trajectory, nonempty_string("a checkpoint path"));
+    v.field("return", return_model, nonempty_string("a checkpoint path"));
+    v.field("distance", distance, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint path or empty"});
+    v.field("samples", samples, int_range(1, 10000000));
+    v.field("horizon", horizon, int_range(0, 1024));
+    v.field("steps", steps, int_range(1, 10000));
+    v.field("alpha", alpha, real_range(0.0, 1e9));
+    v.field("lambda", lambda, real_range(0.0, 1e9));
+    v.field("guidance", guidance, one_of({"posterior", "diffuser", "none"}));
+    v.field("n_guide_steps", n_guide_steps, int_range(1, 100));
+    v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
+    v.field("workers", workers, int_range(1, 256));
+  }
+};
+
+// Diffusion Policy (Chi et al.): a behaviour-cloned plan denoiser, no guidance (key diffusion_policy.*).
+struct DiffusionPolicyConfig {
+  std::string checkpoint = "checkpoints/8x8_sigma0.0625_diffusion_policy";
+  int steps = 100;           // sampling steps (the checkpoint's training steps or fewer, respaced)
+  int n_action_steps = 1;    // decoded actions executed before the next plan
+  template <class V>
+  void visit(V& v) {
+    v.field("checkpoint", checkpoint, nonempty_string("a checkpoint path"));
+    v.field("steps", steps, int_range(1, 10000));
+    v.field("n_action_steps", n_action_steps, int_range(1, 1024));
+  }
+};
+
+// Diffuser (Janner et al.): joint state-action plans guided by a value model on noised plans,
+// with the guidance of its code (gradient steps on x_t before the mean) (key diffuser.*).
+struct DiffuserConfig {
+  std::string trajectory = "checkpoints/8x8_sigma0.0625_diffuser";   // train.model: diffuser
+  std::string value = "checkpoints/8x8_sigma0.0625_diffuser_value";  // train.model: diffuser_value
+  int samples = 64;          // plans per decision (Diffuser's batch_size 64)
+  int steps = 32;            // sampling steps (respaced)
+  double scale = 10.0;       // Diffuser's step x_t += scale * grad (0.1 in its code on returns in the hundreds; ours are O(1)); see planner.alpha
+  int n_guide_steps = 2;
+  int t_stopgrad = 2;        // no guidance below this step
+  template <class V>
+  void visit(V& v) {
+    v.field("trajectory", trajectory, nonempty_string("a checkpoint path"));
+    v.field("value", value, nonempty_string("a checkpoint path"));
+    v.field("samples", samples, int_range(1, 10000000));
+    v.field("steps", steps, int_range(1, 10000));
+    v.field("scale", scale, real_range(0.0, 1e9));
+    v.field("n_guide_steps", n_guide_steps, int_range(1, 100));
+    v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
+  }
+};
+
+struct PlannerLayerConfig : virtual ModelLayerConfig {
+  PlannerLayerConfig() = default;
+  PlannerLayerConfig(const PlannerLayerConfig&) = default;  // copied, never moved (see CoreLayerConfig)
+  PlannerLayerConfig& operator=(const PlannerLayerConfig&) = default;
+  PlannerConfig planner;
+  DiffusionPolicyConfig diffusion_policy;
+  DiffuserConfig diffuser;
+};
+
+}  // namespace cdas

@@ -1,0 +1,58 @@
+// The search policies' config sections (eig.*, ts.*, cast.*).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/sim_config.h"
+
+namespace cdas {
+
+struct EigConfig {
+  std::string form = "gaussian";  // gaussian: sum of 1/2 log(1 + var/sigma^2); bernoulli: entropy drop of p_i
+  template <class V>
+  void visit(V& v) {
+    v.field("form", form, one_of({"gaussian", "bernoulli"}));
+  }
+};
+
+struct TsConfig {
+  std::string sampler = "bernoulli";  // bernoulli: per-cell Bernoulli(p_i); gaussian: posterior draw > 1/2
+  template <class V>
+  void visit(V& v) {
+    v.field("sampler", sampler, one_of({"bernoulli", "gaussian"}));
+  }
+};
+
+struct CastConfig {
+  int depth = 2;              // tree depth (actions per simulated plan inside the tree)
+  int rollouts = 5000;        // simulations per decision (5000 in 1x16, 25000 in 8x8 in the paper)
+  double exploration = 1.0;   // Pareto-UCB weight w
+  std::string reward = "recovery";  // recovery: +-1 full-recovery indicator vs the sample; squared_error
+  int rollout_depth = 0;      // random-policy steps past the tree depth
+  std::string root = "uniform";     // uniform: random action on the root's Pareto front; weighted
+  double root_weight = 1.0;   // weighted: maximise mean reward - root_weight * mean cost (per s)
+  bool reuse_tree = false;    // keep the subtree of the action taken for the next decision
+  template <class V>
+  void visit(V& v) {
+    v.field("depth", depth, int_range(1, 16));
+    v.field("rollouts", rollouts, int_range(1, 100000000));
+    v.field("exploration", exploration, real_range(0.0, 1e6));
+    v.field("reward", reward, one_of({"recovery", "squared_error"}));
+    v.field("rollout_depth", rollout_depth, int_range(0, 64));
+    v.field("root", root, one_of({"uniform", "weighted"}));
+    v.field("root_weight", root_weight, real_range(0.0, 1e9));
+    v.field("reuse_tree", reuse_tree, any_bool());
+  }
+};
+
+struct PolicyLayerConfig : virtual SimLayerConfig {
+  PolicyLayerConfig() = default;
+  PolicyLayerConfig(const PolicyLayerConfig&) = default;  // copied, never moved (see CoreLayerConfig)
+  PolicyLayerConfig& operator=(const PolicyLayerConfig&) = default;
+  EigConfig eig;
+  TsConfig ts;
+  CastConfig cast;
+};
+
+}  // namespace cdas

@@ -1,0 +1,99 @@
+// The benchmark report (statistics, markdown / CSV / JSON) and the `cdas bench` command line.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "bench/report.h"
+#include "cli.h"
+#include "core/files.h"
+
+using namespace cdas;
+namespace fs = std::filesystem;
+
+TEST(BenchReport, TimeCallsRunsWarmupAndRepetitions) {
+  int calls = 0;
+  const auto t = time_calls([&] { ++calls; }, 2, 3, 0.0);
+  EXPECT_EQ(t.size(), 3u);
+  EXPECT_EQ(calls, 2 + 3);  // warm-up, then one call per repetition
+  calls = 0;
+  const auto fast = time_calls([&] { ++calls; }, 0, 2, 1e-3);
+  EXPECT_EQ(fast.size(), 2u);
+  EXPECT_GT(calls, 3);  // one calibration call, then repetitions of several calls each
+}
+
+TEST(BenchReport, RendersMarkdownCsvAndJson) {
+  BenchReport r;
+  r.machine["cpu"] = "Test CPU";
+  nlohmann::ordered_json row;
+  row["test"] = "decision";
+  row["policy"] = "eig, fast";
+  row["ms_mean"] = 12.5;
+  row["ms_std"] = 0.25;
+  row["note"] = nullptr;
+  r.rows.push_back(row);
+  const std::string md = render_report(r, "md");
+  EXPECT_NE(md.find("- cpu: Test CPU"), std::string::npos);
+  EXPECT_NE(md.find("| test | policy | ms | note |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| decision | eig, fast | 12.50 ± 0.25 |  |"), std::string::npos) << md;
+  const std::string csv = render_report(r, "csv");
+  EXPECT_NE(csv.find("# cpu: Test CPU\ntest,policy,ms_mean,ms_std,note\ndecision,\"eig, fast\",12.50,0.25,\n"),
+            std::string::npos)
+      << csv;
+  const auto j = nlohmann::json::parse(render_report(r, "json"));
+  EXPECT_EQ(j.at("machine").at("cpu"), "Test CPU");
+  EXPECT_DOUBLE_EQ(j.at("rows").at(0).at("ms_mean").get<double>(), 12.5);
+  EXPECT_THROW(render_report(r, "xml"), std::invalid_argument);
+}
+
+#ifdef CDAS_BIN
+namespace {
+int run_bench(const std::string& args, const fs::path& out) { return test_util::run_cli("bench " + args, out); }
+}  // namespace
+
+TEST(BenchCli, BadArgumentsExitWithTwoAndSayWhich) {
+  const fs::path log = fs::temp_directory_path() / ("cdas_bench_cli_" + std::to_string(::getpid()));
+  EXPECT_EQ(run_bench("--grid 8by8", log), 2);
+  EXPECT_NE(read_file(log.string()).find("--grid: expected ROWSxCOLS such as 8x8, got '8by8'"), std::string::npos);
+  EXPECT_EQ(run_bench("--samples 10,x", log), 2);
+  EXPECT_NE(read_file(log.string()).find("--samples: expected comma-separated integers in [1, 1000000], got 'x'"),
+            std::string::npos);
+  // Bounds: no unbounded allocation, no unbounded thread count, no empty table.
+  EXPECT_EQ(run_bench("--grid 100000x100000", log), 2);
+  EXPECT_NE(read_file(log.string()).find("is too large"), std::string::npos);
+  EXPECT_EQ(run_bench("--threads 100000", log), 2);
+  EXPECT_NE(read_file(log.string()).find("--threads: expected comma-separated integers in [1, 256]"), std::string::npos);
+  EXPECT_EQ(run_bench("--grid ,", log), 2);
+  EXPECT_NE(read_file(log.string()).find("no grid given"), std::string::npos);
+  EXPECT_NE(run_bench("--reps 0", log), 0);
+  EXPECT_NE(read_file(log.string()).find("Value 0 not in range 1 to 100000"), std::string::npos) << read_file(log.string());
+  EXPECT_EQ(run_bench("--policies eig,nope --tests decision", log), 2);
+  EXPECT_NE(read_file(log.string()).find("no policy 'nope'"), std::string::npos);
+  EXPECT_EQ(run_bench("-o xml", log), 2);
+  fs::remove(log);
+}
+
+TEST(BenchCli, JsonReportHasTheMachineAndOneRowPerSetting) {
+  const fs::path out = fs::temp_directory_path() / ("cdas_bench_json_" + std::to_string(::getpid()) + ".json");
+  ASSERT_EQ(run_bench("-q --tests gemm,decision --policies eig,random --grid 1x16,8x8 --threads 1 --reps 2 -o json", out), 0)
+      << read_file(out.string());
+  const auto j = nlohmann::json::parse(read_file(out.string()));
+  EXPECT_TRUE(j.at("machine").contains("cpu"));
+  EXPECT_TRUE(j.at("machine").contains("libtorch"));
+  EXPECT_TRUE(j.at("machine").contains("blas"));
+  const auto& rows = j.at("rows");
+  ASSERT_EQ(rows.size(), 1u + 2u * 2u);  // gemm at one thread count; 2 policies x 2 grids
+  EXPECT_EQ(rows.at(0).at("test"), "gemm");
+  EXPECT_GT(rows.at(0).at("GFLOP/s").get<double>(), 0.0);
+  for (size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(rows.at(i).at("test"), "decision");
+    EXPECT_EQ(rows.at(i).at("device"), "cpu");
+    EXPECT_EQ(rows.at(i).at("threads"), 1);
+    EXPECT_EQ(rows.at(i).at("reps"), 2);
+    EXPECT_GT(rows.at(i).at("ms_mean").get<double>(), 0.0);
+  }
+  fs::remove(out);
+}
+#endif

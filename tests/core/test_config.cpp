@@ -1,0 +1,172 @@
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "config/config.h"
+#include "core/files.h"
+
+using cdas::Config;
+using cdas::ConfigError;
+using cdas::parse_config;
+
+namespace {
+std::string error_of(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_config(yaml, "test.yaml", overrides);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Config, DefaultsAndValues) {
+  const Config c = parse_config("grid: {rows: 8, cols: 8}\nsensing: {sigma: 0.2}\neval: {policies: [eig]}\n", "t");
+  EXPECT_EQ(c.grid.rows, 8);
+  EXPECT_EQ(c.grid.cols, 8);
+  EXPECT_DOUBLE_EQ(c.sensing.sigma, 0.2);
+  EXPECT_EQ(c.sensing.fov_depth, 3);
+  ASSERT_EQ(c.eval.policies.size(), 1u);
+  EXPECT_EQ(c.eval.policies[0], "eig");
+}
+
+TEST(Config, UnknownKeyNamesKeyAndKnownKeys) {
+  const std::string e = error_of("grid: {rows: 8, colz: 8}\n");
+  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'grid.colz'"), std::string::npos) << e;
+  EXPECT_NE(e.find("rows, cols"), std::string::npos) << e;
+  EXPECT_NE(error_of("sead: 3\n").find("unknown key 'sead'"), std::string::npos);
+}
+
+TEST(Config, WrongTypeNamesKeyAndExpectation) {
+  const std::string e = error_of("grid: {rows: eight}\n");
+  EXPECT_NE(e.find("key 'grid.rows'"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected an integer"), std::string::npos) << e;
+  EXPECT_NE(e.find("'eight'"), std::string::npos) << e;
+  EXPECT_NE(error_of("grid: {rows: 1.5}\n").find("grid.rows"), std::string::npos);
+  EXPECT_NE(error_of("eval: {policies: eig}\n").find("eval.policies"), std::string::npos);
+  EXPECT_NE(error_of("grid: 8\n").find("expected a section"), std::string::npos);
+  EXPECT_NE(error_of("eval: {plots: maybe}\n").find("true or false"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeNamesKeyAndRange) {
+  std::string e = error_of("sensing: {sigma: -0.1}\n");
+  EXPECT_NE(e.find("key 'sensing.sigma'"), std::string::npos) << e;
+  EXPECT_NE(e.find("a number in [1e-04, 10.0]"), std::string::npos) << e;
+  // sigma^2 of 1e-160 underflows and turns every belief into NaN: refused at the key.
+  e = error_of("sensing: {sigma: 1.0e-160}\n");
+  EXPECT_NE(e.find("key 'sensing.sigma'"), std::string::npos) << e;
+  e = error_of("team: {p_drop: 1.5}\n");
+  EXPECT_NE(e.find("team.p_drop"), std::string::npos) << e;
+  e = error_of("recovery: {rule: majority}\n");
+  EXPECT_NE(e.find("one of probability, relative"), std::string::npos) << e;
+  e = error_of("grid: {rows: 2, cols: 2}\ntargets: {k: 5}\n");
+  EXPECT_NE(e.find("targets.k"), std::string::npos) << e;
+}
+
+TEST(Config, RepeatedKeysAndSecondDocumentsAreRefused) {
+  std::string e = error_of("grid: {rows: 8, cols: 8}\ngrid: {rows: 4, cols: 4}\n");
+  EXPECT_NE(e.find("key 'grid' is given twice"), std::string::npos) << e;
+  e = error_of("grid:\n  rows: 8\n  rows: 4\n");
+  EXPECT_NE(e.find("key 'grid.rows' is given twice"), std::string::npos) << e;
+  e = error_of("seed: 1\n---\nseed: 2\n");
+  EXPECT_NE(e.find("2 YAML documents"), std::string::npos) << e;
+  e = error_of("# a comment\n---\nseed: 1\n--- # again\nseed: 2\n");
+  EXPECT_NE(e.find("2 YAML documents"), std::string::npos) << e;
+  EXPECT_EQ(parse_config("# header\n---\nseed: 3\n", "t").seed, 3);  // one document with its start marker
+}
+
+// Found by fuzz_config: yaml-cpp's LoadAll never returned on these. yaml-cpp reads each as an
+// empty (null) document, so they give the defaults, as an empty file does.
+TEST(Config, InputsThatHungTheYamlReaderReadAsEmpty) {
+  const std::string defaults = parse_config("", "t").to_yaml();
+  for (const char* text : {",#", ",", ",\n#"}) EXPECT_EQ(parse_config(text, "t").to_yaml(), defaults) << text;
+}
+
+TEST(Config, AFolderIsNotAConfig) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  try {
+    cdas::load_config(dir);
+    FAIL() << "expected ConfigError";
+  } catch (const cdas::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, ChecksAcrossKeysNameTheOverrides) {
+  try {
+    cdas::parse_config("grid: {rows: 2, cols: 2}\n", "small.yaml", {"targets.k=5"});
+    FAIL() << "expected ConfigError";
+  } catch (const cdas::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("small.yaml with --set targets.k=5: key 'targets.k'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Config, MissingFileNamesPath) {
+  try {
+    cdas::load_config("/nonexistent/dir/cfg.yaml");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/cfg.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, InvalidYamlNamesLine) {
+  const std::string e = error_of("grid:\n  rows: [1, 2\n");
+  EXPECT_NE(e.find("test.yaml: not valid YAML at line"), std::string::npos) << e;
+}
+
+TEST(Config, OverridesAreYaml) {
+  const Config c = parse_config("grid: {rows: 8, cols: 8}\n", "t",
+                                {"eval.policies=[eig,ts]", "grid.cols=4", "sensing.sigma=0.2", "eval.out_dir=x/y"});
+  EXPECT_EQ(c.grid.cols, 4);
+  EXPECT_EQ(c.grid.rows, 8);
+  EXPECT_DOUBLE_EQ(c.sensing.sigma, 0.2);
+  ASSERT_EQ(c.eval.policies.size(), 2u);
+  EXPECT_EQ(c.eval.policies[1], "ts");
+  EXPECT_EQ(c.eval.out_dir, "x/y");
+  std::string e = error_of("", {"grid.rowz=3"});
+  EXPECT_NE(e.find("--set grid.rowz=3"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'grid.rowz'"), std::string::npos) << e;
+  e = error_of("", {"grid.rows=abc"});
+  EXPECT_NE(e.find("key 'grid.rows'"), std::string::npos) << e;
+  EXPECT_NE(error_of("", {"grid.rows"}).find("expected key=value"), std::string::npos);
+}
+
+TEST(Config, YamlRoundTrip) {
+  const Config a = parse_config("seed: 7\nsensing: {sigma: 0.2}\ncost: {sensing_s: 50}\neval: {policies: [ts]}\n", "t");
+  const Config b = parse_config(a.to_yaml(), "roundtrip");
+  EXPECT_EQ(a.to_yaml(), b.to_yaml());
+  EXPECT_EQ(b.seed, 7);
+  EXPECT_DOUBLE_EQ(b.sensing.sigma, 0.2);
+  EXPECT_DOUBLE_EQ(b.cost.sensing_s, 50.0);
+  EXPECT_NE(a.to_string().find("grid.rows = 1\n"), std::string::npos);
+  EXPECT_NE(a.to_json().find("\"sigma\": 0.2"), std::string::npos) << a.to_json();
+}
+
+TEST(Files, AKilledWritersLeftoversAreRemovedByTheNextWrite) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cdas_files_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string target = (dir / "metrics.jsonl").string();
+  // pid 999999999 does not run; our own pid's temporary is someone at work (this process). The
+  // leftovers go at this process's first write of the target (later writes do not scan again).
+  std::ofstream(target) << "first\n";
+  std::ofstream(target + ".tmp.999999999") << "half";
+  std::ofstream(target + ".old.999999999") << "older";
+  cdas::write_file_atomic(target, "whole\n");
+  EXPECT_EQ(cdas::read_file(target), "whole\n");
+  EXPECT_FALSE(fs::exists(target + ".tmp.999999999"));
+  EXPECT_FALSE(fs::exists(target + ".old.999999999"));  // target exists: the old copy is stale
+  // A scratch folder of a dead process goes, one of a live process stays.
+  fs::create_directories(dir / "cdas_bench_999999999");
+  fs::create_directories(dir / ("cdas_bench_" + std::to_string(::getppid())));
+  EXPECT_EQ(cdas::remove_stale_scratch(dir.string(), "cdas_bench_"), 1);
+  EXPECT_TRUE(fs::exists(dir / ("cdas_bench_" + std::to_string(::getppid()))));
+  fs::remove_all(dir);
+}

@@ -1,0 +1,326 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli.h"
+#include "config/config.h"
+#include "core/files.h"
+#include "eval/evaluate.h"
+#include "policies/builtin.h"
+
+using namespace cdas;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path temp_dir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("cdas_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+}  // namespace
+
+TEST(Evaluate, SameResultsForAnyThreadCount) {
+  PolicyRegistry r;
+  register_search_policies(r);
+  Config c = parse_config("grid: {rows: 8, cols: 8}\neval: {trials: 6, max_measurements: 20, policies: [eig, ts]}\n"
+                          "team: {agents: 2, p_drop: 0.2, delay_s: 0.5}\ntargets: {k: 2}\n",
+                          "t");
+  EvaluateOptions o;
+  o.progress = false;
+  c.threads = 1;
+  const auto a = evaluate_policies(c, r, o);
+  c.threads = 3;
+  const auto b = evaluate_policies(c, r, o);
+  ASSERT_EQ(a.size(), 2u);
+  for (size_t p = 0; p < a.size(); ++p) {
+    EXPECT_EQ(a[p].recovery_mean, b[p].recovery_mean);
+    EXPECT_EQ(a[p].first_recovery, b[p].first_recovery);
+    EXPECT_EQ(a[p].cost_to_recovery_s, b[p].cost_to_recovery_s);
+  }
+}
+
+TEST(Evaluate, StandardError) {
+  const Stat s = mean_and_se({1, 2, 3, 4});
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_NEAR(s.se, std::sqrt(5.0 / 3.0) / 2.0, 1e-15);
+  EXPECT_EQ(mean_and_se({3}).se, 0.0);
+}
+
+TEST(Evaluate, LowNoiseOneDimensionRecoversOnceTheTargetIsSeen) {
+  PolicyRegistry r;
+  register_search_policies(r);
+  const Config c = parse_config("eval: {trials: 10, max_measurements: 30, policies: [eig]}\n", "t");
+  EvaluateOptions o;
+  o.progress = false;
+  const auto s = evaluate_policies(c, r, o);
+  for (int f : s[0].first_recovery) {
+    if (f >= 0) {
+      EXPECT_GE(f, 1);
+    }
+  }
+  EXPECT_EQ(s[0].recovery_mean[0], 0.0);
+  EXPECT_GE(s[0].recovered_trials, 8);  // sigma = 1/16: a look at the target is nearly decisive
+}
+
+#ifdef CDAS_BIN
+using test_util::run_cli;
+
+TEST(Cli, ConfigErrorsExitWithTwoAndNameTheKey) {
+  const fs::path dir = temp_dir("cli_err");
+  const fs::path cfg = dir / "bad.yaml";
+  std::ofstream(cfg) << "grid: {rows: 8, colls: 8}\n";
+  EXPECT_EQ(run_cli("evaluate --config " + cfg.string(), dir / "log1"), 2);
+  EXPECT_NE(read_file((dir / "log1").string()).find("unknown key 'grid.colls'"), std::string::npos);
+  EXPECT_EQ(run_cli("evaluate --config " + (dir / "missing.yaml").string(), dir / "log2"), 2);
+  EXPECT_NE(read_file((dir / "log2").string()).find("missing.yaml"), std::string::npos);
+  EXPECT_EQ(run_cli("evaluate --set sensing.sigma=-1", dir / "log3"), 2);
+  EXPECT_NE(read_file((dir / "log3").string()).find("sensing.sigma"), std::string::npos);
+  EXPECT_EQ(run_cli("evaluate --set eval.policies=[eig,nope]", dir / "log4"), 2);
+  EXPECT_NE(read_file((dir / "log4").string()).find("unknown policy 'nope'"), std::string::npos);
+  // Every kind of bad input exits 2: an unknown flag, a damaged file, shards that do not belong.
+  EXPECT_EQ(run_cli("evaluate --no-such-flag", dir / "log5"), 2);
+  EXPECT_EQ(run_cli("bench --reps 0", dir / "log6"), 2);
+  std::ofstream(dir / "not.h5") << "not hdf5";
+  EXPECT_EQ(run_cli("train --set train.data=" + (dir / "not.h5").string() + " --set train.out=" + (dir / "run").string(),
+                    dir / "log7"), 2);
+  EXPECT_NE(read_file((dir / "log7").string()).find((dir / "not.h5").string()), std::string::npos);
+  EXPECT_EQ(run_cli("merge-eval " + (dir / "nothing").string() + " -o " + (dir / "merged").string(), dir / "log8"), 2);
+  EXPECT_EQ(run_cli("evaluate --set limits.max_memory_mb=1", dir / "log9"), 2);
+  EXPECT_NE(read_file((dir / "log9").string()).find("limits.max_memory_mb"), std::string::npos);
+#ifdef CDAS_SOURCE_DIR
+  // A planner whose decision would not fit is refused before its first decision, naming the setting.
+  const std::string src = CDAS_SOURCE_DIR;
+  EXPECT_EQ(run_cli("evaluate -q --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.policies=[das] "
+                    "--set eval.trials=1 --set planner.samples=10000000 --set eval.out_dir=" + (dir / "das").string() +
+                    " --set planner.trajectory=" + src + "/checkpoints/8x8_sigma0.2_trajectory --set planner.return=" +
+                    src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
+                    "/checkpoints/8x8_sigma0.2_distance",
+                    dir / "log10"), 2);
+  EXPECT_NE(read_file((dir / "log10").string())
+                .find("one das decision with planner.samples = 10000000 on a 8x8 grid (one plan per model call) needs about"),
+            std::string::npos) << read_file((dir / "log10").string());
+  // Within a tight budget that one plan at a time fits, the plans go through the models in chunks.
+  EXPECT_EQ(run_cli("evaluate --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.policies=[das,eig] "
+                    "--set eval.trials=1 --set eval.max_measurements=1 --set limits.max_memory_mb=32 --set eval.plots=false "
+                    "--set planner.samples=1000 --set planner.steps=4 "
+                    "--set eval.out_dir=" + (dir / "das_chunked").string() +
+                    " --set planner.trajectory=" + src + "/checkpoints/8x8_sigma0.2_trajectory --set planner.return=" +
+                    src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
+                    "/checkpoints/8x8_sigma0.2_distance",
+                    dir / "log11"), 0) << read_file((dir / "log11").string());
+  EXPECT_NE(read_file((dir / "log11").string()).find("over limits.max_memory_mb = 32; the models take"), std::string::npos)
+      << read_file((dir / "log11").string());
+#endif
+  fs::remove_all(dir);
+}
+
+TEST(Cli, EvaluateWritesResultsConfigAndTrace) {
+  const fs::path dir = temp_dir("cli_eval");
+  const std::string args = "evaluate -q --set grid.rows=4 --set grid.cols=4 --set eval.trials=3 "
+                           "--set eval.max_measurements=5 --set eval.policies=[eig] --set eval.plots=false "
+                           "--set eval.out_dir=" + (dir / "out").string() + " --trace " + (dir / "trace.jsonl").string();
+  ASSERT_EQ(run_cli(args, dir / "log"), 0) << read_file((dir / "log").string());
+  const auto results = nlohmann::json::parse(read_file((dir / "out/results.json").string()));
+  EXPECT_EQ(results["policies"]["eig"]["recovery"]["mean"].size(), 6u);
+  EXPECT_EQ(results["config"]["grid"]["rows"], 4);
+  const Config back = load_config((dir / "out/config.yaml").string());
+  EXPECT_EQ(back.grid.rows, 4);
+  EXPECT_EQ(back.eval.trials, 3);
+  EXPECT_TRUE(fs::exists(dir / "out/curves.csv"));
+  std::ifstream trace(dir / "trace.jsonl");
+  int lines = 0;
+  for (std::string line; std::getline(trace, line); ++lines) {
+    const auto j = nlohmann::json::parse(line);
+    std::vector<std::string> keys;
+    for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+    std::sort(keys.begin(), keys.end());
+    EXPECT_EQ(keys, (std::vector<std::string>{"action", "agent", "cells", "cost_s", "mean", "recovered", "t",
+                                              "time_s", "trial", "var", "y"}));
+    EXPECT_EQ(j["cells"].size(), j["y"].size());
+    EXPECT_EQ(j["mean"].size(), 16u);
+    EXPECT_EQ(j["t"], lines % 5);
+  }
+  EXPECT_EQ(lines, 15);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ThreeShardsMergeIntoTheOneGoResults) {
+  const fs::path dir = temp_dir("cli_shards");
+  const std::string common = "evaluate -q --set grid.rows=5 --set grid.cols=5 --set eval.trials=8 "
+                             "--set eval.max_measurements=10 --set eval.policies=[eig,random] --set eval.plots=false "
+                             "--set targets.k=2 --set eval.out_dir=";
+  ASSERT_EQ(run_cli(common + (dir / "one").string(), dir / "log"), 0) << read_file((dir / "log").string());
+  std::string shards;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(run_cli(common + (dir / "sh").string() + " --set threads=" + std::to_string(i + 1) + " --shard " +
+                          std::to_string(i) + "/3",
+                      dir / "log"),
+              0)
+        << read_file((dir / "log").string());
+    shards += " " + (dir / ("sh/shard" + std::to_string(i) + "of3")).string();
+  }
+  ASSERT_EQ(run_cli("merge-eval -q" + shards + " -o " + (dir / "merged").string(), dir / "log"), 0)
+      << read_file((dir / "log").string());
+  auto strip = [](nlohmann::json j) {
+    j.erase("config");
+    j.erase("shard");
+    for (auto& [name, p] : j["policies"].items()) {
+      p.erase("decision_time_s");  // wall time
+      for (auto& t : p["trials"]) t.erase("decision_s");
+    }
+    return j;
+  };
+  const auto one = nlohmann::json::parse(read_file((dir / "one/results.json").string()));
+  const auto merged = nlohmann::json::parse(read_file((dir / "merged/results.json").string()));
+  EXPECT_EQ(strip(one), strip(merged));
+  EXPECT_EQ(merged["policies"]["random"]["paired"]["reference"], "eig");
+  // A missing shard and a shard from another config are refused.
+  EXPECT_EQ(run_cli("merge-eval -q " + (dir / "sh/shard0of3").string() + " " + (dir / "sh/shard2of3").string() +
+                        " -o " + (dir / "bad").string(),
+                    dir / "log"),
+            2);  // bad input
+  EXPECT_NE(read_file((dir / "log").string()).find("in no shard"), std::string::npos);
+  fs::remove_all(dir);
+}
+#endif
+
+namespace {
+TrialRecord trial_record(int trial, std::vector<std::uint8_t> curve, double cost_at_end, double cost_at_first) {
+  TrialRecord r;
+  r.trial = trial;
+  r.recovered = std::move(curve);
+  for (size_t T = 0; T < r.recovered.size(); ++T)
+    if (r.recovered[T]) {
+      r.first_recovery = static_cast<int>(T);
+      r.cost_to_recovery_s = cost_at_first;
+      break;
+    }
+  r.cost_at_end_s = cost_at_end;
+  return r;
+}
+}  // namespace
+
+TEST(Protocol, CensoredMetricsCountEveryTrial) {
+  // max_measurements = 4: recovered at T = 2 and kept; recovered at 3 then lost at 4; never.
+  const TrialRecord a = trial_record(0, {0, 0, 1, 1, 1}, 9.0, 5.0);
+  const TrialRecord b = trial_record(1, {0, 0, 0, 1, 0}, 8.0, 6.0);
+  const TrialRecord c = trial_record(2, {0, 0, 0, 0, 0}, 7.0, 0.0);
+  EXPECT_EQ(censored_measurements(a), 2.0);
+  EXPECT_EQ(censored_measurements(b), 3.0);
+  EXPECT_EQ(censored_measurements(c), 5.0);  // max_measurements + 1
+  EXPECT_EQ(censored_cost_s(a), 5.0);
+  EXPECT_EQ(censored_cost_s(c), 7.0);        // the cost spent by the last measurement
+  EXPECT_DOUBLE_EQ(recovery_auc(a), 3.0 / 4.0);
+  EXPECT_DOUBLE_EQ(recovery_auc(b), 1.0 / 4.0);
+  EXPECT_EQ(recovery_auc(c), 0.0);
+  const PolicySummary s = summarize_policy("p", {a, b, c});
+  EXPECT_EQ(s.recovered_trials, 2);
+  EXPECT_DOUBLE_EQ(s.measurements_to_recovery.mean, 2.5);  // recovered trials only: the old column
+  EXPECT_DOUBLE_EQ(s.censored_measurements.mean, 10.0 / 3.0);
+  EXPECT_EQ(s.censored_measurements.count, 3);
+  EXPECT_DOUBLE_EQ(s.censored_cost.mean, 6.0);
+  EXPECT_DOUBLE_EQ(s.recovery_mean[3], 2.0 / 3.0);
+}
+
+TEST(Protocol, PairedDifferencesAreOverTheSameTrials) {
+  std::vector<PolicySummary> s;
+  s.push_back(summarize_policy("eig", {trial_record(0, {0, 1, 1}, 2, 1), trial_record(1, {0, 0, 0}, 4, 0)}));
+  s.push_back(summarize_policy("x", {trial_record(0, {0, 0, 1}, 2, 2), trial_record(1, {0, 1, 1}, 4, 1)}));
+  pair_against(s, "eig");
+  EXPECT_TRUE(s[0].paired.reference.empty());
+  EXPECT_EQ(s[1].paired.reference, "eig");
+  // Differences x - eig: measurements (2 - 1, 1 - 3) = (1, -2); cost (2 - 1, 1 - 4) = (1, -3).
+  EXPECT_DOUBLE_EQ(s[1].paired.measurements.mean, -0.5);
+  EXPECT_NEAR(s[1].paired.measurements.se, std::sqrt(4.5) / std::sqrt(2.0), 1e-12);
+  EXPECT_DOUBLE_EQ(s[1].paired.cost_s.mean, -1.0);
+  EXPECT_DOUBLE_EQ(s[1].paired.auc.mean, 0.25);  // (0.5 - 1) and (1 - 0)
+  std::vector<PolicySummary> other = s;
+  other[1].trials[1].trial = 7;
+  EXPECT_THROW(pair_against(other, "eig"), std::logic_error);
+  pair_against(s, "");  // no reference: unchanged
+  EXPECT_EQ(s[1].paired.reference, "eig");
+}
+
+TEST(Protocol, ShardsCoverTheTrialsOnceInOrder) {
+  int next = 0;
+  for (int i = 0; i < 3; ++i) {
+    const ShardInfo s = shard_trials(10, i, 3);
+    EXPECT_EQ(s.first_trial, next);
+    next += s.trials;
+  }
+  EXPECT_EQ(next, 10);
+  EXPECT_THROW(shard_trials(10, 3, 3), ConfigError);
+  EXPECT_THROW(shard_trials(2, 0, 3), ConfigError);
+}
+
+TEST(Protocol, ShardedEvaluationHasTheSameTrials) {
+  PolicyRegistry r;
+  register_search_policies(r);
+  const Config c = parse_config("grid: {rows: 6, cols: 6}\neval: {trials: 7, max_measurements: 12, policies: [eig, ts]}\n"
+                                "team: {agents: 2}\ntargets: {k: 2}\nthreads: 2\n", "t");
+  EvaluateOptions o;
+  o.progress = false;
+  const auto whole = evaluate_policies(c, r, o);
+  std::vector<std::vector<TrialRecord>> parts(2);
+  for (int i = 0; i < 3; ++i) {
+    o.shard_index = i;
+    o.shard_count = 3;
+    const auto part = evaluate_policies(c, r, o);
+    for (size_t p = 0; p < part.size(); ++p)
+      parts[p].insert(parts[p].end(), part[p].trials.begin(), part[p].trials.end());
+  }
+  for (size_t p = 0; p < whole.size(); ++p) {
+    ASSERT_EQ(parts[p].size(), whole[p].trials.size());
+    for (size_t i = 0; i < parts[p].size(); ++i) {
+      EXPECT_EQ(parts[p][i].trial, whole[p].trials[i].trial);
+      EXPECT_EQ(parts[p][i].recovered, whole[p].trials[i].recovered);
+      EXPECT_EQ(parts[p][i].cost_at_end_s, whole[p].trials[i].cost_at_end_s);
+    }
+  }
+}
+
+TEST(Evaluate, EigBernoulliIsTheObservationAwareForm) {
+  PolicyRegistry r;
+  register_search_policies(r);
+  Config c = parse_config("grid: {rows: 6, cols: 6}\nsensing: {sigma: 0.35}\neval: {trials: 6, max_measurements: 15, "
+                          "policies: [eig_bernoulli]}\n", "t");
+  EvaluateOptions o;
+  o.progress = false;
+  const auto named = evaluate_policies(c, r, o);
+  c.eval.policies = {"eig"};
+  c.eig.form = "bernoulli";
+  const auto keyed = evaluate_policies(c, r, o);
+  EXPECT_EQ(named[0].first_recovery, keyed[0].first_recovery);
+  EXPECT_EQ(named[0].recovery_mean, keyed[0].recovery_mean);
+}
+
+TEST(Evaluate, StoppingAtRecoveryKeepsTheCensoredMetrics) {
+  PolicyRegistry r;
+  register_search_policies(r);
+  Config c = parse_config("grid: {rows: 6, cols: 6}\nsensing: {sigma: 0.2}\ntargets: {k: 2}\n"
+                          "eval: {trials: 12, max_measurements: 25, policies: [eig, ts]}\n", "t");
+  EvaluateOptions o;
+  o.progress = false;
+  const auto full = evaluate_policies(c, r, o);
+  c.eval.stop_at_recovery = true;
+  const auto stopped = evaluate_policies(c, r, o);
+  for (size_t p = 0; p < full.size(); ++p) {
+    EXPECT_EQ(full[p].first_recovery, stopped[p].first_recovery);
+    EXPECT_EQ(full[p].censored_measurements.mean, stopped[p].censored_measurements.mean);
+    EXPECT_EQ(full[p].censored_cost.mean, stopped[p].censored_cost.mean);
+    for (size_t i = 0; i < full[p].trials.size(); ++i) {
+      const auto& t = stopped[p].trials[i];
+      if (t.first_recovery < 0) continue;
+      EXPECT_LE(t.decision_s.size(), static_cast<size_t>(t.first_recovery));
+      for (size_t T = static_cast<size_t>(t.first_recovery); T < t.recovered.size(); ++T) EXPECT_EQ(t.recovered[T], 1);
+    }
+  }
+}

@@ -1,0 +1,274 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "models/factory.h"
+#include "tiny_models.h"
+#include "models/gat.h"
+#include "models/layers.h"
+#include "models/schedule.h"
+#include "models/unet.h"
+
+using namespace cdas;
+namespace fs = std::filesystem;
+
+namespace {
+
+ModelSpec small_spec(const std::string& family, const std::string& arch, int rows, int cols, int H) {
+  return test_util::tiny_spec(family, arch, rows, cols, H, /*gat_layers=*/2);
+}
+
+void expect_all_gradients(const PlanModel& m) {
+  for (const auto& p : m.module->named_parameters()) {
+    ASSERT_TRUE(p.value().grad().defined()) << p.key();
+    EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key() << " got no gradient";
+  }
+}
+
+}  // namespace
+
+TEST(Models, ShapesAndGradientsOnEveryGrid) {
+  torch::manual_seed(0);
+  for (auto [rows, cols] : {std::pair{1, 16}, std::pair{8, 8}, std::pair{16, 16}}) {
+    const int H = 6, B = 3;
+    auto state = torch::rand({B, 2, rows, cols});
+    auto x = torch::randn({B, H, rows, cols});
+    auto t = torch::tensor({0.0f, 3.0f, 15.0f});
+    for (auto [family, arch] : {std::pair{"trajectory", "unet"}, std::pair{"return", "unet"}, std::pair{"return", "gat"},
+                                std::pair{"distance", "gat"}}) {
+      PlanModel m = make_model(small_spec(family, arch, rows, cols, H));
+      auto out = m.forward(state, x, t);
+      if (std::string(family) == "trajectory")
+        EXPECT_EQ(out.sizes(), x.sizes()) << rows << "x" << cols;
+      else
+        EXPECT_EQ(out.sizes(), (std::vector<int64_t>{B})) << family << " " << arch;
+      (out * torch::randn_like(out)).sum().backward();
+      expect_all_gradients(m);
+    }
+  }
+}
+
+// min_parameters bounds the built model from below (what lets a loader refuse a spec before
+// building it), and is not so loose that it misses a spec many times its file's size.
+TEST(Models, MinParametersIsALowerBoundWithinAFactorOfThree) {
+  auto count = [](const PlanModel& m) {
+    double n = 0;
+    for (const auto& p : m.module->parameters()) n += static_cast<double>(p.numel());
+    for (const auto& b : m.module->buffers()) n += static_cast<double>(b.numel());
+    return n;
+  };
+  std::vector<ModelSpec> specs;
+  for (auto [family, arch] : {std::pair<const char*, const char*>{"trajectory", "unet"}, {"return", "unet"},
+                              {"return", "gat"}, {"distance", "gat"}, {"diffuser", "unet"}})
+    for (auto [rows, cols] : {std::pair<int, int>{1, 16}, {8, 8}}) {
+      ModelSpec s = small_spec(family, arch, rows, cols, 4);
+      if (std::string(family) == "diffuser") s.frame_channels = 3;
+      specs.push_back(s);
+      s.unet.width = 32;
+      s.unet.multipliers = {1, 2, 4};
+      s.gat.dim = 32;
+      s.gat.heads = 4;
+      specs.push_back(s);
+    }
+  ModelSpec iql = small_spec("iql", "mlp", 8, 8, 4);
+  iql.actions = 256;
+  iql.mlp = {64, 64};
+  specs.push_back(iql);
+  for (const ModelSpec& s : specs) {
+    const double built = count(make_model(s));
+    EXPECT_LE(s.min_parameters(), built) << s.to_json();
+    EXPECT_GE(3 * s.min_parameters(), built) << s.to_json();
+  }
+}
+
+TEST(Models, GridsThatCannotBeHalvedAreRefused) {
+  try {
+    make_model(small_spec("trajectory", "unet", 7, 7, 4));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("divisible by 2"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(make_model(small_spec("trajectory", "unet", 1, 10, 4)));  // 10 -> 5 with one halving
+}
+
+TEST(Models, GatIsPermutationEquivariantWithItsDistances) {
+  torch::manual_seed(1);
+  for (const char* family : {"return", "distance"}) {
+    PlanModel m = make_model(small_spec(family, "gat", 4, 4, 5));
+    auto* gat = dynamic_cast<GatScorerImpl*>(m.module.get());
+    ASSERT_NE(gat, nullptr);
+    auto state = torch::rand({2, 2, 4, 4});
+    auto x = torch::randn({2, 5, 4, 4});
+    auto t = torch::zeros({2});
+    auto features = gat->node_features(state, x, t);
+    auto perm = torch::randperm(16, torch::kInt64);
+    auto permuted = features.index_select(1, perm);
+    auto dist = gat->distance.index_select(0, perm).index_select(1, perm);
+    auto a = gat->forward_nodes(features, gat->distance);
+    auto b = gat->forward_nodes(permuted, dist);
+    EXPECT_TRUE(torch::allclose(a, b, 1e-5, 1e-5)) << a << b;
+    // Without permuting the distances the output changes: the bias is used.
+    auto c = gat->forward_nodes(permuted, gat->distance);
+    EXPECT_FALSE(torch::allclose(a, c, 1e-5, 1e-5));
+  }
+}
+
+TEST(Models, FusedGraphAttentionEqualsTheReferenceOperations) {
+  torch::manual_seed(3);
+  // (rows, cols, out, heads): head sizes 16, 8, 32 (specialised kernels) and 6 (the generic loop)
+  for (auto [rows, cols, out, heads] : {std::tuple{8, 8, 32, 2}, std::tuple{1, 16, 32, 4}, std::tuple{4, 4, 32, 1},
+                                        std::tuple{3, 5, 12, 2}}) {
+    GraphAttention layer(GraphAttentionOptions(out, out, heads, rows + cols - 1));
+    const auto dist = manhattan_matrix(rows, cols);
+    for (double scale : {1.0, 30.0}) {  // 30: scores far from 0, where an unshifted exp would overflow
+      auto x = (scale * torch::randn({5, rows * cols, out})).requires_grad_(true);
+      const auto w = torch::randn({5, rows * cols, out});
+      std::vector<torch::Tensor> grads[2], outs;
+      for (bool reference : {false, true}) {
+        layer->reference_path = reference;
+        layer->zero_grad();
+        auto y = layer->forward(x, dist);
+        outs.push_back(y.detach());
+        auto gx = torch::autograd::grad({(y * w).sum()}, {x}, {}, /*retain_graph=*/true)[0];
+        (y * w).sum().backward();
+        grads[reference].push_back(gx);
+        for (const auto& p : layer->parameters()) grads[reference].push_back(p.grad().clone());
+      }
+      const std::string where = std::to_string(rows) + "x" + std::to_string(cols) + " heads " + std::to_string(heads) +
+                                " scale " + std::to_string(scale);
+      EXPECT_TRUE(outs[0].isfinite().all().item<bool>()) << where;
+      EXPECT_TRUE(torch::allclose(outs[0], outs[1], 1e-4, 1e-4 * scale)) << where;
+      for (size_t i = 0; i < grads[0].size(); ++i)
+        EXPECT_TRUE(torch::allclose(grads[0][i], grads[1][i], 1e-3, 1e-3 * scale))
+            << where << " gradient " << i << ": max difference "
+            << (grads[0][i] - grads[1][i]).abs().max().item<float>();
+    }
+  }
+}
+
+TEST(Models, FusedGroupNormMishEqualsTheReferenceOperations) {
+  torch::manual_seed(4);
+  // 1x16 and 8x8 reach the fixed-size loops (16, 8 and 64 values per channel), 6x6 the generic one
+  for (auto [rows, cols] : {std::pair{1, 16}, std::pair{8, 8}, std::pair{6, 6}}) {
+    PlanModel m = make_model(small_spec("trajectory", "unet", rows, cols, 5));
+    auto state = torch::rand({4, 2, rows, cols});
+    auto x = 3 * torch::randn({4, 5, rows, cols});
+    auto t = torch::tensor({0.0f, 2.0f, 9.0f, 30.0f});
+    torch::Tensor fused, reference;
+    {
+      torch::NoGradGuard no_grad;
+      fused = m.forward(state, x, t);
+    }
+    reference = m.forward(state, x, t).detach();  // with gradients on: ATen's group norm and Mish
+    EXPECT_TRUE(torch::allclose(fused, reference, 1e-4, 1e-4))
+        << rows << "x" << cols << ": max difference " << (fused - reference).abs().max().item<float>();
+  }
+  torch::nn::GroupNorm norm(torch::nn::GroupNormOptions(4, 8));
+  auto h = 5 * torch::randn({3, 8, 2, 5});
+  auto scale = torch::randn({3, 8}), shift = torch::randn({3, 8}), res = torch::randn({3, 8, 2, 5});
+  auto expected = (torch::mish(torch::group_norm(h, 4, norm->weight, norm->bias, 1e-5)) * scale.view({3, 8, 1, 1}) +
+                   shift.view({3, 8, 1, 1}) + res).detach();
+  torch::NoGradGuard no_grad;
+  EXPECT_TRUE(torch::allclose(group_norm_mish(h, *norm, scale, shift, res), expected, 1e-5, 1e-5));
+}
+
+TEST(Models, BroadcastBeliefAndStepGiveThePerSampleOutputs) {
+  torch::manual_seed(7);
+  // The planner passes one belief and one step broadcast along the batch (stride 0); the U-Nets
+  // then compute the FiLM condition once. Same outputs as with every row stored.
+  for (auto [rows, cols] : {std::pair{1, 16}, std::pair{8, 8}}) {
+    for (const char* family : {"trajectory", "return"}) {
+      PlanModel m = make_model(small_spec(family, "unet", rows, cols, 5));
+      auto one = torch::rand({1, 2, rows, cols});
+      auto x = torch::randn({6, 5, rows, cols});
+      auto shared = one.expand({6, 2, rows, cols});
+      auto t = torch::full({1}, 7.0f).expand({6});
+      ASSERT_EQ(shared.stride(0), 0);
+      for (bool grad : {false, true}) {
+        torch::AutoGradMode mode(grad);
+        auto a = m.forward(shared, x, t).detach(), b = m.forward(shared.contiguous(), x, t.contiguous()).detach();
+        EXPECT_TRUE(torch::allclose(a, b, 1e-5, 1e-5))
+            << family << " " << rows << "x" << cols << (grad ? " with" : " without") << " gradients: max difference "
+            << (a - b).abs().max().item<float>();
+      }
+    }
+  }
+}
+
+TEST(Models, SubPixelUpsampleEqualsTheTransposedConvolution) {
+  torch::manual_seed(6);
+  // one-row grids upsample the columns only (kernel (1, 4)), square grids both axes; odd sizes too
+  for (bool row : {true, false}) {
+    auto opt = row ? torch::nn::ConvTranspose2dOptions(6, 5, {1, 4}).stride({1, 2}).padding({0, 1})
+                   : torch::nn::ConvTranspose2dOptions(6, 5, 4).stride(2).padding(1);
+    torch::nn::ConvTranspose2d up(opt);
+    auto x = torch::randn({3, 6, row ? 1 : 3, 5});
+    auto expected = up->forward(x).detach();  // LibTorch's transposed convolution (gradients on)
+    torch::NoGradGuard no_grad;
+    auto got = upsample_2x(*up, x);
+    ASSERT_EQ(got.sizes(), expected.sizes());
+    EXPECT_TRUE(torch::allclose(got, expected, 1e-5, 1e-5))
+        << (row ? "1-row" : "2-d") << ": max difference " << (got - expected).abs().max().item<float>();
+  }
+  torch::nn::ConvTranspose2d other(torch::nn::ConvTranspose2dOptions(2, 2, 3).stride(2).padding(1));
+  EXPECT_THROW(upsample_2x(*other, torch::randn({1, 2, 4, 4})), std::invalid_argument);
+}
+
+TEST(Models, MishMatchesTorchMishAndItsGradient) {
+  auto x = torch::cat({torch::linspace(-30, 30, 601), torch::tensor({-1e4f, -88.0f, 88.0f, 1e4f})}).requires_grad_(true);
+  auto ours = cdas::mish(x);
+  auto ref = torch::mish(x);
+  EXPECT_TRUE(torch::allclose(ours, ref, 1e-6, 1e-6)) << (ours - ref).abs().max().item<float>();
+  auto g_ours = torch::autograd::grad({ours.sum()}, {x})[0];
+  auto g_ref = torch::autograd::grad({ref.sum()}, {x})[0];
+  EXPECT_TRUE(torch::allclose(g_ours, g_ref, 1e-5, 1e-6)) << (g_ours - g_ref).abs().max().item<float>();
+  torch::NoGradGuard no_grad;  // the no-grad path gives the same values
+  EXPECT_TRUE(torch::equal(cdas::mish(x), ours.detach()));
+}
+
+TEST(Schedule, CosineClosedForm) {
+  const int T = 64;
+  const NoiseSchedule s(T, ScheduleKind::kCosine);
+  auto f = [&](double i) { return std::pow(std::cos(((i / T) + 0.008) / 1.008 * M_PI / 2), 2); };
+  EXPECT_NEAR(s.alphas_cumprod[0], f(1) / f(0), 1e-12);
+  EXPECT_NEAR(s.betas[0], 1 - f(1) / f(0), 1e-12);
+  for (int t = 0; t < T - 1; ++t) EXPECT_NEAR(s.alphas_cumprod[size_t(t)], f(t + 1) / f(0), 1e-10) << t;
+  EXPECT_DOUBLE_EQ(s.betas[T - 1], 0.999);  // clipped: f(T) = 0
+  EXPECT_NEAR(s.alphas_cumprod[T - 1], s.alphas_cumprod[T - 2] * 0.001, 1e-15);
+  EXPECT_DOUBLE_EQ(s.posterior_variance[0], 0.0);
+  for (int t = 1; t < T; ++t) {
+    const double b = s.betas[size_t(t)], ab = s.alphas_cumprod[size_t(t)], abp = s.alphas_cumprod[size_t(t - 1)];
+    EXPECT_NEAR(s.posterior_variance[size_t(t)], b * (1 - abp) / (1 - ab), 1e-14);
+    EXPECT_NEAR(s.coef1[size_t(t)], b * std::sqrt(abp) / (1 - ab), 1e-12);
+  }
+}
+
+TEST(Schedule, LinearEnds) {
+  const NoiseSchedule s(1000, ScheduleKind::kLinear);
+  EXPECT_NEAR(s.betas.front(), 1e-4, 1e-12);
+  EXPECT_NEAR(s.betas.back(), 2e-2, 1e-12);
+  EXPECT_NEAR(s.alphas_cumprod.back(), std::exp(std::accumulate(s.betas.begin(), s.betas.end(), 0.0,
+                                                                [](double a, double b) { return a + std::log1p(-b); })),
+              1e-12);
+}
+
+TEST(Schedule, RespacingKeepsAlphaBarAtKeptSteps) {
+  const NoiseSchedule s(64, ScheduleKind::kCosine);
+  for (int k : {1, 8, 16, 32, 64}) {
+    const NoiseSchedule r = s.respaced(k);
+    EXPECT_EQ(r.size(), k);
+    EXPECT_EQ(r.timesteps.back(), 63);
+    if (k > 1) {
+      EXPECT_EQ(r.timesteps.front(), 0);
+    }
+    for (int i = 0; i < r.size(); ++i)
+      EXPECT_NEAR(r.alphas_cumprod[size_t(i)], s.alphas_cumprod[size_t(r.timesteps[size_t(i)])], 1e-12);
+  }
+  const NoiseSchedule same = s.respaced(64);
+  for (int i = 0; i < 64; ++i) EXPECT_NEAR(same.betas[size_t(i)], s.betas[size_t(i)], 1e-12);
+  EXPECT_THROW(s.respaced(65), std::invalid_argument);
+}

@@ -1,0 +1,206 @@
+#include <ATen/CPUGeneratorImpl.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "planner/decode.h"
+#include "planner/guided_sampler.h"
+#include "planner/diffusion_planner.h"
+#include "tiny_models.h"
+
+using namespace cdas;
+
+namespace {
+
+ModelSpec tiny_spec(const std::string& family, const std::string& arch, int rows, int cols, int H) {
+  return test_util::tiny_spec(family, arch, rows, cols, H, /*gat_layers=*/1);
+}
+
+std::shared_ptr<const PlannerModels> tiny_models(int rows, int cols, int H) {
+  torch::manual_seed(5);
+  auto m = std::make_shared<PlannerModels>();
+  m->trajectory = make_model(tiny_spec("trajectory", "unet", rows, cols, H));
+  m->value = make_model(tiny_spec("return", rows == 1 ? "unet" : "gat", rows, cols, H));
+  m->distance = make_model(tiny_spec("distance", "gat", rows, cols, H));
+  return m;
+}
+
+// A stand-in return model that rewards plans for covering one cell: sum over frames of x at it.
+PlanModel reward_cell(const ModelSpec& spec, int cell) {
+  PlanModel m;
+  m.spec = spec;
+  m.spec.family = "return";
+  m.module = std::make_shared<torch::nn::Module>();
+  m.forward = [cell, spec](const torch::Tensor&, const torch::Tensor& x, const torch::Tensor&) {
+    return x.reshape({x.size(0), spec.horizon, -1}).select(2, cell).sum(1);
+  };
+  return m;
+}
+
+}  // namespace
+
+TEST(Planner, UntrainedModelsGiveValidActionsAndFiniteScores) {
+  for (auto [rows, cols, H] : {std::tuple{1, 16, 8}, std::tuple{8, 8, 10}}) {
+    const ActionTable actions(Grid{rows, cols}, 3);
+    SamplerOptions o;
+    o.samples = 12;
+    o.steps = 4;
+    o.lambda = 0.5;
+    DiffusionPlannerPolicy p(tiny_models(rows, cols, H), actions, o, 1.0);
+    const KalmanBelief b(rows * cols, 0.0625);
+    const CostModel cost;
+    const AgentView v{actions, b, cost, 0, 1, 3, 0.0, 0};
+    Rng rng(1);
+    const int a = p.decide(v, rng);
+    EXPECT_GE(a, 0);
+    EXPECT_LT(a, actions.size());
+    ASSERT_EQ(p.last().scores.size(), 12u);
+    for (double s : p.last().scores) EXPECT_TRUE(std::isfinite(s));
+    for (int id : p.last().actions) EXPECT_TRUE(id >= 0 && id < actions.size());
+    EXPECT_EQ(a, p.last().actions[size_t(p.last().best * H)]);
+    // Same seed, same plan.
+    Rng again(1);
+    EXPECT_EQ(p.decide(v, again), a);
+  }
+}
+
+TEST(Sampler, ZeroAlphaIsPlainAncestralSampling) {
+  auto models = tiny_models(1, 16, 6);
+  SamplerOptions o;
+  o.samples = 5;
+  o.steps = 8;
+  o.alpha = 0.0;
+  GuidedSampler sampler(models->trajectory, models->value, std::nullopt, o);
+  auto state = torch::rand({2, 1, 16});
+  at::Generator g1 = at::detail::createCPUGenerator(42);
+  const auto guided = sampler.sample(state, g1);
+  // Reference: x_T ~ N(0, I); x_{t-1} = posterior mean of clipped rho(x_t) + sqrt(var) z.
+  torch::NoGradGuard ng;
+  const NoiseSchedule sched = NoiseSchedule(16, ScheduleKind::kCosine).respaced(8);
+  at::Generator g2 = at::detail::createCPUGenerator(42);
+  auto states = state.unsqueeze(0).expand({5, 2, 1, 16}).contiguous();
+  auto x = torch::randn({5, 6, 1, 16}, g2, torch::kFloat32);
+  for (int i = sched.size() - 1; i >= 0; --i) {
+    auto x0 = models->trajectory.forward(states, x, torch::full({5}, float(sched.timesteps[size_t(i)]))).clamp(-1, 1);
+    auto mean = sched.coef1[size_t(i)] * x0 + sched.coef2[size_t(i)] * x;
+    x = i > 0 ? mean + std::sqrt(sched.posterior_variance[size_t(i)]) * torch::randn(x.sizes(), g2, torch::kFloat32) : mean;
+  }
+  EXPECT_TRUE(torch::allclose(guided, x, 1e-5, 1e-5)) << (guided - x).abs().max().item<float>();
+}
+
+TEST(Sampler, GuidanceMovesPlansTowardTheRewardedCell) {
+  auto models = tiny_models(1, 16, 6);
+  const int cell = 11;
+  const PlanModel value = reward_cell(models->trajectory.spec, cell);
+  // An analytic stand-in for rho as well (x0 = x_t), so that the sample follows its input: an
+  // untrained network's output need not depend on x_t in any particular direction.
+  PlanModel identity = models->trajectory;
+  identity.forward = [](const torch::Tensor&, const torch::Tensor& x, const torch::Tensor&) { return x; };
+  models = std::make_shared<PlannerModels>(PlannerModels{identity, models->value, std::nullopt});
+  auto state = torch::rand({2, 1, 16});
+  auto mean_at_cell = [&](double alpha, GuidanceMode mode) {
+    SamplerOptions o;
+    o.samples = 200;
+    o.steps = 16;
+    o.alpha = alpha;
+    o.guidance = mode;
+    GuidedSampler s(models->trajectory, value, std::nullopt, o);
+    at::Generator g = at::detail::createCPUGenerator(7);
+    return s.sample(state, g).select(3, cell).mean().item<double>();
+  };
+  const double plain = mean_at_cell(0.0, GuidanceMode::kPosterior);
+  EXPECT_GT(mean_at_cell(20.0, GuidanceMode::kPosterior), plain + 0.2);
+  EXPECT_GT(mean_at_cell(20.0, GuidanceMode::kDiffuser), plain + 0.2);
+  // The gradient of the stand-in is exactly 1 at the cell in every frame and 0 elsewhere.
+  SamplerOptions o;
+  o.samples = 3;
+  GuidedSampler s(models->trajectory, value, std::nullopt, o);
+  auto g = s.guidance_gradient(torch::rand({3, 2, 1, 16}), torch::randn({3, 6, 1, 16}));
+  EXPECT_TRUE(torch::equal(g.select(3, cell), torch::ones({3, 6, 1})));
+  EXPECT_EQ(g.abs().sum().item<double>(), 18.0);
+}
+
+TEST(Decoding, ClosestMaskAndNearestDuplicate) {
+  const ActionTable t(Grid{1, 16}, 3);
+  const ActionDecoder d(t);
+  EXPECT_EQ(d.groups(), 18);
+  // Cells {1, 2, 3}: east from 0 or west from 4.
+  auto frame = -torch::ones({1, 1, 1, 16});
+  frame.index_put_({0, 0, 0, torch::indexing::Slice(1, 4)}, 1.0);
+  frame += 0.3 * torch::randn({1, 1, 1, 16});  // noisy, still closest to {1, 2, 3}
+  std::vector<int> actions;
+  std::vector<double> travel;
+  d.decode(frame, /*position=*/6, actions, travel);
+  EXPECT_EQ(actions[0], t.id_of(4, cdas::kMinusCol));
+  EXPECT_DOUBLE_EQ(travel[0], 2.0);
+  d.decode(frame, /*position=*/0, actions, travel);
+  EXPECT_EQ(actions[0], t.id_of(0, cdas::kPlusCol));
+  EXPECT_DOUBLE_EQ(travel[0], 0.0);
+  // Decoded frames are the masks; a two-frame plan travels from frame to frame.
+  auto two = torch::cat({d.frames_of({t.id_of(5, cdas::kPlusCol)}, 1, 1), d.frames_of({t.id_of(12, cdas::kMinusCol)}, 1, 1)}, 1);
+  d.decode(two, 1, actions, travel);
+  // {9, 10, 11} is also "east from 8", nearer to cell 5 than "west from 12".
+  EXPECT_EQ(actions, (std::vector<int>{t.id_of(5, cdas::kPlusCol), t.id_of(8, cdas::kPlusCol)}));
+  EXPECT_DOUBLE_EQ(travel[0], 4.0 + 3.0);
+  // 8x8: every mask is its own action.
+  const ActionTable t8(Grid{8, 8}, 3);
+  const ActionDecoder d8(t8);
+  EXPECT_EQ(d8.groups(), 224);
+  for (int a : {0, 57, 223}) {
+    d8.decode(d8.frames_of({a}, 1, 1), 0, actions, travel);
+    EXPECT_EQ(actions[0], a);
+  }
+}
+
+TEST(Selection, PicksTheBestScore) {
+  EXPECT_EQ(select_best({0.1, 0.7, -2.0, 0.7}), 1);
+  EXPECT_EQ(select_best({-5.0}), 0);
+}
+
+TEST(Sampler, WorkersSplitTheBatchWithoutChangingThePlans) {
+  for (auto [rows, cols, H] : {std::tuple{1, 16, 6}, std::tuple{8, 8, 4}}) {
+    auto models = tiny_models(rows, cols, H);
+    SamplerOptions o;
+    o.samples = 9;  // slices of 5 and 4
+    o.steps = 6;
+    o.lambda = 0.3;
+    auto state = torch::rand({2, rows, cols});
+    auto run = [&](int workers) {
+      o.workers = workers;
+      GuidedSampler sampler(models->trajectory, models->value, models->distance, o);
+      at::Generator g = at::detail::createCPUGenerator(7);
+      return sampler.sample(state, g);
+    };
+    const auto one = run(1), two = run(2), again = run(2);
+    EXPECT_TRUE(torch::equal(two, again));  // same seed, same plans, run after run
+    EXPECT_TRUE(torch::allclose(one, two, 1e-4, 1e-4)) << (one - two).abs().max().item<float>();
+    // Chunks of at most 2 plans a model call (what a tight limits.max_memory_mb sets): same plans.
+    o.max_batch = 2;
+    const auto chunked = run(1), chunked_two = run(2);
+    o.max_batch = 0;
+    EXPECT_TRUE(torch::allclose(one, chunked, 1e-4, 1e-4)) << (one - chunked).abs().max().item<float>();
+    EXPECT_TRUE(torch::allclose(one, chunked_two, 1e-4, 1e-4)) << (one - chunked_two).abs().max().item<float>();
+  }
+}
+
+// A decision scored in chunks picks the same plan as one scored at once.
+TEST(Planner, ChunkedDecisionsPickTheSamePlan) {
+  const ActionTable actions(Grid{8, 8}, 3);
+  const KalmanBelief b(64, 0.0625);
+  const CostModel cost;
+  const AgentView v{actions, b, cost, 0, 1, 3, 0.0, 0};
+  std::vector<int> picked;
+  for (int max_batch : {0, 3}) {
+    SamplerOptions o;
+    o.samples = 10;
+    o.steps = 4;
+    o.lambda = 0.5;
+    o.max_batch = max_batch;
+    DiffusionPlannerPolicy p(tiny_models(8, 8, 6), actions, o, 1.0);
+    Rng rng(3);
+    picked.push_back(p.decide(v, rng));
+    picked.push_back(p.last().best);
+  }
+  EXPECT_EQ(picked[0], picked[2]);
+  EXPECT_EQ(picked[1], picked[3]);
+}

@@ -1,0 +1,129 @@
+// Training: every family learns on a tiny run, checkpoints save, load and resume exactly, and
+// runs that would overwrite or mismatch are refused by name.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "config/config.h"
+#include "models/checkpoint.h"
+#include "tiny_models.h"
+#include "tiny_run.h"
+#include "trainers/trainer.h"
+
+using namespace cdas;
+using test_util::TinyRun;
+using test_util::val_losses;
+namespace fs = std::filesystem;
+
+TEST(Training, TinyRunLowersValidationLossForEveryFamily) {
+  for (const char* family : {"trajectory", "return", "distance"}) {
+    TinyRun run(std::string("lower_") + family, family);
+    TrainOptions o;
+    o.progress = false;
+    const TrainSummary s = train_model(run.config, o);
+    EXPECT_EQ(s.steps, 60);
+    const auto losses = val_losses(run.config.train.out + "/metrics.jsonl");
+    ASSERT_GE(losses.size(), 3u);
+    EXPECT_LT(losses.back(), losses.front()) << family;
+    EXPECT_TRUE(fs::exists(run.config.train.out + "/config.yaml"));
+  }
+}
+
+TEST(Training, SaveLoadGivesIdenticalOutputs) {
+  TinyRun run("saveload", "trajectory");
+  TrainOptions o;
+  o.progress = false;
+  run.config.train.steps = 10;
+  train_model(run.config, o);
+  PlanModel a = load_model(run.config.train.out, "trajectory");
+  PlanModel b = load_model(run.config.train.out + "/checkpoint.pt", "");
+  torch::manual_seed(3);
+  auto state = torch::rand({2, 2, 1, 16}), x = torch::randn({2, 4, 1, 16}), t = torch::tensor({1.0f, 9.0f});
+  EXPECT_TRUE(torch::equal(a.forward(state, x, t), b.forward(state, x, t)));
+}
+
+TEST(Training, ResumeEqualsUninterruptedTraining) {
+  TinyRun run("resume", "trajectory");
+  test_util::expect_resume_equals_uninterrupted(run, "trajectory", 24, 12);
+}
+
+TEST(Training, AnExistingRunNeedsResumeOrOverwrite) {
+  TinyRun run("existing", "distance");
+  run.config.train.steps = 2;
+  TrainOptions o;
+  o.progress = false;
+  train_model(run.config, o);
+  const std::string ckpt = run.config.train.out + "/checkpoint.pt";
+  const auto before = fs::last_write_time(ckpt);
+  try {
+    train_model(run.config, o);
+    FAIL() << "trained over an existing checkpoint";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("train.out"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--overwrite"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(fs::last_write_time(ckpt), before);
+  // --resume with another learning rate or batch is another run.
+  TrainOptions resume = o;
+  resume.resume = true;
+  Config changed = run.config;
+  changed.train.steps = 4;
+  changed.train.lr *= 2;
+  changed.train.batch += 1;
+  try {
+    train_model(changed, resume);
+    FAIL() << "resumed with a changed config";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("train.lr"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("train.batch"), std::string::npos) << e.what();
+  }
+  // The same data file under another spelling of its path resumes.
+  Config same = run.config;
+  same.train.data = "./" + fs::relative(same.train.data).string();
+  same.train.steps = 2;
+  EXPECT_EQ(train_model(same, resume).start_step, 2);
+  TrainOptions again = o;
+  again.overwrite = true;
+  EXPECT_EQ(train_model(run.config, again).start_step, 0);
+}
+
+TEST(Training, MismatchedCheckpointsGiveNamedErrors) {
+  TinyRun run("mismatch", "return");
+  run.config.train.steps = 2;
+  TrainOptions o;
+  o.progress = false;
+  train_model(run.config, o);
+  const std::string ckpt = run.config.train.out + "/checkpoint.pt";
+  try {
+    load_model(ckpt, "trajectory");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds a 'return' model"), std::string::npos) << e.what();
+  }
+  ModelSpec wider = read_checkpoint_meta(ckpt).spec;
+  wider.gat.dim = 16;
+  PlanModel m = make_model(wider);
+  try {
+    load_checkpoint(ckpt, "return", m, nullptr, nullptr);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("parameter 'input.weight'"), std::string::npos) << w;
+    EXPECT_NE(w.find("has shape [8, 7]"), std::string::npos) << w;
+    EXPECT_NE(w.find("expects [16, 7]"), std::string::npos) << w;
+  }
+  EXPECT_THROW(load_model(run.dir.string() + "/nope.pt", ""), std::runtime_error);
+}
+
+TEST(Training, LearningRateWarmsUpThenDecays) {
+  TrainConfig t;
+  t.lr = 1e-3;
+  t.warmup = 10;
+  t.steps = 110;
+  t.lr_min_ratio = 0.1;
+  EXPECT_NEAR(learning_rate(t, 0), 1e-4, 1e-12);
+  EXPECT_NEAR(learning_rate(t, 9), 1e-3, 1e-12);
+  EXPECT_NEAR(learning_rate(t, 10), 1e-3, 1e-12);
+  EXPECT_NEAR(learning_rate(t, 60), 0.55e-3, 1e-12);
+  EXPECT_NEAR(learning_rate(t, 110), 1e-4, 1e-12);
+}

@@ -1,0 +1,69 @@
+// The training loop's config section (train.*).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "models/model_config.h"
+
+namespace cdas {
+
+struct TrainConfig {
+  // trajectory (rho; also Diffusion Policy with diffusion.prediction: epsilon) | return (nu) |
+  // distance (d) | iql (twin Q, V and a softmax actor on transitions) | diffuser (joint
+  // state-action frames, Janner et al.) | diffuser_value (its return model on noised joint plans)
+  std::string model = "trajectory";
+  std::string data = "datasets/episodes.h5";
+  std::string out = "checkpoints/run";
+  int steps = 2000;
+  int batch = 64;
+  double lr = 1e-3;
+  double weight_decay = 1e-4;
+  int warmup = 100;             // linear warm-up steps, then cosine decay to lr * lr_min_ratio
+  double lr_min_ratio = 0.05;
+  double grad_clip = 1.0;       // max global gradient norm (0 = off)
+  double ema_decay = 0.995;     // with ema_power > 0: the most the warm-up decay reaches
+  // > 0: Diffusion Policy's EMA warm-up, decay = 1 - (1 + k)^-ema_power at optimiser step k + 1.
+  double ema_power = 0.0;
+  double beta1 = 0.9, beta2 = 0.999;  // AdamW moment decays
+  int log_every = 50;
+  int val_every = 250;
+  int val_windows = 2048;       // validation windows evaluated (a fixed seeded subset)
+  int checkpoint_every = 500;
+  bool noise_return = false;    // train nu on noised plans (paper: clean plans work better)
+  // Data-parallel runs (RANK/WORLD_SIZE set): how long a rank waits for the others to join, and
+  // for any collective, before it stops with an error naming the rank and the address.
+  double dist_timeout_s = 300;
+  template <class V>
+  void visit(V& v) {
+    v.field("model", model, one_of({"trajectory", "return", "distance", "iql", "diffuser", "diffuser_value"}));
+    v.field("data", data, nonempty_string("a path to an episode file"));
+    v.field("out", out, nonempty_string("a checkpoint folder"));
+    v.field("steps", steps, int_range(1, 100000000));
+    v.field("batch", batch, int_range(1, 1000000));
+    v.field("lr", lr, real_range(0.0, 10.0, /*lo_open=*/true));
+    v.field("weight_decay", weight_decay, real_range(0.0, 10.0));
+    v.field("warmup", warmup, int_range(0, 100000000));
+    v.field("lr_min_ratio", lr_min_ratio, real_range(0.0, 1.0));
+    v.field("grad_clip", grad_clip, real_range(0.0, 1e9));
+    v.field("ema_decay", ema_decay, real_range(0.0, 1.0));
+    v.field("ema_power", ema_power, real_range(0.0, 100.0));
+    v.field("beta1", beta1, real_range(0.0, 1.0));
+    v.field("beta2", beta2, real_range(0.0, 1.0));
+    v.field("log_every", log_every, int_range(1, 100000000));
+    v.field("val_every", val_every, int_range(1, 100000000));
+    v.field("val_windows", val_windows, int_range(1, 100000000));
+    v.field("checkpoint_every", checkpoint_every, int_range(1, 100000000));
+    v.field("noise_return", noise_return, any_bool());
+    v.field("dist_timeout_s", dist_timeout_s, real_range(1.0, 86400.0));
+  }
+};
+
+struct TrainLayerConfig : virtual ModelLayerConfig {
+  TrainLayerConfig() = default;
+  TrainLayerConfig(const TrainLayerConfig&) = default;  // copied, never moved (see CoreLayerConfig)
+  TrainLayerConfig& operator=(const TrainLayerConfig&) = default;
+  TrainConfig train;
+};
+
+}  // namespace cdas
