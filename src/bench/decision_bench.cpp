@@ -149,45 +149,269 @@ bool baseline_models(Config& c, const std::string& name, const std::string& dir,
   return trained;
 }
 
-}  // namespace
+// How a policy's decisions are set up and swept.
+enum class BenchKind {
+  kPlanner,   // das, cdas: N x steps x threads, the three planner models of the grid
+  kCast,      // rollouts
+  kBaseline,  // iql, diffusion_policy, diffuser: their models of the grid
+  kSearch,    // the other search policies: one setting
+};
 
-BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const BenchOptions& o) {
-  BenchReport report;
-  report.machine = describe_cpu();
-  report.machine["libtorch"] = TORCH_VERSION;
-  report.machine["blas"] = blas_name();
-  report.machine["mkldnn"] = at::hasMKLDNN() ? "yes" : "no";
+BenchKind bench_kind(const std::string& policy) {
+  if (policy == "das" || policy == "cdas") return BenchKind::kPlanner;
+  if (policy == "cast") return BenchKind::kCast;
+  if (policy == "iql" || policy == "diffusion_policy" || policy == "diffuser") return BenchKind::kBaseline;
+  return BenchKind::kSearch;
+}
+
+// One timed decision setting (llama-bench's test instance): a policy on a grid at one setting.
+struct BenchInstance {
+  std::string policy, grid;
+  int rows = 0, cols = 0;
+  BenchKind kind = BenchKind::kSearch;
+  int samples = 0, steps = 0, rollouts = 0, threads = 1;
+};
+
+// The sweeps expanded, in report order: grid, then policy, then the policy's own settings.
+std::vector<BenchInstance> expand_instances(const BenchOptions& o, const std::vector<std::string>& policies,
+                                            const std::vector<int>& threads) {
+  std::vector<BenchInstance> out;
+  for (const auto& grid : o.grids) {
+    BenchInstance base;
+    base.grid = grid;
+    parse_grid(grid, base.rows, base.cols);
+    const auto paper = paper_setting(base.rows, base.cols);
+    for (const auto& name : policies) {
+      BenchInstance in = base;
+      in.policy = name;
+      in.kind = bench_kind(name);
+      switch (in.kind) {
+        case BenchKind::kPlanner:
+          for (int n : o.samples.empty() ? std::vector<int>{paper ? paper->samples : 100} : o.samples)
+            for (int k : o.steps.empty() ? std::vector<int>{32} : o.steps)
+              for (int t : threads) {
+                in.samples = n, in.steps = k, in.threads = t;
+                out.push_back(in);
+              }
+          break;
+        case BenchKind::kCast:
+          for (int r : o.rollouts.empty() ? std::vector<int>{paper ? paper->rollouts : 25000} : o.rollouts) {
+            in.rollouts = r;
+            out.push_back(in);
+          }
+          break;
+        default:
+          out.push_back(in);  // one core, no settings
+      }
+    }
+  }
+  return out;
+}
+
+nlohmann::ordered_json describe_machine() {
+  nlohmann::ordered_json m = describe_cpu();
+  m["libtorch"] = TORCH_VERSION;
+  m["blas"] = blas_name();
+  m["mkldnn"] = at::hasMKLDNN() ? "yes" : "no";
 #ifdef NDEBUG
-  report.machine["build"] = "Release";
+  m["build"] = "Release";
 #else
-  report.machine["build"] = "Debug";
+  m["build"] = "Debug";
 #endif
-  report.machine["cuda"] = torch::cuda::is_available() ? "available" : "not available";
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const std::vector<int> threads = o.threads.empty() ? std::vector<int>{cores} : o.threads;
-  auto has_test = [&](const std::string& t) { return std::find(o.tests.begin(), o.tests.end(), t) != o.tests.end(); };
-  for (const auto& t : o.tests)
-    if (t != "gemm" && t != "decision") throw std::invalid_argument("--tests: expected gemm or decision, got '" + t + "'");
-  std::vector<std::string> policies = o.policies.empty() ? registry.names() : o.policies;
-  for (const auto& p : policies)
-    if (!registry.contains(p)) throw std::invalid_argument("--policies: no policy '" + p + "' (see `cdas policies`)");
+  m["cuda"] = torch::cuda::is_available() ? "available" : "not available";
+  return m;
+}
 
-  // The peak the sampler is compared with: fp32 1024^3 GEMM at each thread count, in this run.
+// The peak the sampler is compared with: fp32 1024^3 GEMM at each thread count, in this run; a
+// row per thread count when `rows` is set.
+std::map<int, double> gemm_peaks(const std::vector<int>& threads, int reps, std::vector<nlohmann::ordered_json>* rows) {
   std::map<int, double> peak;
   for (int t : threads) {
     std::vector<double> s;
-    peak[t] = gemm_gflops(t, std::max(3, o.reps), &s);
-    if (has_test("gemm")) {
-      const auto st = summarize(s);
-      auto row = make_row("gemm", "", "", "1024^3 fp32 (torch::mm), best rep", t);
-      row["reps"] = st.count;
-      row["ms_mean"] = st.mean * 1e3;
-      row["ms_std"] = st.stddev * 1e3;
-      row["GFLOP/s"] = peak[t];
-      report.rows.push_back(row);
-      spdlog::info("bench: gemm, {} threads: {:.1f} GFLOP/s", t, peak[t]);
-    }
+    peak[t] = gemm_gflops(t, std::max(3, reps), &s);
+    if (!rows) continue;
+    const auto st = summarize(s);
+    auto row = make_row("gemm", "", "", "1024^3 fp32 (torch::mm), best rep", t);
+    row["reps"] = st.count;
+    row["ms_mean"] = st.mean * 1e3;
+    row["ms_std"] = st.stddev * 1e3;
+    row["GFLOP/s"] = peak[t];
+    rows->push_back(row);
+    spdlog::info("bench: gemm, {} threads: {:.1f} GFLOP/s", t, peak[t]);
   }
+  return peak;
+}
+
+// A grid's world, as every decision of it is timed: a mid-search belief (three seeded looks
+// that saw nothing) and the agent at the middle action's cell.
+struct BenchWorld {
+  BenchWorld(const Config& base, int rows, int cols)
+      : config(base),
+        actions(Grid{rows, cols}, base.sensing.fov_depth),
+        cost{base.cost.cell_size_m, base.cost.speed_mps, base.cost.sensing_s},
+        belief(rows * cols, base.sensing.sigma) {
+    config.grid.rows = rows;
+    config.grid.cols = cols;
+    Rng setup(static_cast<std::uint64_t>(config.seed) + 17);
+    for (int k = 0; k < 3; ++k) {
+      const int a = static_cast<int>(setup.below(static_cast<std::uint64_t>(actions.size())));
+      for (int cell : actions.cells(a)) belief.observe(cell, config.sensing.sigma * setup.normal());
+    }
+    position = actions.action(actions.size() / 2).cell;
+  }
+  AgentView view() const { return AgentView{actions, belief, cost, 0, 1, position, 0.0, 3}; }
+
+  Config config;  // the base config on this grid
+  ActionTable actions;
+  CostModel cost;
+  KalmanBelief belief;
+  int position = 0;
+  std::optional<PlannerPaths> planner;  // loaded for the first planner instance of the grid
+};
+
+// An instance's config, its setting label and whether its models are trained.
+struct InstanceSetup {
+  Config config;
+  std::string setting, weights;
+};
+
+InstanceSetup configure(const BenchInstance& in, BenchWorld& world, const BenchOptions& o, const std::string& scratch) {
+  InstanceSetup u{world.config, "", ""};
+  Config& pc = u.config;
+  switch (in.kind) {
+    case BenchKind::kPlanner: {
+      if (!world.planner) world.planner = planner_paths(o.checkpoints, in.rows, in.cols, pc.sensing.sigma, scratch);
+      pc.planner.trajectory = world.planner->trajectory;
+      pc.planner.return_model = world.planner->value;
+      pc.planner.distance = world.planner->distance;
+      pc.planner.horizon = 0;
+      pc.planner.samples = in.samples;
+      pc.planner.steps = in.steps;
+      // `threads` for the planner = sampler workers, each with one LibTorch thread (on these
+      // small networks, LibTorch's own intra-op threads gave no gain: see README).
+      pc.planner.workers = in.threads;
+      // cdas at lambda 0 would be das: time it with the distance gradient.
+      if (in.policy == "cdas" && pc.planner.lambda <= 0) pc.planner.lambda = 0.1;
+      u.weights = world.planner->trained ? "trained" : "untrained";
+      break;
+    }
+    case BenchKind::kCast:
+      pc.cast.rollouts = in.rollouts;
+      u.setting = fmt::format("depth={} rollouts={}", pc.cast.depth, in.rollouts);
+      break;
+    case BenchKind::kBaseline:
+      u.weights = baseline_models(pc, in.policy, o.checkpoints, pc.sensing.sigma, scratch) ? "trained" : "untrained";
+      if (in.policy == "diffusion_policy")
+        u.setting = fmt::format("N=1 steps={} n_action_steps=1", pc.diffusion_policy.steps);
+      if (in.policy == "diffuser")
+        u.setting = fmt::format("N={} steps={} guide={}", pc.diffuser.samples, pc.diffuser.steps, pc.diffuser.n_guide_steps);
+      pc.diffusion_policy.n_action_steps = 1;  // time a fresh plan at every decision
+      break;
+    case BenchKind::kSearch:
+      break;
+  }
+  return u;
+}
+
+// The planner's time split into its parts, over `decisions` calls, with the GFLOP/s of each and
+// of the whole decision (set on `row`).
+std::vector<nlohmann::ordered_json> planner_split(const DiffusionPlannerPolicy& planner, const BenchInstance& in,
+                                                  const InstanceSetup& u, const SamplerTiming& before, double all_s,
+                                                  long decisions, double mean_s, double peak,
+                                                  nlohmann::ordered_json& row) {
+  const auto& m = planner.models();
+  const int steps = planner.sampler().schedule().size();
+  const double N = in.samples;
+  const double f_traj = forward_flops_per_sample(m.trajectory), f_val = forward_flops_per_sample(m.value);
+  const double f_dist = m.distance && u.config.planner.lambda > 0 ? forward_flops_per_sample(*m.distance) : 0.0;
+  // The trajectory model's condition is computed once per worker's slice (shared_condition_flops).
+  // A gradient costs about 3 forwards (forward + backward through activations and weights).
+  const double f_cond = shared_condition_flops(m.trajectory);
+  const double slices = std::min<double>(N, std::max(1, u.config.planner.workers));
+  const double traj = steps * (N * (f_traj - f_cond) + slices * f_cond);
+  const double guide = steps * N * 3.0 * (f_val + f_dist), select = N * f_val;
+  row["GFLOP/s"] = (traj + guide + select) / mean_s / 1e9;
+  row["% GEMM peak"] = 100.0 * row["GFLOP/s"].get<double>() / peak;
+  // Split of the decisions made here (all of them, warm-up included, to match all_s).
+  const SamplerTiming& after = planner.timing();
+  const double n_dec = static_cast<double>(decisions);
+  const double traj_s = (after.trajectory_s - before.trajectory_s) / n_dec;
+  const double guide_s = (after.guidance_s - before.guidance_s) / n_dec;
+  const double other_s = all_s / n_dec - traj_s - guide_s;
+  std::vector<nlohmann::ordered_json> parts;
+  for (const auto& [part, secs, flops] : {std::tuple<std::string, double, double>{"trajectory forward", traj_s, traj},
+                                         {"guidance gradient", guide_s, guide},
+                                         {"decode + select + noise", other_s, select}}) {
+    auto r = make_row("decision: " + part, in.policy, in.grid, u.setting, in.threads);
+    r["weights"] = row["weights"];
+    r["reps"] = decisions;
+    r["ms_mean"] = secs * 1e3;
+    r["GFLOP/s"] = secs > 0 ? flops / secs / 1e9 : 0.0;
+    r["% GEMM peak"] = 100.0 * r["GFLOP/s"].get<double>() / peak;
+    parts.push_back(r);
+  }
+  return parts;
+}
+
+// Times one instance: its row, then (for the planner) the rows of its parts.
+std::vector<nlohmann::ordered_json> time_instance(const BenchInstance& in, BenchWorld& world, const PolicyRegistry& registry,
+                                                  const BenchOptions& o, const std::string& scratch, double peak) {
+  InstanceSetup u = configure(in, world, o, scratch);
+  auto policy = registry.create(in.policy, PolicyContext{u.config, world.actions});  // the planner's sets one LibTorch thread
+  const auto* planner = dynamic_cast<const DiffusionPlannerPolicy*>(policy.get());
+  if (planner)
+    u.setting = fmt::format("N={} steps={} H={}", in.samples, planner->sampler().schedule().size(), planner->sampler().horizon());
+  Rng rng(static_cast<std::uint64_t>(world.config.seed) + 1);
+  spdlog::info("bench: {} on {} {} ({} threads)", in.policy, in.grid, u.setting, in.threads);
+  const SamplerTiming before = planner ? planner->timing() : SamplerTiming{};
+  const AgentView view = world.view();
+  long decisions = 0;
+  double all_s = 0;  // every call, warm-up included: the planner's split covers the same calls
+  const auto samples = time_calls(
+      [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        policy->decide(view, rng);
+        all_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ++decisions;
+      },
+      o.warmup, o.reps, in.kind == BenchKind::kPlanner ? 0.0 : o.min_rep_s);
+  const auto st = summarize(samples);
+  auto row = make_row("decision", in.policy, in.grid, u.setting, in.threads);
+  row["weights"] = u.weights;
+  row["reps"] = st.count;
+  row["ms_mean"] = st.mean * 1e3;
+  row["ms_std"] = st.stddev * 1e3;
+  std::vector<nlohmann::ordered_json> parts;
+  if (planner) parts = planner_split(*planner, in, u, before, all_s, decisions, st.mean, peak, row);
+  const auto paper = paper_setting(in.rows, in.cols);
+  const bool at_paper = paper && ((in.policy == "cast" && in.rollouts == paper->rollouts && u.config.cast.depth == 2) ||
+                                  (in.policy == "cdas" && in.samples == paper->samples && in.steps == paper->steps));
+  if (at_paper) {
+    const double paper_s = in.policy == "cast" ? paper->cast_s : paper->cdas_s;
+    row["paper (s)"] = paper_s;
+    row["speed-up"] = paper_s / st.mean;
+  }
+  spdlog::info("bench: {} on {}: {:.3f} ms +- {:.3f}", in.policy, in.grid, st.mean * 1e3, st.stddev * 1e3);
+  parts.insert(parts.begin(), row);
+  return parts;
+}
+
+}  // namespace
+
+BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const BenchOptions& o) {
+  for (const auto& t : o.tests)
+    if (t != "gemm" && t != "decision") throw std::invalid_argument("--tests: expected gemm or decision, got '" + t + "'");
+  const auto has_test = [&](const std::string& t) { return std::find(o.tests.begin(), o.tests.end(), t) != o.tests.end(); };
+  const std::vector<std::string> policies = o.policies.empty() ? registry.names() : o.policies;
+  for (const auto& p : policies)
+    if (!registry.contains(p)) throw std::invalid_argument("--policies: no policy '" + p + "' (see `cdas policies`)");
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::vector<int> threads = o.threads.empty() ? std::vector<int>{cores} : o.threads;
+  const std::vector<BenchInstance> instances = expand_instances(o, policies, threads);
+
+  BenchReport report;
+  report.machine = describe_machine();
+  const std::map<int, double> peak = gemm_peaks(threads, o.reps, has_test("gemm") ? &report.rows : nullptr);
   if (!has_test("decision")) return report;
 
   remove_stale_scratch(fs::temp_directory_path().string(), "cdas_bench_");  // left by killed runs
@@ -200,145 +424,13 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
     }
   } cleanup{scratch};
 
-  for (const auto& grid_text : o.grids) {
-    int rows = 0, cols = 0;
-    parse_grid(grid_text, rows, cols);
-    const auto paper = paper_setting(rows, cols);
-    Config c = base;
-    c.grid.rows = rows;
-    c.grid.cols = cols;
-    const ActionTable actions(Grid{rows, cols}, c.sensing.fov_depth);
-    const CostModel cost{c.cost.cell_size_m, c.cost.speed_mps, c.cost.sensing_s};
-    // A mid-search belief: three seeded looks that saw nothing.
-    KalmanBelief belief(rows * cols, c.sensing.sigma);
-    Rng setup(static_cast<std::uint64_t>(c.seed) + 17);
-    for (int k = 0; k < 3; ++k) {
-      const int a = static_cast<int>(setup.below(static_cast<std::uint64_t>(actions.size())));
-      for (int cell : actions.cells(a)) belief.observe(cell, c.sensing.sigma * setup.normal());
-    }
-    const int position = actions.action(actions.size() / 2).cell;
-    const AgentView view{actions, belief, cost, 0, 1, position, 0.0, 3};
-
-    std::optional<PlannerPaths> paths;
-    for (const auto& name : policies) {
-      const bool learned = name == "das" || name == "cdas";
-      const bool baseline = name == "iql" || name == "diffusion_policy" || name == "diffuser";
-      if (learned && !paths) paths = planner_paths(o.checkpoints, rows, cols, c.sensing.sigma, scratch);
-      struct Setting {
-        int samples = 0, steps = 0, rollouts = 0, threads = 1;
-      };
-      std::vector<Setting> settings;
-      if (learned) {
-        const std::vector<int> ns = o.samples.empty() ? std::vector<int>{paper ? paper->samples : 100} : o.samples;
-        const std::vector<int> ks = o.steps.empty() ? std::vector<int>{32} : o.steps;
-        for (int n : ns)
-          for (int k : ks)
-            for (int t : threads) settings.push_back({n, k, 0, t});
-      } else if (name == "cast") {
-        const std::vector<int> rs = o.rollouts.empty() ? std::vector<int>{paper ? paper->rollouts : 25000} : o.rollouts;
-        for (int r : rs) settings.push_back({0, 0, r, 1});
-      } else {
-        settings.push_back({0, 0, 0, 1});  // one core, no settings
-      }
-      for (const auto& s : settings) {
-        Config pc = c;
-        std::string setting;
-        bool baseline_trained = true;
-        if (learned) {
-          pc.planner.trajectory = paths->trajectory;
-          pc.planner.return_model = paths->value;
-          pc.planner.distance = paths->distance;
-          pc.planner.horizon = 0;
-          pc.planner.samples = s.samples;
-          pc.planner.steps = s.steps;
-          // `threads` for the planner = sampler workers, each with one LibTorch thread (on these
-          // small networks, LibTorch's own intra-op threads gave no gain: see README).
-          pc.planner.workers = s.threads;
-          // cdas at lambda 0 would be das: time it with the distance gradient.
-          if (name == "cdas" && pc.planner.lambda <= 0) pc.planner.lambda = 0.1;
-        } else if (name == "cast") {
-          pc.cast.rollouts = s.rollouts;
-          setting = fmt::format("depth={} rollouts={}", pc.cast.depth, s.rollouts);
-        } else if (baseline) {
-          baseline_trained = baseline_models(pc, name, o.checkpoints, c.sensing.sigma, scratch);
-          if (name == "diffusion_policy")
-            setting = fmt::format("N=1 steps={} n_action_steps=1", pc.diffusion_policy.steps);
-          if (name == "diffuser") setting = fmt::format("N={} steps={} guide={}", pc.diffuser.samples, pc.diffuser.steps,
-                                                        pc.diffuser.n_guide_steps);
-          // Time a fresh plan at every decision.
-          pc.diffusion_policy.n_action_steps = 1;
-        }
-        auto policy = registry.create(name, PolicyContext{pc, actions});  // the planner's sets one LibTorch thread
-        auto* planner = dynamic_cast<DiffusionPlannerPolicy*>(policy.get());
-        if (planner)
-          setting = fmt::format("N={} steps={} H={}", s.samples, planner->sampler().schedule().size(),
-                                planner->sampler().horizon());
-        Rng rng(static_cast<std::uint64_t>(c.seed) + 1);
-        spdlog::info("bench: {} on {} {} ({} threads)", name, grid_text, setting, s.threads);
-        const SamplerTiming before = planner ? planner->timing() : SamplerTiming{};
-        long decisions = 0;
-        double all_s = 0;  // every call, warm-up included: the planner's split covers the same calls
-        const auto samples = time_calls(
-            [&] {
-              const auto t0 = std::chrono::steady_clock::now();
-              policy->decide(view, rng);
-              all_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-              ++decisions;
-            },
-            o.warmup, o.reps, learned ? 0.0 : o.min_rep_s);
-        const auto st = summarize(samples);
-        auto row = make_row("decision", name, grid_text, setting, s.threads);
-        row["weights"] = learned    ? (paths->trained ? "trained" : "untrained")
-                         : baseline ? (baseline_trained ? "trained" : "untrained")
-                                    : "";
-        row["reps"] = st.count;
-        row["ms_mean"] = st.mean * 1e3;
-        row["ms_std"] = st.stddev * 1e3;
-        std::vector<nlohmann::ordered_json> parts;
-        if (planner) {
-          const auto& m = planner->models();
-          const int steps = planner->sampler().schedule().size();
-          const double N = s.samples;
-          const double f_traj = forward_flops_per_sample(m.trajectory), f_val = forward_flops_per_sample(m.value);
-          const double f_dist = m.distance && pc.planner.lambda > 0 ? forward_flops_per_sample(*m.distance) : 0.0;
-          // The trajectory model's condition is computed once per worker's slice (shared_condition_flops).
-          // A gradient costs about 3 forwards (forward + backward through activations and weights).
-          const double f_cond = shared_condition_flops(m.trajectory);
-          const double slices = std::min<double>(N, std::max(1, pc.planner.workers));
-          const double traj = steps * (N * (f_traj - f_cond) + slices * f_cond);
-          const double guide = steps * N * 3.0 * (f_val + f_dist), select = N * f_val;
-          row["GFLOP/s"] = (traj + guide + select) / st.mean / 1e9;
-          row["% GEMM peak"] = 100.0 * row["GFLOP/s"].get<double>() / peak[s.threads];
-          // Split of the decisions made here (all of them, warm-up included, to match all_s).
-          const SamplerTiming& after = planner->timing();
-          const double n_dec = static_cast<double>(decisions);
-          const double traj_s = (after.trajectory_s - before.trajectory_s) / n_dec;
-          const double guide_s = (after.guidance_s - before.guidance_s) / n_dec;
-          const double other_s = all_s / n_dec - traj_s - guide_s;
-          for (const auto& [part, secs, flops] : {std::tuple<std::string, double, double>{"trajectory forward", traj_s, traj},
-                                                 {"guidance gradient", guide_s, guide},
-                                                 {"decode + select + noise", other_s, select}}) {
-            auto r = make_row("decision: " + part, name, grid_text, setting, s.threads);
-            r["weights"] = row["weights"];
-            r["reps"] = decisions;
-            r["ms_mean"] = secs * 1e3;
-            r["GFLOP/s"] = secs > 0 ? flops / secs / 1e9 : 0.0;
-            r["% GEMM peak"] = 100.0 * r["GFLOP/s"].get<double>() / peak[s.threads];
-            parts.push_back(r);
-          }
-        }
-        const bool at_paper = paper && ((name == "cast" && s.rollouts == paper->rollouts && pc.cast.depth == 2) ||
-                                        (name == "cdas" && s.samples == paper->samples && s.steps == paper->steps));
-        if (at_paper) {
-          const double paper_s = name == "cast" ? paper->cast_s : paper->cdas_s;
-          row["paper (s)"] = paper_s;
-          row["speed-up"] = paper_s / st.mean;
-        }
-        report.rows.push_back(row);
-        for (auto& r : parts) report.rows.push_back(r);
-        spdlog::info("bench: {} on {}: {:.3f} ms +- {:.3f}", name, grid_text, st.mean * 1e3, st.stddev * 1e3);
-      }
-    }
+  std::map<std::string, std::unique_ptr<BenchWorld>> worlds;  // by grid
+  for (const auto& in : instances) {
+    auto& world = worlds[in.grid];
+    if (!world) world = std::make_unique<BenchWorld>(base, in.rows, in.cols);
+    const auto gemm = peak.find(in.threads);  // the planner's thread counts; the others run on one core, unrated
+    const double gemm_peak = gemm == peak.end() ? 0.0 : gemm->second;
+    for (auto& row : time_instance(in, *world, registry, o, scratch, gemm_peak)) report.rows.push_back(row);
   }
   return report;
 }
