@@ -150,46 +150,60 @@ void check_resume_config(const std::string& ckpt, const std::string& old_json, c
                       changed + "); resume with the same keys, or start again with --overwrite");
 }
 
-}  // namespace
+// Refuses to replace a finished run without --overwrite, and --resume without a checkpoint.
+void check_run_folder(const TrainLayerConfig& c, const TrainOptions& o, const std::string& ckpt) {
+  if (!o.resume && !o.overwrite && std::filesystem::exists(ckpt))
+    throw ConfigError(c.source + ": key 'train.out': '" + c.train.out +
+                      "' already holds a checkpoint; pass --resume to continue it or --overwrite to start again");
+  if (o.resume && !std::filesystem::exists(ckpt))
+    throw ConfigError("--resume: no checkpoint '" + ckpt + "' to continue (key 'train.out')");
+}
 
-TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
-  {
-    const std::string ckpt = (std::filesystem::path(c.train.out) / "checkpoint.pt").string();
-    if (!o.resume && !o.overwrite && std::filesystem::exists(ckpt))
-      throw ConfigError(c.source + ": key 'train.out': '" + c.train.out +
-                        "' already holds a checkpoint; pass --resume to continue it or --overwrite to start again");
-    if (o.resume && !std::filesystem::exists(ckpt))
-      throw ConfigError("--resume: no checkpoint '" + ckpt + "' to continue (key 'train.out')");
-  }
-  set_compute_threads(c.resolved_threads());
-  const DistributedEnv dist = DistributedEnv::from_environment();
-  std::unique_ptr<ProcessGroup> group;
-  if (dist.world > 1) {
-    if (c.train.batch % dist.world != 0)
-      throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch) +
-                        " is the global batch and must divide into WORLD_SIZE = " + std::to_string(dist.world) + " equal parts");
-  }
-  const torch::Device device = resolve_device(c.device);
-  if (dist.world > 1) {
-    group = std::make_unique<ProcessGroup>(dist, c.train.dist_timeout_s, device);
-    spdlog::info("train: {} ({}, {}), global batch {} = {} x {}", dist.where(), dist.launcher,
-                 device.is_cuda() && ProcessGroup::nccl_available() ? "nccl" : "gloo", c.train.batch, dist.world,
-                 c.train.batch / dist.world);
-  }
-  const bool writer = dist.rank == 0;  // only rank 0 writes checkpoints, metrics and configs
-  const auto seed = static_cast<std::uint64_t>(c.seed);
-  auto file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));
-  const EpisodeFileInfo& info = file->info();
-  const EpisodeSplit split = split_episodes(file->episodes(), c.windows.val_fraction, seed);
+// The process group of a data-parallel run (null for one process).
+std::unique_ptr<ProcessGroup> join_group(const TrainLayerConfig& c, const DistributedEnv& dist, torch::Device device) {
+  if (dist.world <= 1) return nullptr;
+  if (c.train.batch % dist.world != 0)
+    throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch) +
+                      " is the global batch and must divide into WORLD_SIZE = " + std::to_string(dist.world) + " equal parts");
+  auto group = std::make_unique<ProcessGroup>(dist, c.train.dist_timeout_s, device);
+  spdlog::info("train: {} ({}, {}), global batch {} = {} x {}", dist.where(), dist.launcher,
+               device.is_cuda() && ProcessGroup::nccl_available() ? "nccl" : "gloo", c.train.batch, dist.world,
+               c.train.batch / dist.world);
+  return group;
+}
+
+// The episode file and its training and validation windows (split by episode).
+struct TrainingData {
+  std::shared_ptr<const EpisodeFile> file;
+  std::shared_ptr<const WindowIndex> train, val;
+};
+
+TrainingData open_training_data(const TrainLayerConfig& c, std::uint64_t seed) {
+  TrainingData d;
+  d.file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));
+  const EpisodeSplit split = split_episodes(d.file->episodes(), c.windows.val_fraction, seed);
   const WindowOptions wopt{c.windows.horizon, c.windows.gamma};
-  auto train_windows = std::make_shared<const WindowIndex>(file, split.train, wopt);
-  auto val_windows = std::make_shared<const WindowIndex>(file, split.val, wopt);
-  if (train_windows->size() == 0) throw ConfigError(c.source + ": key 'train.data': no training windows in '" + c.train.data + "'");
+  d.train = std::make_shared<const WindowIndex>(d.file, split.train, wopt);
+  d.val = std::make_shared<const WindowIndex>(d.file, split.val, wopt);
+  if (d.train->size() == 0) throw ConfigError(c.source + ": key 'train.data': no training windows in '" + c.train.data + "'");
+  return d;
+}
 
-  const ModelSpec spec = spec_from_config(c, info.shape.rows, info.shape.cols, info.sigma);
-  torch::manual_seed(derive_seed(seed, {kInitStream}));  // initial weights depend on the seed alone
-  PlanModel model = make_model(spec), ema = make_model(spec);
-  auto family = make_family(c);
+// The identity of the training data stored in the checkpoint (and checked on --resume).
+std::string dataset_json(const TrainLayerConfig& c, const EpisodeFile& file) {
+  nlohmann::ordered_json dataset;
+  dataset["path"] = c.train.data;
+  dataset["episodes"] = file.episodes();
+  dataset["steps"] = file.info().shape.steps;
+  dataset["seed"] = file.info().seed;
+  dataset["config_hash"] = fnv1a(file.info().config_yaml);
+  return dataset.dump();
+}
+
+// The model and its EMA on `device`, seeded, with fitted output normalisation, and on every rank
+// rank 0's weights.
+void init_models(PlanModel& model, PlanModel& ema, ModelFamily& family, const WindowIndex& train, ProcessGroup* group,
+                 torch::Device device) {
   model.module->to(device);
   ema.module->to(device);
   // Rebind the normalisation handles after the move.
@@ -199,7 +213,7 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
     ema.target_mean = ema.module->named_buffers(true)["target_mean"];
     ema.target_std = ema.module->named_buffers(true)["target_std"];
   }
-  family->fit_targets(model, *train_windows);
+  family.fit_targets(model, train);
   if (group) {  // every rank starts from rank 0's weights (and normalisation buffers)
     std::vector<torch::Tensor> state;
     for (const auto& p : model.module->parameters()) state.push_back(p);
@@ -207,144 +221,194 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
     group->broadcast(state);
   }
   copy_weights(ema, model);
+}
 
-  torch::optim::AdamW optimizer(family->param_groups(model), torch::optim::AdamWOptions(c.train.lr)
-                                                                 .weight_decay(c.train.weight_decay)
-                                                                 .betas({c.train.beta1, c.train.beta2}));
+// --resume: checks that the checkpoint is this run's (architecture, config, data) and loads it;
+// returns its step. The metrics past that step are dropped (by the writer).
+std::int64_t resume_run(const TrainLayerConfig& c, const std::string& ckpt, const CheckpointMeta& meta, PlanModel& model,
+                        PlanModel& ema, torch::optim::Optimizer& optimizer, const DistributedEnv& dist,
+                        const std::string& metrics_path) {
+  const CheckpointMeta old = read_checkpoint_meta(ckpt);
+  if (!(old.spec == meta.spec))
+    throw ConfigError("--resume: checkpoint '" + ckpt + "' has architecture " + old.spec.to_json() +
+                      ", the config builds " + meta.spec.to_json());
+  check_resume_config(ckpt, old.config_json, c);
+  if (dataset_identity(old.dataset_json) != dataset_identity(meta.dataset_json))
+    throw ConfigError("--resume: checkpoint '" + ckpt + "' was trained on " + old.dataset_json + ", not on " +
+                      meta.dataset_json);
+  load_checkpoint(ckpt, meta.spec.family, model, &ema, &optimizer);
+  if (dist.rank == 0) truncate_metrics(metrics_path, old.step);
+  spdlog::info("resumed {} at step {}", ckpt, old.step);
+  if (old.world != dist.world)
+    spdlog::info("resume: the run was trained by {} process(es), it continues on {} with the same global batch {}",
+                 old.world, dist.world, c.train.batch);
+  return old.step;
+}
 
-  nlohmann::ordered_json dataset;
-  dataset["path"] = c.train.data;
-  dataset["episodes"] = file->episodes();
-  dataset["steps"] = info.shape.steps;
-  dataset["seed"] = info.seed;
-  dataset["config_hash"] = fnv1a(info.config_yaml);
-  CheckpointMeta meta{spec, c.to_json(), dataset.dump(), 0, dist.world};
-
-  if (writer) make_dirs(c.train.out);
-  const std::string ckpt = (std::filesystem::path(c.train.out) / "checkpoint.pt").string();
-  const std::string metrics_path = (std::filesystem::path(c.train.out) / "metrics.jsonl").string();
-  std::int64_t step = 0;
-  if (o.resume) {
-    const CheckpointMeta old = read_checkpoint_meta(ckpt);
-    if (!(old.spec == spec))
-      throw ConfigError("--resume: checkpoint '" + ckpt + "' has architecture " + old.spec.to_json() +
-                        ", the config builds " + spec.to_json());
-    check_resume_config(ckpt, old.config_json, c);
-    if (dataset_identity(old.dataset_json) != dataset_identity(meta.dataset_json))
-      throw ConfigError("--resume: checkpoint '" + ckpt + "' was trained on " + old.dataset_json + ", not on " +
-                        meta.dataset_json);
-    load_checkpoint(ckpt, spec.family, model, &ema, &optimizer);
-    step = old.step;
-    const std::int64_t old_world = old.world;
-    if (writer) truncate_metrics(metrics_path, step);
-    spdlog::info("resumed {} at step {}", ckpt, step);
-    if (old_world != dist.world)
-      spdlog::info("resume: the run was trained by {} process(es), it continues on {} with the same global batch {}",
-                   old_world, dist.world, c.train.batch);
-  } else if (writer && std::filesystem::exists(metrics_path)) {
-    std::filesystem::remove(metrics_path);
-  }
-  if (writer) {
-    write_file_atomic((std::filesystem::path(c.train.out) / "config.yaml").string(), c.to_yaml());
-    write_file_atomic((std::filesystem::path(c.train.out) / "config.json").string(), c.to_json() + "\n");
+// The validation loss of the EMA model on a fixed, seeded subset of the validation windows with
+// fixed noise, so that losses are comparable across steps; -1 without validation windows.
+class Validator {
+ public:
+  Validator(const TrainLayerConfig& c, std::shared_ptr<const WindowIndex> windows, std::uint64_t seed, torch::Device device)
+      : windows_(std::move(windows)), seed_(seed), batch_(static_cast<std::size_t>(c.train.batch)), device_(device) {
+    subset_.resize(windows_->size());
+    std::iota(subset_.begin(), subset_.end(), 0);
+    Rng rng(derive_seed(seed, {kValStream}));
+    for (std::size_t i = subset_.size(); i > 1; --i) std::swap(subset_[i - 1], subset_[rng.below(i)]);
+    if (subset_.size() > static_cast<std::size_t>(c.train.val_windows)) subset_.resize(static_cast<std::size_t>(c.train.val_windows));
   }
 
+  double loss(PlanModel& ema, ModelFamily& family) const {
+    if (subset_.empty()) return -1;
+    torch::NoGradGuard g;
+    ema.module->eval();
+    double total = 0;
+    std::size_t count = 0;
+    for (std::size_t b0 = 0; b0 < subset_.size(); b0 += batch_) {
+      const std::size_t b1 = std::min(subset_.size(), b0 + batch_);
+      std::vector<std::size_t> idx(subset_.begin() + static_cast<std::ptrdiff_t>(b0), subset_.begin() + static_cast<std::ptrdiff_t>(b1));
+      at::Generator gen = at::detail::createCPUGenerator(derive_seed(seed_, {kValStream, b0}));
+      const PlanWindow batch = to_device(windows_->batch(idx, family.with_states()), device_);
+      total += family.loss(ema, batch, gen).item<double>() * static_cast<double>(idx.size());
+      count += idx.size();
+    }
+    ema.module->train();
+    return total / static_cast<double>(count);
+  }
+
+ private:
+  std::shared_ptr<const WindowIndex> windows_;
+  std::uint64_t seed_;
+  std::size_t batch_;
+  torch::Device device_;
+  std::vector<std::size_t> subset_;
+};
+
+// The training-loss average, throughput and all-reduce time between two lines of metrics.jsonl.
+struct MetricsWindow {
+  double loss_sum = 0, allreduce_s = 0;
+  int loss_count = 0;
+  std::int64_t samples = 0;
+  std::chrono::steady_clock::time_point since = std::chrono::steady_clock::now();
+
+  double train_loss() const { return loss_sum / std::max(1, loss_count); }
+  nlohmann::ordered_json line(std::int64_t step, double val_loss, double lr, const DistributedEnv& dist, bool parallel,
+                              int global_batch) const {
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+    nlohmann::ordered_json j;
+    j["step"] = step;
+    j["train_loss"] = train_loss();
+    j["val_loss"] = val_loss >= 0 ? nlohmann::json(val_loss) : nlohmann::json(nullptr);
+    j["lr"] = lr;
+    j["samples_per_s"] = dt > 0 ? static_cast<double>(samples) / dt : 0.0;
+    if (parallel) {
+      j["world"] = dist.world;
+      j["allreduce_ms_per_step"] = 1e3 * allreduce_s / std::max<std::int64_t>(1, samples / global_batch);
+    }
+    return j;
+  }
+  void reset() { *this = MetricsWindow{}; }
+};
+
+TrainSummary start_summary(const std::string& ckpt, std::int64_t step, const PlanModel& model, const TrainingData& data) {
   TrainSummary summary;
   summary.checkpoint = ckpt;
   summary.start_step = step;
   summary.parameters = 0;
   for (const auto& p : model.module->parameters()) summary.parameters += p.numel();
   summary.flops_per_sample = forward_flops_per_sample(model);
-  summary.train_windows = static_cast<std::int64_t>(train_windows->size());
-  summary.val_windows = static_cast<std::int64_t>(val_windows->size());
+  summary.train_windows = static_cast<std::int64_t>(data.train->size());
+  summary.val_windows = static_cast<std::int64_t>(data.val->size());
+  return summary;
+}
 
-  // A fixed, seeded validation subset with fixed noise: losses are comparable across steps.
-  std::vector<std::size_t> val_subset(val_windows->size());
-  std::iota(val_subset.begin(), val_subset.end(), 0);
-  {
-    Rng rng(derive_seed(seed, {kValStream}));
-    for (std::size_t i = val_subset.size(); i > 1; --i) std::swap(val_subset[i - 1], val_subset[rng.below(i)]);
-    if (val_subset.size() > static_cast<std::size_t>(c.train.val_windows)) val_subset.resize(static_cast<std::size_t>(c.train.val_windows));
+// This rank's part of step k's global batch, which depends only on the seed and k.
+PlanWindow rank_batch(BatchOrder& order, std::int64_t step, int global_batch, bool parallel, const DistributedEnv& dist,
+                      const WindowIndex& windows, const ModelFamily& family, torch::Device device) {
+  std::vector<std::size_t> indices = order.batch(step, global_batch);
+  const std::int64_t local_batch = global_batch / dist.world, local_offset = local_batch * dist.rank;
+  if (parallel) indices = std::vector<std::size_t>(indices.begin() + local_offset, indices.begin() + local_offset + local_batch);
+  PlanWindow batch = to_device(windows.batch(indices, family.with_states()), device);
+  if (parallel) batch.slice = BatchSlice{local_offset, global_batch};
+  return batch;
+}
+
+}  // namespace
+
+TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
+  const std::filesystem::path out(c.train.out);
+  const std::string ckpt = (out / "checkpoint.pt").string(), metrics_path = (out / "metrics.jsonl").string();
+  check_run_folder(c, o, ckpt);
+  set_compute_threads(c.resolved_threads());
+  const DistributedEnv dist = DistributedEnv::from_environment();
+  const torch::Device device = resolve_device(c.device);
+  const std::unique_ptr<ProcessGroup> group = join_group(c, dist, device);
+  const bool writer = dist.rank == 0;  // only rank 0 writes checkpoints, metrics and configs
+  const auto seed = static_cast<std::uint64_t>(c.seed);
+  const TrainingData data = open_training_data(c, seed);
+  const EpisodeFileInfo& info = data.file->info();
+
+  const ModelSpec spec = spec_from_config(c, info.shape.rows, info.shape.cols, info.sigma);
+  torch::manual_seed(derive_seed(seed, {kInitStream}));  // initial weights depend on the seed alone
+  PlanModel model = make_model(spec), ema = make_model(spec);
+  auto family = make_family(c);
+  init_models(model, ema, *family, *data.train, group.get(), device);
+  torch::optim::AdamW optimizer(family->param_groups(model), torch::optim::AdamWOptions(c.train.lr)
+                                                                 .weight_decay(c.train.weight_decay)
+                                                                 .betas({c.train.beta1, c.train.beta2}));
+  CheckpointMeta meta{spec, c.to_json(), dataset_json(c, *data.file), 0, dist.world};
+
+  if (writer) make_dirs(c.train.out);
+  std::int64_t step = 0;
+  if (o.resume) {
+    step = resume_run(c, ckpt, meta, model, ema, optimizer, dist, metrics_path);
+  } else if (writer && std::filesystem::exists(metrics_path)) {
+    std::filesystem::remove(metrics_path);
   }
-  auto validate = [&]() -> double {
-    if (val_subset.empty()) return -1;
-    torch::NoGradGuard g;
-    ema.module->eval();
-    double total = 0;
-    std::size_t count = 0;
-    for (std::size_t b0 = 0; b0 < val_subset.size(); b0 += static_cast<std::size_t>(c.train.batch)) {
-      const std::size_t b1 = std::min(val_subset.size(), b0 + static_cast<std::size_t>(c.train.batch));
-      std::vector<std::size_t> idx(val_subset.begin() + static_cast<std::ptrdiff_t>(b0), val_subset.begin() + static_cast<std::ptrdiff_t>(b1));
-      at::Generator gen = at::detail::createCPUGenerator(derive_seed(seed, {kValStream, b0}));
-      const PlanWindow batch = to_device(val_windows->batch(idx, family->with_states()), device);
-      total += family->loss(ema, batch, gen).item<double>() * static_cast<double>(idx.size());
-      count += idx.size();
-    }
-    ema.module->train();
-    return total / static_cast<double>(count);
-  };
+  if (writer) {
+    write_file_atomic((out / "config.yaml").string(), c.to_yaml());
+    write_file_atomic((out / "config.json").string(), c.to_json() + "\n");
+  }
 
-  BatchOrder order(train_windows->size(), seed);
+  TrainSummary summary = start_summary(ckpt, step, model, data);
+  const Validator validator(c, data.val, seed, device);
+
+  BatchOrder order(data.train->size(), seed);
   const std::int64_t end = o.stop_after >= 0 ? std::min<std::int64_t>(o.stop_after, c.train.steps) : c.train.steps;
   Progress progress("train " + spec.family, std::max<std::int64_t>(0, end - step), "steps");
   std::ofstream metrics;
   if (writer) metrics.open(metrics_path, std::ios::app);
-  double allreduce_s = 0;  // time in the gradient all-reduce since the last log line
+  MetricsWindow window;
   const ModelFamily::GradientSync sync = [&](torch::optim::Optimizer& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     average_gradients(group.get(), opt);
-    allreduce_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    window.allreduce_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
-  const std::int64_t local_batch = c.train.batch / dist.world, local_offset = local_batch * dist.rank;
-  double loss_sum = 0;
-  int loss_count = 0;
-  auto t_start = std::chrono::steady_clock::now(), t_log = t_start;
-  std::int64_t samples_since_log = 0;
+  const auto t_start = std::chrono::steady_clock::now();
   model.module->train();
   while (step < end) {
     const double lr = learning_rate(c.train, step);
-    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
-    // The global batch of step k depends only on the seed and k; each rank takes its part.
-    std::vector<std::size_t> indices = order.batch(step, c.train.batch);
-    if (group)
-      indices = std::vector<std::size_t>(indices.begin() + local_offset, indices.begin() + local_offset + local_batch);
-    PlanWindow batch = to_device(train_windows->batch(indices, family->with_states()), device);
-    if (group) batch.slice = BatchSlice{local_offset, c.train.batch};
+    for (auto& g : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
+    const PlanWindow batch = rank_batch(order, step, c.train.batch, group != nullptr, dist, *data.train, *family, device);
     at::Generator gen = at::detail::createCPUGenerator(derive_seed(seed, {kNoiseStream, static_cast<std::uint64_t>(step)}));
     const torch::Tensor loss =
         group ? family->train_step(model, batch, gen, optimizer, c.train.grad_clip, sync)
               : family->train_step(model, batch, gen, optimizer, c.train.grad_clip);
     ema_update(ema, model, ema_decay(c.train, step));
     ++step;
-    loss_sum += group ? group->average(loss.item<double>()) : loss.item<double>();
-    ++loss_count;
-    samples_since_log += c.train.batch;
+    window.loss_sum += group ? group->average(loss.item<double>()) : loss.item<double>();
+    ++window.loss_count;
+    window.samples += c.train.batch;
     if (o.progress) progress.advance();
     const bool last = step == end;
     const bool do_val = step % c.train.val_every == 0 || last;
     if (step % c.train.log_every == 0 || do_val || last) {
-      const auto now = std::chrono::steady_clock::now();
-      const double dt = std::chrono::duration<double>(now - t_log).count();
-      nlohmann::ordered_json line;
-      line["step"] = step;
-      line["train_loss"] = loss_sum / std::max(1, loss_count);
-      const double vl = do_val && writer ? validate() : -1;
-      line["val_loss"] = vl >= 0 ? nlohmann::json(vl) : nlohmann::json(nullptr);
-      line["lr"] = lr;
-      line["samples_per_s"] = dt > 0 ? static_cast<double>(samples_since_log) / dt : 0.0;
-      if (group) {
-        line["world"] = dist.world;
-        line["allreduce_ms_per_step"] = 1e3 * allreduce_s / std::max<std::int64_t>(1, samples_since_log / c.train.batch);
-        allreduce_s = 0;
-      }
-      if (writer) metrics << line.dump() << "\n" << std::flush;
-      summary.train_loss = loss_sum / std::max(1, loss_count);
+      const double vl = do_val && writer ? validator.loss(ema, *family) : -1;
+      if (writer) metrics << window.line(step, vl, lr, dist, group != nullptr, c.train.batch).dump() << "\n" << std::flush;
+      summary.train_loss = window.train_loss();
       if (vl >= 0) summary.val_loss = vl;
       spdlog::debug("step {} train {:.5f} val {} lr {:.2e}", step, summary.train_loss, vl, lr);
-      loss_sum = 0;
-      loss_count = 0;
-      samples_since_log = 0;
-      t_log = std::chrono::steady_clock::now();
+      window.reset();
     }
     if (step % c.train.checkpoint_every == 0 || last) {
       meta.step = step;
