@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -256,6 +258,167 @@ int run_bench(const BenchArgs& a) {
 
 }  // namespace
 
+// A subcommand: its CLI11 node and what runs when it was given. Each add_* function owns its
+// options (shared with the run function).
+struct Command {
+  CLI::App* app;
+  std::function<int()> run;
+};
+
+Command add_evaluate(CLI::App& app) {
+  struct Options {
+    CommonOptions common;
+    std::string trace, shard;
+    bool print_config = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("evaluate", "evaluate search policies on seeded trials");
+  add_common(cmd, o->common);
+  cmd->add_option("--trace", o->trace, "write one JSON line per executed action (FILE.<policy>.jsonl when several policies)");
+  cmd->add_flag("--print-config", o->print_config, "print the resolved config before running");
+  cmd->add_option("--shard", o->shard,
+                  "run the i-th of N contiguous parts of the trials, as i/N, into eval.out_dir/shard<i>of<N>");
+  return {cmd, [o] { return run_evaluate(o->common, o->trace, o->print_config, o->shard); }};
+}
+
+Command add_merge_eval(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> inputs;
+    std::string out;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("merge-eval", "join the shards of an evaluation into one results folder");
+  cmd->add_option("shards", o->inputs, "shard folders (each with results.json and config.yaml)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("-o,--out", o->out, "output folder")->required();
+  return {cmd, [o] { return run_merge_eval(o->inputs, o->out); }};
+}
+
+Command add_generate(CLI::App& app) {
+  struct Options {
+    CommonOptions common;
+    std::string shard, out;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("generate", "simulate behaviour-policy episodes with reward labels into HDF5");
+  add_common(cmd, o->common);
+  cmd->add_option("--shard", o->shard, "write the i-th of N disjoint parts, as i/N (e.g. 0/4)");
+  cmd->add_option("-o,--out", o->out, "output file (default: data.out, with .shard<i>of<N> when sharded)");
+  return {cmd, [o] { return run_generate(o->common, o->shard, o->out); }};
+}
+
+Command add_merge(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> inputs;
+    std::string out;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("merge", "join generated shards into one episode file");
+  cmd->add_option("inputs", o->inputs, "shard files")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--out", o->out, "output file")->required();
+  return {cmd, [o] { return run_merge(o->inputs, o->out); }};
+}
+
+Command add_train(CLI::App& app) {
+  struct Options {
+    CommonOptions common;
+    bool resume = false, overwrite = false;
+    long long stop_after = -1;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "train", "train a model family (train.model: trajectory | return | distance | iql | diffuser | diffuser_value)");
+  add_common(cmd, o->common);
+  cmd->add_flag("--resume", o->resume, "continue from train.out/checkpoint.pt");
+  cmd->add_flag("--overwrite", o->overwrite, "start again over an existing checkpoint in train.out");
+  cmd->add_option("--stop-after", o->stop_after, "stop at this step (with a checkpoint), keeping the schedule of train.steps");
+  return {cmd, [o] { return run_train(o->common, o->resume, o->overwrite, o->stop_after); }};
+}
+
+Command add_export(CLI::App& app) {
+  struct Options {
+    std::string checkpoint, out;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd =
+      app.add_subcommand("export", "write a checkpoint's model as a self-contained inference bundle (safetensors + JSON)");
+  cmd->add_option("--checkpoint", o->checkpoint, "checkpoint file or run folder")->required();
+  cmd->add_option("-o,--out", o->out, "bundle folder to write")->required();
+  return {cmd, [o] { return run_export(o->checkpoint, o->out); }};
+}
+
+Command add_bench(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  auto* cmd = app.add_subcommand(
+      "bench", "per-decision time of the policies, the sampler's GFLOP/s and a GEMM peak (llama-bench style)");
+  add_common(cmd, a->common);
+  cmd->add_option("--tests", a->tests, "comma-separated: gemm, decision")->capture_default_str();
+  cmd->add_option("-p,--policies", a->policies, "comma-separated policies (default: all registered)");
+  cmd->add_option("-g,--grid", a->grids, "comma-separated grids, e.g. 1x16,8x8,16x16,32x32")->capture_default_str();
+  cmd->add_option("-n,--samples", a->samples, "planner N_diff values (default: the paper's per grid)");
+  cmd->add_option("--steps", a->steps, "planner sampling steps (default: 32)");
+  cmd->add_option("--rollouts", a->rollouts, "CAST rollouts (default: the paper's per grid)");
+  cmd->add_option("-t,--threads", a->threads, "thread counts (default: all cores)");
+  cmd->add_option("-r,--reps", a->reps, "timed repetitions")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_flag("--no-warmup", a->no_warmup, "skip the untimed warm-up decision");
+  cmd->add_option("-o,--output", a->format, "md, csv or json")->capture_default_str();
+  cmd->add_option("--out", a->out, "also write the report to this file");
+  cmd->add_option("--checkpoints", a->checkpoints, "folder of <grid>_sigma<sigma>_<family> checkpoints")->capture_default_str();
+  return {cmd, [a] { return run_bench(*a); }};
+}
+
+int run_optimism_bias(const CommonOptions& o, const cdas::OptimismBiasOptions& bias) {
+  const cdas::Config config = load_config(o.config_path, o.overrides);
+  const auto s = cdas::explain_optimism_bias(config, bias, scripts_dir());
+  std::printf("optimism bias over %d frames of %d decisions: belief mean at the target generated %.3f, real %.3f; "
+              "peak mean generated %.3f, real %.3f\n",
+              s.frames, s.decisions, s.generated_target_mean, s.real_target_mean, s.generated_peak, s.real_peak);
+  spdlog::info("wrote {}{}", s.json, s.png.empty() ? std::string() : " and " + s.png);
+  return 0;
+}
+
+// explain optimism-bias and explain coverage-bound.
+std::vector<Command> add_explain(CLI::App& app) {
+  struct Options {
+    CommonOptions bias_common, coverage_common;
+    cdas::OptimismBiasOptions bias;
+  };
+  auto o = std::make_shared<Options>();
+  auto* explain = app.add_subcommand("explain", "figures that explain a policy's behaviour");
+  explain->require_subcommand(1);
+  auto* bias = explain->add_subcommand(
+      "optimism-bias", "replay one trial of the diffuser policy: generated beliefs against the real ones (PNG + JSON)");
+  add_common(bias, o->bias_common);
+  bias->add_option("--trial", o->bias.trial, "evaluation trial to replay")->capture_default_str();
+  bias->add_option("--decisions", o->bias.decisions, "decisions to draw")->capture_default_str()->check(CLI::Range(1, 100000));
+  bias->add_option("--out", o->bias.out_dir, "output folder (default: eval.out_dir)");
+  auto* coverage = explain->add_subcommand(
+      "coverage-bound", "fewest expected measurements any policy needs to recover one uniformly placed target (k = 1)");
+  add_common(coverage, o->coverage_common);
+  return {{bias, [o] { return run_optimism_bias(o->bias_common, o->bias); }},
+          {coverage, [o] { return run_coverage_bound(o->coverage_common); }}};
+}
+
+Command add_policies(CLI::App& app) {
+  auto* cmd = app.add_subcommand("policies", "list the registered policies");
+  return {cmd, [] {
+            const auto registry = make_registry();
+            for (const auto& n : registry.names()) std::cout << n << "\t" << registry.summary(n) << "\n";
+            return 0;
+          }};
+}
+
+Command add_show_config(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  auto* cmd = app.add_subcommand("config", "print the resolved config as YAML");
+  add_common(cmd, *o);
+  return {cmd, [o] {
+            std::cout << cdas::load_config(o->config_path, o->overrides).to_yaml();
+            return 0;
+          }};
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"cdas: cost-aware diffusion active search"};
   app.require_subcommand(1);
@@ -263,98 +426,15 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_flag("-v,--verbose", verbose, "more log output (-vv for trace)");
   app.add_flag("-q,--quiet", quiet, "only warnings and errors");
-
-  CommonOptions eval_opts;
-  std::string trace;
-  bool print_config = false;
-  auto* evaluate = app.add_subcommand("evaluate", "evaluate search policies on seeded trials");
-  add_common(evaluate, eval_opts);
-  evaluate->add_option("--trace", trace,
-                       "write one JSON line per executed action (FILE.<policy>.jsonl when several policies)");
-  evaluate->add_flag("--print-config", print_config, "print the resolved config before running");
-  std::string eval_shard;
-  evaluate->add_option("--shard", eval_shard,
-                       "run the i-th of N contiguous parts of the trials, as i/N, into eval.out_dir/shard<i>of<N>");
-
-  std::vector<std::string> merge_eval_inputs;
-  std::string merge_eval_out;
-  auto* merge_eval = app.add_subcommand("merge-eval", "join the shards of an evaluation into one results folder");
-  merge_eval->add_option("shards", merge_eval_inputs, "shard folders (each with results.json and config.yaml)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
-  merge_eval->add_option("-o,--out", merge_eval_out, "output folder")->required();
-
-  CommonOptions gen_opts;
-  std::string shard, gen_out;
-  auto* generate = app.add_subcommand("generate", "simulate behaviour-policy episodes with reward labels into HDF5");
-  add_common(generate, gen_opts);
-  generate->add_option("--shard", shard, "write the i-th of N disjoint parts, as i/N (e.g. 0/4)");
-  generate->add_option("-o,--out", gen_out, "output file (default: data.out, with .shard<i>of<N> when sharded)");
-
-  std::vector<std::string> merge_inputs;
-  std::string merge_out;
-  auto* merge = app.add_subcommand("merge", "join generated shards into one episode file");
-  merge->add_option("inputs", merge_inputs, "shard files")->required()->check(CLI::ExistingFile);
-  merge->add_option("-o,--out", merge_out, "output file")->required();
-
-  CommonOptions train_opts;
-  bool resume = false;
-  long long stop_after = -1;
-  auto* train = app.add_subcommand("train", "train a model family (train.model: trajectory | return | distance | iql | diffuser | diffuser_value)");
-  add_common(train, train_opts);
-  train->add_flag("--resume", resume, "continue from train.out/checkpoint.pt");
-  bool overwrite = false;
-  train->add_flag("--overwrite", overwrite, "start again over an existing checkpoint in train.out");
-  train->add_option("--stop-after", stop_after, "stop at this step (with a checkpoint), keeping the schedule of train.steps");
-
-  std::string export_ckpt, export_out;
-  auto* exporter = app.add_subcommand("export", "write a checkpoint's model as a self-contained inference bundle (safetensors + JSON)");
-  exporter->add_option("--checkpoint", export_ckpt, "checkpoint file or run folder")->required();
-  exporter->add_option("-o,--out", export_out, "bundle folder to write")->required();
-
-  BenchArgs bench_args;
-  auto* bench = app.add_subcommand("bench", "per-decision time of the policies, the sampler's GFLOP/s and a GEMM peak (llama-bench style)");
-  add_common(bench, bench_args.common);
-  bench->add_option("--tests", bench_args.tests, "comma-separated: gemm, decision")->capture_default_str();
-  bench->add_option("-p,--policies", bench_args.policies, "comma-separated policies (default: all registered)");
-  bench->add_option("-g,--grid", bench_args.grids, "comma-separated grids, e.g. 1x16,8x8,16x16,32x32")->capture_default_str();
-  bench->add_option("-n,--samples", bench_args.samples, "planner N_diff values (default: the paper's per grid)");
-  bench->add_option("--steps", bench_args.steps, "planner sampling steps (default: 32)");
-  bench->add_option("--rollouts", bench_args.rollouts, "CAST rollouts (default: the paper's per grid)");
-  bench->add_option("-t,--threads", bench_args.threads, "thread counts (default: all cores)");
-  bench->add_option("-r,--reps", bench_args.reps, "timed repetitions")->capture_default_str()->check(CLI::Range(1, 100000));
-  bench->add_flag("--no-warmup", bench_args.no_warmup, "skip the untimed warm-up decision");
-  bench->add_option("-o,--output", bench_args.format, "md, csv or json")->capture_default_str();
-  bench->add_option("--out", bench_args.out, "also write the report to this file");
-  bench->add_option("--checkpoints", bench_args.checkpoints, "folder of <grid>_sigma<sigma>_<family> checkpoints")->capture_default_str();
-
-  CommonOptions explain_opts;
-  cdas::OptimismBiasOptions bias_opts;
-  auto* explain = app.add_subcommand("explain", "figures that explain a policy's behaviour");
-  explain->require_subcommand(1);
-  auto* bias = explain->add_subcommand(
-      "optimism-bias", "replay one trial of the diffuser policy: generated beliefs against the real ones (PNG + JSON)");
-  add_common(bias, explain_opts);
-  bias->add_option("--trial", bias_opts.trial, "evaluation trial to replay")->capture_default_str();
-  bias->add_option("--decisions", bias_opts.decisions, "decisions to draw")->capture_default_str()->check(CLI::Range(1, 100000));
-  bias->add_option("--out", bias_opts.out_dir, "output folder (default: eval.out_dir)");
-
-  CommonOptions coverage_opts;
-  auto* coverage = explain->add_subcommand(
-      "coverage-bound",
-      "fewest expected measurements any policy needs to recover one uniformly placed target (k = 1)");
-  add_common(coverage, coverage_opts);
-
-  auto* policies = app.add_subcommand("policies", "list the registered policies");
-
-  CommonOptions show_opts;
-  auto* show = app.add_subcommand("config", "print the resolved config as YAML");
-  add_common(show, show_opts);
-
+  std::vector<Command> commands = {add_evaluate(app), add_merge_eval(app), add_generate(app), add_merge(app),
+                                   add_train(app),    add_export(app),     add_bench(app)};
+  for (auto& c : add_explain(app)) commands.push_back(std::move(c));
+  commands.push_back(add_policies(app));
+  commands.push_back(add_show_config(app));
   // -v/-q are accepted before or after the subcommand.
-  for (auto* sub : {evaluate, merge_eval, show, policies, generate, merge, train, exporter, bench, bias, coverage}) {
-    sub->add_flag("-v,--verbose", verbose, "more log output");
-    sub->add_flag("-q,--quiet", quiet, "only warnings and errors");
+  for (auto& c : commands) {
+    c.app->add_flag("-v,--verbose", verbose, "more log output");
+    c.app->add_flag("-q,--quiet", quiet, "only warnings and errors");
   }
 
   try {
@@ -365,32 +445,8 @@ int main(int argc, char** argv) {
   }
   cdas::init_logging(quiet ? -1 : verbose);
   try {
-    if (*evaluate) return run_evaluate(eval_opts, trace, print_config, eval_shard);
-    if (*merge_eval) return run_merge_eval(merge_eval_inputs, merge_eval_out);
-    if (*generate) return run_generate(gen_opts, shard, gen_out);
-    if (*merge) return run_merge(merge_inputs, merge_out);
-    if (*train) return run_train(train_opts, resume, overwrite, stop_after);
-    if (*bench) return run_bench(bench_args);
-    if (*coverage) return run_coverage_bound(coverage_opts);
-    if (*bias) {
-      const cdas::Config config = load_config(explain_opts.config_path, explain_opts.overrides);
-      const auto s = cdas::explain_optimism_bias(config, bias_opts, scripts_dir());
-      std::printf("optimism bias over %d frames of %d decisions: belief mean at the target generated %.3f, real %.3f; "
-                  "peak mean generated %.3f, real %.3f\n",
-                  s.frames, s.decisions, s.generated_target_mean, s.real_target_mean, s.generated_peak, s.real_peak);
-      spdlog::info("wrote {}{}", s.json, s.png.empty() ? std::string() : " and " + s.png);
-      return 0;
-    }
-    if (*exporter) return run_export(export_ckpt, export_out);
-    if (*show) {
-      std::cout << cdas::load_config(show_opts.config_path, show_opts.overrides).to_yaml();
-      return 0;
-    }
-    if (*policies) {
-      const auto registry = make_registry();
-      for (const auto& n : registry.names()) std::cout << n << "\t" << registry.summary(n) << "\n";
-      return 0;
-    }
+    for (auto& c : commands)
+      if (*c.app) return c.run();
   } catch (const cdas::InputError& e) {  // a config key, a value or a file's content: exit 2
     spdlog::error("{}", e.what());
     return 2;
