@@ -38,8 +38,11 @@ cdas_layer_test(explain LIBS cdas_explain cdas_trainers SOURCES explain/test_cov
 cdas_layer_test(bench LIBS cdas_bench SOURCES bench/test_bench.cpp)
 
 # numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.
+add_executable(write_bundle_fixture support/write_bundle_fixture.cpp)
+target_include_directories(write_bundle_fixture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(write_bundle_fixture PRIVATE cdas_models)
 add_test(NAME BundleReadableWithNumpy
-         COMMAND sh -c "CDAS_PY_CHECK_DIR=${CMAKE_CURRENT_BINARY_DIR}/py_check $<TARGET_FILE:test_models> --gtest_filter=Bundle.WritesABundleForThePythonCheck && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/support/check_bundle.py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py.expected.json"
+         COMMAND sh -c "$<TARGET_FILE:write_bundle_fixture> ${CMAKE_CURRENT_BINARY_DIR}/py_check && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/support/check_bundle.py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py.expected.json"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 add_subdirectory(layers)

@@ -1,5 +1,5 @@
 // Export bundles and the safetensors format: round trips, the reference output, corrupt files
-// and mismatched bundles; one test writes a bundle for tests/check_bundle.py (numpy alone).
+// and mismatched bundles (support/write_bundle_fixture.cpp writes one for check_bundle.py).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -250,33 +250,3 @@ TEST(Bundle, ExportNeverReplacesWhatIsNotABundle) {
 // Writes DIR/bundle_py/ and DIR/bundle_py.expected.json (DIR = $CDAS_PY_CHECK_DIR, else the
 // test temp dir): the C++ side's names, shapes, sums and first values, which
 // tests/check_bundle.py compares with what numpy reads.
-TEST(Bundle, WritesABundleForThePythonCheck) {
-  const char* env = std::getenv("CDAS_PY_CHECK_DIR");
-  const fs::path root = env != nullptr ? fs::path(env) : fs::path(testing::TempDir());
-  fs::create_directories(root);
-  const std::string bundle = (root / "bundle_py").string();
-  const PlanModel m = seeded_model(test_util::tiny_spec("return", "gat", 8, 8, 4));
-  write_bundle(bundle, m, BundleSource{"tiny", 0, "{}"}, 5);
-  nlohmann::ordered_json expected;
-  auto describe = [&](const std::string& file, const std::string& name, torch::Tensor t) {
-    t = t.detach().to(torch::kFloat64).contiguous().flatten();
-    std::vector<double> head;
-    for (int64_t i = 0; i < std::min<int64_t>(4, t.numel()); ++i) head.push_back(t[i].item<double>());
-    expected[file][name] = {{"shape", std::vector<int64_t>()}, {"sum", t.sum().item<double>()}, {"head", head}};
-  };
-  for (const auto& p : m.module->named_parameters(true)) {
-    describe("model.safetensors", p.key(), p.value());
-    expected["model.safetensors"][p.key()]["shape"] = p.value().sizes().vec();
-  }
-  for (const auto& b : m.module->named_buffers(true)) {
-    describe("model.safetensors", b.key(), b.value());
-    expected["model.safetensors"][b.key()]["shape"] = b.value().sizes().vec();
-  }
-  const auto ref = read_safetensors(bundle + "/reference.safetensors");
-  for (const auto& [name, t] : ref.tensors) {
-    describe("reference.safetensors", name, t);
-    expected["reference.safetensors"][name]["shape"] = t.sizes().vec();
-  }
-  write_file_atomic((root / "bundle_py.expected.json").string(), expected.dump(1));
-  ASSERT_TRUE(fs::exists(bundle + "/model.json"));
-}
