@@ -246,12 +246,15 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
       i.shape.rows * i.shape.cols > 65536 || i.agents > 1024 || i.shape.targets > i.shape.rows * i.shape.cols)
     throw bad("invalid shape attributes (grid_rows, grid_cols at most 1024 and 65536 cells, fov_depth in [1, 64], "
               "agents in [1, 1024], targets_k in [1, cells], steps and max_cells at least 1)");
-  {  // enumerating the actions costs up to 4 x cells x fov_depth^2: bounded by what the file holds
+  {  // enumerating the actions costs up to 4 x cells x fov_depth^2: bounded by what the file holds,
+     // whose action table has one row per action, between one and four per cell
     const h5::Dims table_dims = f.dims("action_table"), cells_dims = f.dims("action_cells");
     double held = 1;
     for (hsize_t d : cells_dims) held *= static_cast<double>(d);
-    const double work = 4.0 * i.shape.rows * i.shape.cols * double(i.fov_depth) * i.fov_depth;
-    if (table_dims.size() != 2 || cells_dims.size() != 2 || work > 64.0 * held + 1e6)
+    const double cells = double(i.shape.rows) * i.shape.cols;
+    const double work = 4.0 * cells * double(i.fov_depth) * i.fov_depth;
+    if (table_dims.size() != 2 || cells_dims.size() != 2 || double(table_dims[0]) < cells ||
+        double(table_dims[0]) > 4.0 * cells || work > 64.0 * held + 1e6)
       throw bad("grid_rows x grid_cols = " + std::to_string(i.shape.rows) + "x" + std::to_string(i.shape.cols) +
                 " with fov_depth " + std::to_string(i.fov_depth) + " does not fit the action_table " +
                 h5::dims_string(table_dims) + " and action_cells " + h5::dims_string(cells_dims) + " of the file");

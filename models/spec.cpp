@@ -153,4 +153,22 @@ double ModelSpec::min_parameters() const {
   return p;
 }
 
+// Measured with /usr/bin/time on 8x8 (N = 1000 -> 2000, 4 steps): D-AS 0.155 MB a plan (this
+// gives 0.17), CD-AS 0.19 MB (this gives 0.30).
+double ModelSpec::floats_per_plan(bool with_gradient) const {
+  const double n = static_cast<double>(rows) * cols;
+  if (arch == "gat")
+    return gat.layers * (with_gradient ? 8.0 * n * gat.dim + 2.0 * gat.heads * n * n
+                                       : 4.0 * n * gat.dim + 1.0 * gat.heads * n * n);
+  const double c0 = static_cast<double>(unet.width) * unet.multipliers.front();
+  if (!with_gradient) return 6.0 * c0 * n;
+  const bool full = family == "trajectory" || family == "diffuser";  // down, middle and up
+  double a = 0, cells = n;
+  for (int m : unet.multipliers) {
+    a += (full ? 5 : 2) * 8.0 * static_cast<double>(unet.width) * m * cells;
+    cells /= rows == 1 ? 2 : 4;
+  }
+  return a;
+}
+
 }  // namespace cdas

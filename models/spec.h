@@ -36,6 +36,11 @@ struct ModelSpec {
   // out), computed without building it: what a spec read from a file is checked against (the
   // file's size, limits.max_memory_mb) before anything is allocated.
   double min_parameters() const;
+  // Floats one plan keeps alive in a guided denoising step of the planner: in inference mode only
+  // a few of the model's largest maps exist at once; with the guidance gradient about eight maps
+  // per residual block, or per graph-attention layer its node features and each head's n x n
+  // attention. What the planner's memory budget (limits.max_memory_mb) is checked against.
+  double floats_per_plan(bool with_gradient) const;
   bool operator==(const ModelSpec& o) const { return to_json() == o.to_json(); }
 };
 

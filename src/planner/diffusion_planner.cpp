@@ -114,34 +114,12 @@ SamplerOptions sampler_options(const PlannerLayerConfig& c, bool cost_aware, con
   return o;
 }
 
-// Floats one plan keeps alive in a guided denoising step, per model. The trajectory model runs in
-// inference mode, so only a few of its largest maps exist at once; the return and distance models
-// keep their activations for the guidance gradient: about eight maps per residual block, or per
-// graph-attention layer its node features and each head's n x n attention. Measured with
-// /usr/bin/time on 8x8 (N = 1000 -> 2000, 4 steps): D-AS 0.155 MB a plan (this gives 0.17),
-// CD-AS 0.19 MB (this gives 0.30).
-double decision_floats_per_plan(const ModelSpec& s, bool with_gradient) {
-  const double n = static_cast<double>(s.rows) * s.cols;
-  if (s.arch == "gat")
-    return s.gat.layers * (with_gradient ? 8.0 * n * s.gat.dim + 2.0 * s.gat.heads * n * n
-                                         : 4.0 * n * s.gat.dim + 1.0 * s.gat.heads * n * n);
-  const double c0 = static_cast<double>(s.unet.width) * s.unet.multipliers.front();
-  if (!with_gradient) return 6.0 * c0 * n;
-  const bool full = s.family == "trajectory" || s.family == "diffuser";  // down, middle and up
-  double a = 0, cells = n;
-  for (int m : s.unet.multipliers) {
-    a += (full ? 5 : 2) * 8.0 * static_cast<double>(s.unet.width) * m * cells;
-    cells /= s.rows == 1 ? 2 : 4;
-  }
-  return a;
-}
-
 // The plans per model call that keep one decision within limits.max_memory_mb: 0 (all of them)
 // when they fit, else the largest chunk that does. Throws naming planner.samples and the size
 // needed when not even one plan at a time fits beside the N plans' own buffers.
 int decision_max_batch(const PlannerLayerConfig& c, const PlannerModels& m, const std::string& name) {
-  double per_plan = decision_floats_per_plan(m.trajectory.spec, false) + decision_floats_per_plan(m.value.spec, true);
-  if (m.distance) per_plan += decision_floats_per_plan(m.distance->spec, true);
+  double per_plan = m.trajectory.spec.floats_per_plan(false) + m.value.spec.floats_per_plan(true);
+  if (m.distance) per_plan += m.distance->spec.floats_per_plan(true);
   per_plan *= 4.0;
   const auto& s = m.trajectory.spec;
   const double N = c.planner.samples;

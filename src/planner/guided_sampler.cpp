@@ -40,7 +40,7 @@ torch::Tensor GuidedSampler::guidance_gradient(const torch::Tensor& states, cons
 }
 
 void GuidedSampler::for_slices(int64_t n, const std::function<void(int64_t, int64_t)>& fn_all) const {
-  const std::function<void(int64_t, int64_t)> fn = [&](int64_t b, int64_t e) {
+  const auto fn = [&](int64_t b, int64_t e) {  // one worker's slice, in chunks of max_batch
     const int64_t chunk = opt_.max_batch > 0 ? opt_.max_batch : e - b;
     for (int64_t c = b; c < e; c += chunk) fn_all(c, std::min(e, c + chunk));
   };

@@ -308,6 +308,14 @@ TEST(Episodes, CraftedIndicesAndValuesAreRefusedOnOpen) {
     f.set_attr("fov_depth", std::int64_t(64));
   });
   EXPECT_NE(e.find("1024x64 with fov_depth 64 does not fit the action_table"), std::string::npos) << e;
+  // Found by fuzz_episodes: a 256x256 grid at depth 1 in a small file took seconds to enumerate
+  // under ASan; an action table with fewer rows than the grid has cells is refused first.
+  e = crafted("wide_grid", [&](h5::File& f) {
+    f.set_attr("grid_rows", std::int64_t(256));
+    f.set_attr("grid_cols", std::int64_t(256));
+    f.set_attr("fov_depth", std::int64_t(1));
+  });
+  EXPECT_NE(e.find("256x256 with fov_depth 1 does not fit the action_table"), std::string::npos) << e;
   fs::remove_all(dir);
 }
 
