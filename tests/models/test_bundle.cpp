@@ -247,6 +247,3 @@ TEST(Bundle, ExportNeverReplacesWhatIsNotABundle) {
   fs::remove_all(dir);
 }
 
-// Writes DIR/bundle_py/ and DIR/bundle_py.expected.json (DIR = $CDAS_PY_CHECK_DIR, else the
-// test temp dir): the C++ side's names, shapes, sums and first values, which
-// tests/check_bundle.py compares with what numpy reads.
