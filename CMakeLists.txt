@@ -101,7 +101,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Torch REQUIRED)
 set(CDAS_TORCH ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
 cdas_layer(cdas_datasets FOLDERS datasets
-  SOURCES datasets/h5.cpp datasets/episodes.cpp datasets/labels.cpp datasets/generate.cpp datasets/windows.cpp
+  SOURCES datasets/h5.cpp datasets/episodes.cpp datasets/labels.cpp datasets/generate.cpp datasets/select.cpp datasets/windows.cpp
   DEPS cdas_policies hdf5::hdf5 ${CDAS_TORCH})
 
 # models: layers, U-Net, GAT, IQL nets, noise schedule, specs, and every way a trained model is

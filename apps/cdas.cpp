@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "core/logging.h"
 #include "datasets/episodes.h"
 #include "datasets/generate.h"
+#include "datasets/select.h"
 #include "eval/evaluate.h"
 #include "trainers/trainer.h"
 #include "bench/decision_bench.h"
@@ -163,6 +165,17 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
   cdas::merge_episode_files(inputs, out, cdas::config_parser());
   const auto f = cdas::EpisodeFile::open(out);
   spdlog::info("merged {} files into {} ({} episodes)", inputs.size(), out, f.episodes());
+  return 0;
+}
+
+int run_select(const std::string& in, const std::string& out, const cdas::EpisodeSelection& selection, bool overwrite) {
+  if (!overwrite && std::filesystem::exists(out))
+    throw cdas::InputError("select: '" + out + "' exists; choose a new file or pass --overwrite");
+  const auto s = cdas::select_episodes(in, out, selection);
+  spdlog::info("select: kept {} of {} episodes ({:.1f}%) of {} that recovered within {} measurements{}; wrote {}", s.kept,
+               s.episodes, 100.0 * static_cast<double>(s.kept) / static_cast<double>(s.episodes), in, s.recovered_within,
+               selection.median_of.empty() ? "" : fmt::format(" (median of {}: {})", selection.median_of, s.reference_median),
+               out);
   return 0;
 }
 
@@ -320,6 +333,27 @@ Command add_merge(CLI::App& app) {
   return {cmd, [o] { return run_merge(o->inputs, o->out); }};
 }
 
+Command add_select(CLI::App& app) {
+  struct Options {
+    std::string in, out, median_of;
+    int recovered_within = 0;
+    bool overwrite = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("select", "keep the episodes of a file that recovered early (for training on a planner's own data)");
+  cmd->add_option("input", o->in, "episode file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--out", o->out, "output episode file")->required();
+  auto* within = cmd->add_option("--recovered-within", o->recovered_within, "keep episodes recovered within N measurements")
+                     ->check(CLI::Range(1, 100000000));
+  cmd->add_option("--median-of", o->median_of, "the bound: the median first recovery of this episode file (e.g. EIG's)")
+      ->check(CLI::ExistingFile)
+      ->excludes(within);
+  cmd->add_flag("--overwrite", o->overwrite, "replace an existing output file");
+  return {cmd, [o] {
+            return run_select(o->in, o->out, cdas::EpisodeSelection{o->recovered_within, o->median_of}, o->overwrite);
+          }};
+}
+
 Command add_train(CLI::App& app) {
   struct Options {
     CommonOptions common;
@@ -427,7 +461,7 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "more log output (-vv for trace)");
   app.add_flag("-q,--quiet", quiet, "only warnings and errors");
   std::vector<Command> commands = {add_evaluate(app), add_merge_eval(app), add_generate(app), add_merge(app),
-                                   add_train(app),    add_export(app),     add_bench(app)};
+                                   add_select(app),   add_train(app),    add_export(app),     add_bench(app)};
   for (auto& c : add_explain(app)) commands.push_back(std::move(c));
   commands.push_back(add_policies(app));
   commands.push_back(add_show_config(app));

@@ -96,6 +96,7 @@ void write_info(h5::File& f, const EpisodeFileInfo& i) {
   f.set_attr("label_samples", std::int64_t(i.label_samples));
   f.set_attr("label_sampler", i.label_sampler);
   f.set_attr("policy", i.policy);
+  if (!i.selection.empty()) f.set_attr("selection", i.selection);
 }
 
 }  // namespace
@@ -210,20 +211,10 @@ void check_contents(const EpisodeFile& ef, const ActionTable& actions, Bad bad) 
 
 }  // namespace
 
-EpisodeFile EpisodeFile::open(const std::string& path) {
-  EpisodeFile ef;
-  ef.path_ = path;
-  h5::File f = h5::File::open_read(path);
-  auto bad = [&](const std::string& what) -> InputError {
-    return InputError("episode file '" + path + "': " + what);
-  };
-  if (!f.has_attr("schema") || f.attr_string("schema") != kEpisodeSchema)
-    throw bad("not a cdas episode file (attribute 'schema' is not '" + std::string(kEpisodeSchema) + "')");
-  const std::int64_t version = f.attr_int("schema_version");
-  if (version != kEpisodeSchemaVersion)
-    throw bad("schema version " + std::to_string(version) + ", this build reads version " +
-              std::to_string(kEpisodeSchemaVersion) + "; regenerate it with cdas generate");
-  EpisodeFileInfo& i = ef.info_;
+namespace {
+
+EpisodeFileInfo read_info(const h5::File& f) {
+  EpisodeFileInfo i;
   i.config_yaml = f.attr_string("config");
   i.seed = f.attr_int("seed");
   i.shape.rows = static_cast<int>(f.attr_int("grid_rows"));
@@ -241,6 +232,27 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
   i.label_samples = static_cast<int>(f.attr_int("label_samples"));
   i.label_sampler = f.attr_string("label_sampler");
   i.policy = f.attr_string("policy");
+  if (f.has_attr("selection")) i.selection = f.attr_string("selection");
+  return i;
+}
+
+}  // namespace
+
+EpisodeFile EpisodeFile::open(const std::string& path) {
+  EpisodeFile ef;
+  ef.path_ = path;
+  h5::File f = h5::File::open_read(path);
+  auto bad = [&](const std::string& what) -> InputError {
+    return InputError("episode file '" + path + "': " + what);
+  };
+  if (!f.has_attr("schema") || f.attr_string("schema") != kEpisodeSchema)
+    throw bad("not a cdas episode file (attribute 'schema' is not '" + std::string(kEpisodeSchema) + "')");
+  const std::int64_t version = f.attr_int("schema_version");
+  if (version != kEpisodeSchemaVersion)
+    throw bad("schema version " + std::to_string(version) + ", this build reads version " +
+              std::to_string(kEpisodeSchemaVersion) + "; regenerate it with cdas generate");
+  EpisodeFileInfo& i = ef.info_;
+  i = read_info(f);
   if (i.shape.rows < 1 || i.shape.cols < 1 || i.shape.steps < 1 || i.shape.max_cells < 1 || i.agents < 1 ||
       i.shape.targets < 1 || i.shape.rows > 1024 || i.shape.cols > 1024 || i.fov_depth < 1 || i.fov_depth > 64 ||
       i.shape.rows * i.shape.cols > 65536 || i.agents > 1024 || i.shape.targets > i.shape.rows * i.shape.cols)

@@ -14,7 +14,8 @@
 //   action_table [A,3] int32    row, col, dir of every action id; action_cells [A,Q] int32
 // Root attributes: schema = "cdas.episodes", schema_version, config (resolved YAML), seed,
 // grid_rows, grid_cols, fov_depth, sigma, steps, agents, targets_k, max_cells, episodes_total,
-// first_episode, shard_index, shard_count, label_samples, label_sampler, policy.
+// first_episode, shard_index, shard_count, label_samples, label_sampler, policy; selection (only
+// in a file that `cdas select` wrote: which episodes of its input it kept).
 #pragma once
 
 #include <cstdint>
@@ -58,6 +59,8 @@ struct EpisodeFileInfo {
   int shard_index = 0, shard_count = 1;
   int label_samples = 0;
   std::string label_sampler, policy;
+  // Which episodes a selection kept (cdas select); empty: every episode the policy ran.
+  std::string selection;
 };
 
 // Writes a file under a temporary name; commit() renames it into place.

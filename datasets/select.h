@@ -1,0 +1,38 @@
+// `cdas select`: keeps the better episodes of an episode file, for planners that learn from their
+// own data (generate with data.policy: das, keep the episodes that recovered early, train again).
+// An episode is kept when its team first recovered every target within `recovered_within`
+// measurements; the bound is given, or taken as the median first recovery of a reference file
+// (for example the EIG episodes of the same setting), never-recovered episodes counted at steps + 1.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "datasets/episodes.h"
+
+namespace cdas {
+
+struct EpisodeSelection {
+  int recovered_within = 0;  // measurements; 0: from median_of
+  std::string median_of;     // reference episode file whose median first recovery is the bound
+};
+
+struct SelectSummary {
+  std::int64_t kept = 0, episodes = 0;
+  int recovered_within = 0;
+  double reference_median = 0;  // of median_of's episodes; 0 when the bound was given
+};
+
+// First t in 1..steps with the team recovered after t measurements; steps + 1 if none.
+int first_recovery(const EpisodeFile& file, std::int64_t episode);
+
+// Median of first_recovery over a file's episodes.
+double median_first_recovery(const EpisodeFile& file);
+
+// Writes the kept episodes of `in` to `out` as a dataset of their own (episodes 0..kept-1, in
+// their input order; attribute `selection` says what was kept from what). Throws InputError when
+// nothing is kept, when `in` and `out` are the same file, or when the reference does not match the
+// input's grid and steps; `out` is written under a temporary name and renamed.
+SelectSummary select_episodes(const std::string& in, const std::string& out, const EpisodeSelection& selection);
+
+}  // namespace cdas
