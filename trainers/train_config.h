@@ -31,6 +31,9 @@ struct TrainConfig {
   int val_windows = 2048;       // validation windows evaluated (a fixed seeded subset)
   int checkpoint_every = 500;
   bool noise_return = false;    // train nu on noised plans (paper: clean plans work better)
+  // A checkpoint of the same architecture to start from (its EMA weights and output
+  // normalisation) instead of random weights: fine-tuning, e.g. on a planner's own episodes.
+  std::string init = "";
   // Data-parallel runs (RANK/WORLD_SIZE set): how long a rank waits for the others to join, and
   // for any collective, before it stops with an error naming the rank and the address.
   double dist_timeout_s = 300;
@@ -55,6 +58,7 @@ struct TrainConfig {
     v.field("val_windows", val_windows, int_range(1, 100000000));
     v.field("checkpoint_every", checkpoint_every, int_range(1, 100000000));
     v.field("noise_return", noise_return, any_bool());
+    v.field("init", init, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint path or empty"});
     v.field("dist_timeout_s", dist_timeout_s, real_range(1.0, 86400.0));
   }
 };

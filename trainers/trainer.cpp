@@ -200,10 +200,10 @@ std::string dataset_json(const TrainLayerConfig& c, const EpisodeFile& file) {
   return dataset.dump();
 }
 
-// The model and its EMA on `device`, seeded, with fitted output normalisation, and on every rank
-// rank 0's weights.
+// The model and its EMA on `device`, seeded, with fitted output normalisation (or the weights and
+// normalisation of `start`, when fine-tuning), and on every rank rank 0's weights.
 void init_models(PlanModel& model, PlanModel& ema, ModelFamily& family, const WindowIndex& train, ProcessGroup* group,
-                 torch::Device device) {
+                 torch::Device device, const PlanModel* start) {
   model.module->to(device);
   ema.module->to(device);
   // Rebind the normalisation handles after the move.
@@ -214,6 +214,7 @@ void init_models(PlanModel& model, PlanModel& ema, ModelFamily& family, const Wi
     ema.target_std = ema.module->named_buffers(true)["target_std"];
   }
   family.fit_targets(model, train);
+  if (start) copy_weights(model, *start);
   if (group) {  // every rank starts from rank 0's weights (and normalisation buffers)
     std::vector<torch::Tensor> state;
     for (const auto& p : model.module->parameters()) state.push_back(p);
@@ -221,6 +222,18 @@ void init_models(PlanModel& model, PlanModel& ema, ModelFamily& family, const Wi
     group->broadcast(state);
   }
   copy_weights(ema, model);
+}
+
+// train.init: the checkpoint to fine-tune, which must hold the architecture the config builds.
+std::unique_ptr<PlanModel> starting_weights(const TrainLayerConfig& c, const ModelSpec& spec) {
+  if (c.train.init.empty()) return nullptr;
+  const CheckpointMeta old = read_checkpoint_meta(checkpoint_file(c.train.init));
+  if (!(old.spec == spec))
+    throw ConfigError(c.source + ": key 'train.init': checkpoint '" + c.train.init + "' has architecture " +
+                      old.spec.to_json() + ", the config builds " + spec.to_json());
+  auto start = std::make_unique<PlanModel>(load_model(c.train.init, spec.family));
+  spdlog::info("train: starting from the weights of {}", c.train.init);
+  return start;
 }
 
 // --resume: checks that the checkpoint is this run's (architecture, config, data) and loads it;
@@ -352,7 +365,8 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   torch::manual_seed(derive_seed(seed, {kInitStream}));  // initial weights depend on the seed alone
   PlanModel model = make_model(spec), ema = make_model(spec);
   auto family = make_family(c);
-  init_models(model, ema, *family, *data.train, group.get(), device);
+  const std::unique_ptr<PlanModel> start = o.resume ? nullptr : starting_weights(c, spec);
+  init_models(model, ema, *family, *data.train, group.get(), device, start.get());
   torch::optim::AdamW optimizer(family->param_groups(model), torch::optim::AdamWOptions(c.train.lr)
                                                                  .weight_decay(c.train.weight_decay)
                                                                  .betas({c.train.beta1, c.train.beta2}));

@@ -127,3 +127,58 @@ TEST(Training, LearningRateWarmsUpThenDecays) {
   EXPECT_NEAR(learning_rate(t, 60), 0.55e-3, 1e-12);
   EXPECT_NEAR(learning_rate(t, 110), 1e-4, 1e-12);
 }
+
+namespace {
+
+float max_weight_difference(const PlanModel& a, const PlanModel& b) {
+  float worst = 0;
+  auto pa = a.module->parameters(true), pb = b.module->parameters(true);
+  EXPECT_EQ(pa.size(), pb.size());
+  for (size_t i = 0; i < pa.size() && i < pb.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).abs().max().item<float>());
+  auto ba = a.module->buffers(true), bb = b.module->buffers(true);
+  for (size_t i = 0; i < ba.size() && i < bb.size(); ++i)
+    if (ba[i].is_floating_point()) worst = std::max(worst, (ba[i] - bb[i]).abs().max().item<float>());
+  return worst;
+}
+
+}  // namespace
+
+TEST(Training, InitStartsFromACheckpointsWeightsAndRefusesAnotherArchitecture) {
+  TinyRun run("init", "return");
+  run.config.train.steps = 10;
+  TrainOptions o;
+  o.progress = false;
+  train_model(run.config, o);
+  const std::string first = run.config.train.out;
+  const PlanModel start = load_model(first, "return");
+
+  // One step at a vanishing learning rate from train.init: the weights and the output
+  // normalisation are the checkpoint's.
+  Config tune = run.config;
+  tune.train.init = first;
+  tune.train.out = (run.dir / "tuned").string();
+  tune.train.steps = 1;
+  tune.train.warmup = 0;
+  tune.train.lr = 1e-12;
+  train_model(tune, o);
+  EXPECT_LT(max_weight_difference(load_model(tune.train.out, "return"), start), 1e-6f);
+
+  // The same run without train.init starts from the seed's random weights.
+  Config fresh = tune;
+  fresh.train.init = "";
+  fresh.train.out = (run.dir / "fresh").string();
+  train_model(fresh, o);
+  EXPECT_GT(max_weight_difference(load_model(fresh.train.out, "return"), start), 1e-3f);
+
+  Config wider = tune;
+  wider.model.gat.dim = 16;
+  wider.train.out = (run.dir / "wider").string();
+  try {
+    train_model(wider, o);
+    FAIL() << "fine-tuned a checkpoint of another architecture";
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("train.init"), std::string::npos) << w;
+    EXPECT_NE(w.find("architecture"), std::string::npos) << w;
+  }
+}
