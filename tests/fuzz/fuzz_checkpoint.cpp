@@ -97,18 +97,6 @@ Run fresh_run(const cdas::ModelSpec& spec) {
   return fresh;
 }
 
-// Models and an optimizer of each base's spec to resume into. A load that succeeds overwrites all
-// of them, so they are kept for the next input; after a refused load they are built again, so
-// that no input sees what an earlier one left half-loaded.
-std::vector<Run>& targets() {
-  static std::vector<Run> t = [] {
-    std::vector<Run> out;
-    for (const Run& run : runs()) out.push_back(fresh_run(run.model.spec));
-    return out;
-  }();
-  return t;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -136,17 +124,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const fs::path path = cdas::fuzz::scratch() / "checkpoint.pt";
   out.save_to(path.string());
 
-  bool resuming = false;
   try {
     const cdas::CheckpointMeta meta = cdas::read_checkpoint_meta(path.string());
     const cdas::PlanModel loaded = cdas::load_model(path.string(), "");
     (void)loaded;
-    Run& fresh = targets()[base];
-    resuming = true;
+    Run fresh = fresh_run(run.model.spec);  // what --resume loads into
     cdas::load_checkpoint(path.string(), meta.spec.family, fresh.model, &fresh.ema, fresh.optimizer.get());
   } catch (const std::runtime_error& e) {
     cdas::fuzz::rejected(e);
-    if (resuming) targets()[base] = fresh_run(run.model.spec);
   }
   return 0;
 }
