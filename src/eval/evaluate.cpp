@@ -103,14 +103,19 @@ TrialRecord record_of(int trial, EpisodeResult&& e) {
 
 }  // namespace
 
+TeamSettings trial_settings(const EvalLayerConfig& config) {
+  TeamSettings settings = TeamSettings::from_config(config);
+  settings.stop_at_recovery = config.eval.stop_at_recovery;
+  return settings;
+}
+
 std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, const PolicyRegistry& registry,
                                              const EvaluateOptions& options) {
   check_policies(config, registry);
   const ShardInfo shard = shard_trials(config.eval.trials, options.shard_index, options.shard_count);
   const Grid grid{config.grid.rows, config.grid.cols};
   const ActionTable actions(grid, config.sensing.fov_depth);
-  TeamSettings settings = TeamSettings::from_config(config);
-  settings.stop_at_recovery = config.eval.stop_at_recovery;
+  const TeamSettings settings = trial_settings(config);
   const TeamSimulator sim(actions, settings);
   const int P = static_cast<int>(config.eval.policies.size());
   const int N = shard.trials;

@@ -8,6 +8,7 @@
 #include "eval/eval_config.h"
 #include "eval/summary.h"
 #include "sim/policy.h"
+#include "sim/team.h"
 
 namespace cdas {
 
@@ -20,6 +21,9 @@ struct EvaluateOptions {
 
 // The trials of shard i of N: a contiguous range [first, first + count) of 0..trials-1.
 ShardInfo shard_trials(int trials, int shard_index, int shard_count);
+
+// The team settings of an evaluation's trials: the simulator's, with eval.stop_at_recovery.
+TeamSettings trial_settings(const EvalLayerConfig& config);
 
 // Runs every policy of config.eval.policies on config.eval.trials trials (or the shard's part of
 // them). Trial i has the same targets, start cells and random streams for every policy, whatever

@@ -10,6 +10,7 @@
 
 #include "core/files.h"
 #include "core/rng.h"
+#include "eval/evaluate.h"
 #include "planner/diffuser.h"
 #include "planner/learned.h"
 #include "sim/team.h"
@@ -61,9 +62,7 @@ OptimismBiasSummary explain_optimism_bias(const Config& c, const OptimismBiasOpt
   SharedModels store;
   auto [trajectory, value] = load_diffuser_models(c, store);
   DiffuserPolicy policy(trajectory, value, actions, diffuser_sampler_options(c, *trajectory));
-  TeamSettings settings = TeamSettings::from_config(c);
-  settings.stop_at_recovery = c.eval.stop_at_recovery;
-  const TeamSimulator sim(actions, settings);
+  const TeamSimulator sim(actions, trial_settings(c));
   // The trial's scenario and seed, as `cdas evaluate` draws them.
   const auto seed = static_cast<std::uint64_t>(c.seed);
   const auto ut = static_cast<std::uint64_t>(o.trial);
