@@ -411,7 +411,12 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
 
   BenchReport report;
   report.machine = describe_machine();
-  const std::map<int, double> peak = gemm_peaks(threads, o.reps, has_test("gemm") ? &report.rows : nullptr);
+  // The peak is measured for the gemm rows, or for the planner rows' "% GEMM peak".
+  const bool planners = std::any_of(instances.begin(), instances.end(),
+                                    [](const BenchInstance& in) { return in.kind == BenchKind::kPlanner; });
+  std::map<int, double> peak;
+  if (has_test("gemm") || (has_test("decision") && planners))
+    peak = gemm_peaks(threads, o.reps, has_test("gemm") ? &report.rows : nullptr);
   if (!has_test("decision")) return report;
 
   remove_stale_scratch(fs::temp_directory_path().string(), "cdas_bench_");  // left by killed runs
