@@ -26,7 +26,8 @@ test: build
 	cd $(BUILD_DIR) && ctest -LE slow --output-on-failure -j $(JOBS)
 
 # The default suite under ASan + UBSan (its own build folder; ccache shares the work), and the
-# threaded parts (evaluate's trial pool, generate, the planner) under TSan.
+# threaded parts (evaluate's trial pool, generate, the planner) under TSan: only the executables
+# that hold those tests are built (the others show as *_NOT_BUILT, outside the -R filter).
 SAN_DIR ?= build-asan
 TSAN_DIR ?= build-tsan
 test-sanitize: deps
@@ -37,7 +38,7 @@ test-sanitize: deps
 
 test-tsan: deps
 	cmake -S . -B $(TSAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDAS_SANITIZE=thread -DCDAS_BUILD_BENCH=OFF
-	cmake --build $(TSAN_DIR) -j $(JOBS)
+	cmake --build $(TSAN_DIR) -j $(JOBS) --target cdas test_datasets test_eval test_planner
 	cd $(TSAN_DIR) && TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" ctest --output-on-failure -j $(JOBS) \
 	  -R "Evaluate|Protocol|Episodes.SameFileForAnyThreadCount|Planner|Sampler.Workers|Cli.ThreeShards"
 
