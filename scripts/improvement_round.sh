@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# One improvement round of a planner on its own data, for one setting:
+#   D-AS with round r-1's trajectory model generates episodes (configs/rounds/<setting>_round<r>_data.yaml),
+#   `cdas select` keeps those recovered within the median first recovery of the round-0 (EIG) data,
+#   rho is fine-tuned on them (configs/rounds/<setting>_round<r>_trajectory.yaml, from round r-1's weights),
+#   and D-AS with the new rho runs the setting's test trials (seed 0; everything else as shipped).
+# Round 0 is the shipped model (trained on the EIG episodes). Usage:
+#   scripts/improvement_round.sh SETTING ROUND     e.g. scripts/improvement_round.sh 8x8_sigma0.35 1
+# Steps already done (their output exists) are skipped, so a killed round continues where it stopped.
+# Then: /usr/bin/python3 scripts/pair_runs.py runs/rounds/<setting>_round0/results.json:das runs/rounds/<setting>_round<r>/results.json:das
+set -euo pipefail
+cd "$(dirname "$0")/.."
+CDAS=${CDAS:-build/bin/cdas}
+s=$1 r=$2
+[ "$r" -ge 1 ] || { echo "improvement_round: ROUND must be 1 or more (round 0 is the shipped model)" >&2; exit 2; }
+data_cfg=configs/rounds/${s}_round${r}_data.yaml train_cfg=configs/rounds/${s}_round${r}_trajectory.yaml
+for f in "$data_cfg" "$train_cfg" "configs/eval/$s.yaml" "configs/data/$s.yaml"; do
+  [ -f "$f" ] || { echo "improvement_round: no $f" >&2; exit 2; }
+done
+timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[round] $label: $((SECONDS - t0)) s"; }
+episodes=$(sed -n 's/^  out: //p' "$data_cfg")
+kept=${episodes%.h5}_kept.h5
+ckpt=$(sed -n 's/^  out: //p' "$train_cfg")
+# The bound: the median first recovery of 2000 episodes of the round-0 data (its first 2000: each
+# episode is seeded alone, so they are those of the full file).
+reference=datasets/${s}_reference2000.h5
+[ -f "$reference" ] || timed "generate the EIG reference" "$CDAS" generate -q --config "configs/data/$s.yaml" \
+  --set data.episodes=2000 -o "$reference"
+[ -f "$episodes" ] || timed "generate $episodes (D-AS, round $((r - 1)) models)" "$CDAS" generate --config "$data_cfg"
+[ -f "$kept" ] || timed "select" "$CDAS" select "$episodes" --median-of "$reference" -o "$kept"
+[ -f "$ckpt/checkpoint.pt" ] || timed "fine-tune $ckpt" "$CDAS" train -q --config "$train_cfg"
+
+eval_round() {  # test trials of D-AS with round $1's trajectory model
+  local round=$1 traj=$2 out=runs/rounds/${s}_round$1
+  [ -f "$out/results.json" ] || timed "evaluate D-AS round $round" "$CDAS" evaluate -q --config "configs/eval/$s.yaml" \
+    --set "planner.trajectory=$traj" --set "eval.policies=[das,eig,eig_bernoulli]" --set eval.plots=false \
+    --set "eval.out_dir=$out"
+}
+[ "$r" -gt 1 ] || eval_round 0 "checkpoints/${s}_trajectory"
+eval_round "$r" "$ckpt"
+/usr/bin/python3 scripts/pair_runs.py "runs/rounds/${s}_round0/results.json:das" \
+  $(for ((k = 1; k <= r; ++k)); do [ -f "runs/rounds/${s}_round$k/results.json" ] && echo "runs/rounds/${s}_round$k/results.json:das"; done)
