@@ -40,7 +40,7 @@ test-tsan: deps
 	cmake -S . -B $(TSAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDAS_SANITIZE=thread -DCDAS_BUILD_BENCH=OFF
 	cmake --build $(TSAN_DIR) -j $(JOBS) --target cdas test_datasets test_eval test_planner
 	cd $(TSAN_DIR) && TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" ctest --output-on-failure -j $(JOBS) \
-	  -R "Evaluate|Protocol|Episodes.SameFileForAnyThreadCount|Planner|Sampler.Workers|Cli.ThreeShards"
+	  -R "^(Evaluate|Protocol|Planner|Episodes\.SameFileForAnyThreadCount|Sampler\.Workers|Cli\.ThreeShards|Cli\.EvaluateWrites)"
 
 # libFuzzer targets (clang, ASan + UBSan) over the config reader, safetensors, bundles, checkpoints
 # and episode files; `make fuzz` runs each for FUZZ_SECONDS, CI for FUZZ_CI_SECONDS. New inputs go
