@@ -56,7 +56,9 @@ TEST(Select, FirstRecoveryAndMedianAgainstTheRecoveredFlags) {
     ASSERT_LE(t, T + 1);
     const auto ep = f.episode(e);
     for (int s = 1; s < std::min(t, T + 1); ++s) EXPECT_EQ(ep.recovered[static_cast<size_t>(s)], 0);
-    if (t <= T) EXPECT_EQ(ep.recovered[static_cast<size_t>(t)], 1);
+    if (t <= T) {
+      EXPECT_EQ(ep.recovered[static_cast<size_t>(t)], 1);
+    }
     firsts.push_back(t);
   }
   std::sort(firsts.begin(), firsts.end());  // 60 episodes: the mean of the 30th and 31st
