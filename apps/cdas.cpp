@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -168,9 +167,7 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
   return 0;
 }
 
-int run_select(const std::string& in, const std::string& out, const cdas::EpisodeSelection& selection, bool overwrite) {
-  if (!overwrite && std::filesystem::exists(out))
-    throw cdas::InputError("select: '" + out + "' exists; choose a new file or pass --overwrite");
+int run_select(const std::string& in, const std::string& out, const cdas::EpisodeSelection& selection) {
   const auto s = cdas::select_episodes(in, out, selection);
   spdlog::info("select: kept {} of {} episodes ({:.1f}%) of {} that recovered within {} measurements{}; wrote {}", s.kept,
                s.episodes, 100.0 * static_cast<double>(s.kept) / static_cast<double>(s.episodes), in, s.recovered_within,
@@ -350,7 +347,7 @@ Command add_select(CLI::App& app) {
       ->excludes(within);
   cmd->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   return {cmd, [o] {
-            return run_select(o->in, o->out, cdas::EpisodeSelection{o->recovered_within, o->median_of}, o->overwrite);
+            return run_select(o->in, o->out, cdas::EpisodeSelection{o->recovered_within, o->median_of, o->overwrite});
           }};
 }
 

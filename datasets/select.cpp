@@ -38,6 +38,8 @@ bool same_file(const std::string& a, const std::string& b) {
 
 SelectSummary select_episodes(const std::string& in, const std::string& out, const EpisodeSelection& sel) {
   if (same_file(in, out)) throw InputError("select: the output '" + out + "' is the input file; write to a new file");
+  if (!sel.overwrite && std::filesystem::exists(out))
+    throw InputError("select: '" + out + "' exists; choose a new file or pass --overwrite");
   const EpisodeFile file = EpisodeFile::open(in);
   SelectSummary summary;
   summary.episodes = file.episodes();

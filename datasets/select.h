@@ -15,6 +15,7 @@ namespace cdas {
 struct EpisodeSelection {
   int recovered_within = 0;  // measurements; 0: from median_of
   std::string median_of;     // reference episode file whose median first recovery is the bound
+  bool overwrite = false;    // replace an existing `out`
 };
 
 struct SelectSummary {
@@ -31,8 +32,9 @@ double median_first_recovery(const EpisodeFile& file);
 
 // Writes the kept episodes of `in` to `out` as a dataset of their own (episodes 0..kept-1, in
 // their input order; attribute `selection` says what was kept from what). Throws InputError when
-// nothing is kept, when `in` and `out` are the same file, or when the reference does not match the
-// input's grid and steps; `out` is written under a temporary name and renamed.
+// nothing is kept, when `in` and `out` are the same file, when `out` exists and overwrite is false,
+// or when the reference does not match the input's grid and steps; `out` is written under a
+// temporary name and renamed.
 SelectSummary select_episodes(const std::string& in, const std::string& out, const EpisodeSelection& selection);
 
 }  // namespace cdas
