@@ -195,6 +195,7 @@ struct BenchArgs {
   std::string tests = "gemm,decision", policies, grids = "1x16,8x8", samples, steps, rollouts, threads, format = "md",
               out, checkpoints = "checkpoints";
   int reps = 5;
+  int gat_radius = -1;
   bool no_warmup = false;
 };
 
@@ -246,6 +247,7 @@ int run_bench(const BenchArgs& a) {
   o.reps = a.reps;
   o.warmup = a.no_warmup ? 0 : 1;
   o.checkpoints = a.checkpoints;
+  o.gat_radius = a.gat_radius;
   const auto registry = make_registry();
   cdas::BenchReport report;
   try {
@@ -396,6 +398,10 @@ Command add_bench(CLI::App& app) {
   cmd->add_option("-o,--output", a->format, "md, csv or json")->capture_default_str();
   cmd->add_option("--out", a->out, "also write the report to this file");
   cmd->add_option("--checkpoints", a->checkpoints, "folder of <grid>_sigma<sigma>_<family> checkpoints")->capture_default_str();
+  cmd->add_option("--gat-radius", a->gat_radius,
+                  "attention radius of the untrained return/distance models of grids without checkpoints (-1: dense)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1, 2048));
   return {cmd, [a] { return run_bench(*a); }};
 }
 

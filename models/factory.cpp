@@ -26,6 +26,7 @@ GatOptions gat_options(const ModelSpec& s) {
       .dim(s.gat.dim)
       .heads(s.gat.heads)
       .layers(s.gat.layers)
+      .radius(s.gat.radius)
       .diffusion_steps(s.diffusion_steps)
       .sigma(s.sigma)
       .use_state(s.family != "distance");

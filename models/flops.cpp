@@ -51,7 +51,7 @@ double forward_flops_per_sample(const PlanModel& model) {
       if (auto* ga = dynamic_cast<const GraphAttentionImpl*>(&mod)) {
         flops += 2.0 * static_cast<double>(ga->proj->weight.numel()) * static_cast<double>(n);
         if (ga->residual) flops += 2.0 * static_cast<double>(ga->residual->weight.numel()) * static_cast<double>(n);
-        flops += 2.0 * static_cast<double>(n) * static_cast<double>(n) * static_cast<double>(ga->options.out());
+        flops += 2.0 * static_cast<double>(n) * s.attended_cells() * static_cast<double>(ga->options.out());
         continue;
       }
       visit(mod, pos);

@@ -21,6 +21,30 @@ torch::Tensor manhattan_matrix(int64_t rows, int64_t cols) {
   return (r.unsqueeze(1) - r.unsqueeze(0)).abs() + (c.unsqueeze(1) - c.unsqueeze(0)).abs();
 }
 
+LocalGraph local_graph(const torch::Tensor& distance, int64_t radius) {
+  const auto dist = distance.to(torch::kInt64).contiguous();
+  const int64_t n = dist.size(0);
+  const int64_t* D = dist.data_ptr<int64_t>();
+  int64_t K = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    int64_t c = 0;
+    for (int64_t j = 0; j < n; ++j) c += D[i * n + j] <= radius;
+    K = std::max(K, c);
+  }
+  LocalGraph g{torch::empty({n, K}, torch::kInt64), torch::zeros({n, K}, torch::kInt64), torch::empty({n}, torch::kInt64)};
+  int64_t* nb = g.neighbors.data_ptr<int64_t>();
+  int64_t* nd = g.distance.data_ptr<int64_t>();
+  int64_t* cnt = g.count.data_ptr<int64_t>();
+  for (int64_t i = 0; i < n; ++i) {
+    int64_t c = 0;
+    for (int64_t j = 0; j < n; ++j)
+      if (D[i * n + j] <= radius) nb[i * K + c] = j, nd[i * K + c] = D[i * n + j], ++c;
+    cnt[i] = c;
+    for (int64_t k = c; k < K; ++k) nb[i * K + k] = i;
+  }
+  return g;
+}
+
 namespace {
 
 // The projected nodes of one batch element, [n, C] with C = heads*d + 2*heads: the heads' features,
@@ -175,6 +199,206 @@ CDAS_VECTOR_CLONES void attention_backward(const NodeRows r, const float* att, c
   for (int64_t j = 0; j < n; ++j) gp[j * C + r.heads * d + r.heads + r.head] = gdst[j];
 }
 
+// The rows of local attention: y = sum_k a[k] h(nb[k]) over c neighbours (forward), and its
+// backward for one row: ga[k] = g . h(nb[k]), gh(nb[k]) += a[k] g. D is the head size, a
+// multiple of 8 held in registers; D = 0: any size (a plain loop of d).
+template <int D>
+__attribute__((always_inline)) inline void local_row_forward(const NodeRows& r, const int64_t* nb, int64_t c,
+                                                             const float* a, float* y) {
+  if constexpr (D == 0) {
+    for (int64_t q = 0; q < r.d; ++q) y[q] = 0;
+    for (int64_t k = 0; k < c; ++k) {
+      const float* hj = r.h(nb[k]);
+      for (int64_t q = 0; q < r.d; ++q) y[q] += a[k] * hj[q];
+    }
+  } else {
+    constexpr int V = D / 8;
+    Float8 acc[V] = {};
+    for (int64_t k = 0; k < c; ++k) {
+      const float* hj = r.h(nb[k]);
+      for (int q = 0; q < V; ++q) acc[q] += a[k] * load8(hj + 8 * q);
+    }
+    for (int q = 0; q < V; ++q) store8(y + 8 * q, acc[q]);
+  }
+}
+
+template <int D>
+__attribute__((always_inline)) inline void local_row_backward(const NodeRows& r, const int64_t* nb, int64_t c,
+                                                              const float* a, const float* g, float* gp, float* ga) {
+  if constexpr (D == 0) {
+    for (int64_t k = 0; k < c; ++k) {
+      const float* hj = r.h(nb[k]);
+      float* ghj = gp + nb[k] * r.C + r.head * r.d;
+      float s = 0;
+      for (int64_t q = 0; q < r.d; ++q) s += g[q] * hj[q], ghj[q] += a[k] * g[q];
+      ga[k] = s;
+    }
+  } else {
+    constexpr int V = D / 8;
+    Float8 gv[V];
+    for (int q = 0; q < V; ++q) gv[q] = load8(g + 8 * q);
+    for (int64_t k = 0; k < c; ++k) {
+      const float* hj = r.h(nb[k]);
+      float* ghj = gp + nb[k] * r.C + r.head * D;
+      Float8 dotv = {};
+      for (int q = 0; q < V; ++q) {
+        dotv += gv[q] * load8(hj + 8 * q);
+        store8(ghj + 8 * q, load8(ghj + 8 * q) + a[k] * gv[q]);
+      }
+      float s = 0;
+      for (int l = 0; l < 8; ++l) s += dotv[l];
+      ga[k] = s;
+    }
+  }
+}
+
+// Local attention of one head over one batch element: row i attends to its cnt[i] neighbours
+// nb[i*K + k] with logits leaky(src_i + dst_j) + bias[i*K + k]. Writes att [n, K] (0 in the
+// masked entries) and the agg rows.
+template <int D>
+__attribute__((always_inline)) inline void local_attention_forward_d(const NodeRows r, const int64_t* nb,
+                                                                     const int64_t* cnt, int64_t K, const float* bias,
+                                                                     float slope, float* att, float* agg,
+                                                                     int64_t out_stride) {
+  for (int64_t i = 0; i < r.n; ++i) {
+    const float si = r.src(i);
+    const int64_t* ni = nb + i * K;
+    const float* bi = bias + i * K;
+    float* a = att + i * K;
+    const int64_t c = cnt[i];
+    float m = -std::numeric_limits<float>::infinity();
+    for (int64_t k = 0; k < c; ++k) {
+      const float u = si + r.dst(ni[k]);
+      a[k] = (u > 0 ? u : slope * u) + bi[k];
+      m = std::max(m, a[k]);
+    }
+    float Z = 0;
+    for (int64_t k = 0; k < c; ++k) Z += a[k] = std::exp(a[k] - m);
+    const float inv = 1.0f / Z;
+    for (int64_t k = 0; k < c; ++k) a[k] *= inv;
+    for (int64_t k = c; k < K; ++k) a[k] = 0;
+    local_row_forward<D>(r, ni, c, a, agg + i * out_stride + r.head * r.d);
+  }
+}
+
+CDAS_VECTOR_CLONES void local_attention_forward(const NodeRows r, const int64_t* nb, const int64_t* cnt, int64_t K,
+                                                const float* bias, float slope, float* att, float* agg,
+                                                int64_t out_stride) {
+  switch (r.d) {
+    case 8: return local_attention_forward_d<8>(r, nb, cnt, K, bias, slope, att, agg, out_stride);
+    case 16: return local_attention_forward_d<16>(r, nb, cnt, K, bias, slope, att, agg, out_stride);
+    case 32: return local_attention_forward_d<32>(r, nb, cnt, K, bias, slope, att, agg, out_stride);
+    default: return local_attention_forward_d<0>(r, nb, cnt, K, bias, slope, att, agg, out_stride);
+  }
+}
+
+// Its backward: gp [n, C] must be zeroed (the neighbours' gradients are scattered into it); gz
+// [n, K] (when not null) the logits' gradient, for the bias.
+template <int D>
+__attribute__((always_inline)) inline void local_attention_backward_d(const NodeRows r, const int64_t* nb,
+                                                                      const int64_t* cnt, int64_t K, const float* att,
+                                                                      const float* go, int64_t out_stride, float slope,
+                                                                      float* gp, float* gz) {
+  const int64_t C = r.C;
+  float* gdst = gp + r.heads * r.d + r.heads + r.head;  // gdst of node j at gdst[j * C]
+  float ga[1024];                                       // K <= 1024 is checked by the caller
+  for (int64_t i = 0; i < r.n; ++i) {
+    const float si = r.src(i);
+    const int64_t* ni = nb + i * K;
+    const float* a = att + i * K;
+    const int64_t c = cnt[i];
+    local_row_backward<D>(r, ni, c, a, go + i * out_stride + r.head * r.d, gp, ga);
+    float dot = 0;
+    for (int64_t k = 0; k < c; ++k) dot += a[k] * ga[k];
+    float gsrc = 0;
+    for (int64_t k = 0; k < c; ++k) {
+      const float z = a[k] * (ga[k] - dot);
+      const float u = si + r.dst(ni[k]) > 0 ? z : slope * z;
+      gsrc += u;
+      gdst[ni[k] * C] += u;
+      if (gz) gz[i * K + k] = z;
+    }
+    if (gz)
+      for (int64_t k = c; k < K; ++k) gz[i * K + k] = 0;
+    gp[i * C + r.heads * r.d + r.head] += gsrc;
+  }
+}
+
+CDAS_VECTOR_CLONES void local_attention_backward(const NodeRows r, const int64_t* nb, const int64_t* cnt, int64_t K,
+                                                 const float* att, const float* go, int64_t out_stride, float slope,
+                                                 float* gp, float* gz) {
+  switch (r.d) {
+    case 8: return local_attention_backward_d<8>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz);
+    case 16: return local_attention_backward_d<16>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz);
+    case 32: return local_attention_backward_d<32>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz);
+    default: return local_attention_backward_d<0>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz);
+  }
+}
+
+// proj [B, n, C], bias [heads, n, K] (gathered at the neighbours) -> agg [B, n, heads*d].
+class LocalAttentionFunction : public torch::autograd::Function<LocalAttentionFunction> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& proj_in,
+                               const torch::Tensor& bias_in, const torch::Tensor& neighbors,
+                               const torch::Tensor& count, int64_t heads, double slope) {
+    const auto proj = proj_in.contiguous();
+    const auto bias = bias_in.contiguous();
+    const int64_t B = proj.size(0), n = proj.size(1), C = proj.size(2), d = (C - 2 * heads) / heads;
+    const int64_t K = neighbors.size(1);
+    auto att = torch::empty({B, heads, n, K}, proj.options());
+    auto agg = torch::empty({B, n, heads * d}, proj.options());
+    const float* P = proj.data_ptr<float>();
+    const float* E = bias.data_ptr<float>();
+    const int64_t* NB = neighbors.data_ptr<int64_t>();
+    const int64_t* CNT = count.data_ptr<int64_t>();
+    float* A = att.data_ptr<float>();
+    float* O = agg.data_ptr<float>();
+    at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
+      for (int64_t bh = begin; bh < end; ++bh) {
+        const int64_t b = bh / heads, hd = bh % heads;
+        local_attention_forward(NodeRows{P + b * n * C, C, n, d, heads, hd}, NB, CNT, K, E + hd * n * K,
+                                static_cast<float>(slope), A + bh * n * K, O + b * n * heads * d, heads * d);
+      }
+    });
+    ctx->save_for_backward({proj, att, neighbors, count});
+    ctx->saved_data["heads"] = heads;
+    ctx->saved_data["slope"] = slope;
+    return agg;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const auto &proj = saved[0], &att = saved[1], &neighbors = saved[2], &count = saved[3];
+    const int64_t heads = ctx->saved_data["heads"].toInt();
+    const float slope = static_cast<float>(ctx->saved_data["slope"].toDouble());
+    const int64_t B = proj.size(0), n = proj.size(1), C = proj.size(2), d = (C - 2 * heads) / heads;
+    const int64_t K = neighbors.size(1);
+    const auto go = grads[0].contiguous();
+    auto gp = torch::zeros_like(proj);
+    torch::Tensor gz;
+    if (ctx->needs_input_grad(1)) gz = torch::empty({B, heads, n, K}, proj.options());
+    const float* P = proj.data_ptr<float>();
+    const float* A = att.data_ptr<float>();
+    const float* G = go.data_ptr<float>();
+    const int64_t* NB = neighbors.data_ptr<int64_t>();
+    const int64_t* CNT = count.data_ptr<int64_t>();
+    float* GP = gp.data_ptr<float>();
+    float* GZ = gz.defined() ? gz.data_ptr<float>() : nullptr;
+    // Each head scatters into its own columns of gp, so (element, head) tasks never write the same float.
+    at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
+      for (int64_t bh = begin; bh < end; ++bh) {
+        const int64_t b = bh / heads, hd = bh % heads;
+        local_attention_backward(NodeRows{P + b * n * C, C, n, d, heads, hd}, NB, CNT, K, A + bh * n * K,
+                                 G + b * n * heads * d, heads * d, slope, GP + b * n * C,
+                                 GZ ? GZ + bh * n * K : nullptr);
+      }
+    });
+    return {gp, gz.defined() ? gz.sum(0) : torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(),
+            torch::Tensor()};
+  }
+};
+
 // proj [B, n, C], bias [heads, n, n] -> agg [B, n, heads*d], with its own backward.
 class GraphAttentionFunction : public torch::autograd::Function<GraphAttentionFunction> {
  public:
@@ -275,6 +499,35 @@ torch::Tensor GraphAttentionImpl::forward(const torch::Tensor& x, const torch::T
   return torch::elu(agg) + skip;
 }
 
+torch::Tensor GraphAttentionImpl::forward(const torch::Tensor& x, const LocalGraph& graph) {
+  const int64_t B = x.size(0), n = x.size(1), Hh = options.heads(), out = options.out(), d = out / Hh;
+  const int64_t K = graph.width();
+  if (graph.neighbors.size(0) != n)
+    throw std::invalid_argument("GraphAttention: a local graph of " + std::to_string(graph.neighbors.size(0)) +
+                                " cells for " + std::to_string(n) + " nodes");
+  if (K > 1024) throw std::invalid_argument("GraphAttention: local attention over more than 1024 neighbours; use the dense form");
+  const auto Wh = proj->weight.view({Hh, d, options.in()});
+  const auto weights = torch::cat({proj->weight, (att_src.unsqueeze(2) * Wh).sum(1), (att_dst.unsqueeze(2) * Wh).sum(1)}, 0);
+  const auto nodes = torch::mm(x.reshape({B * n, options.in()}), weights.t()).view({B, n, out + 2 * Hh});
+  const auto bias = distance_bias.index_select(1, graph.distance.reshape({-1})).view({Hh, n, K});
+  torch::Tensor agg;
+  if (x.is_cpu() && x.scalar_type() == torch::kFloat32 && !reference_path) {
+    agg = LocalAttentionFunction::apply(nodes, bias, graph.neighbors, graph.count, Hh, options.negative_slope());
+  } else {
+    const auto nb = graph.neighbors.to(x.device()).reshape({-1});
+    auto h = nodes.narrow(2, 0, out).view({B, n, Hh, d}).index_select(1, nb).view({B, n, K, Hh, d});
+    auto s_src = nodes.narrow(2, out, Hh).unsqueeze(2);                                           // [B, n, 1, heads]
+    auto s_dst = nodes.narrow(2, out + Hh, Hh).index_select(1, nb).view({B, n, K, Hh});        // [B, n, K, heads]
+    const auto masked = (torch::arange(K, graph.count.options()).unsqueeze(0) >= graph.count.unsqueeze(1))
+                            .to(x.device()).view({1, n, K, 1});
+    auto logits = torch::leaky_relu(s_src + s_dst, options.negative_slope()) + bias.to(x.device()).permute({1, 2, 0}).unsqueeze(0);
+    auto att = torch::softmax(logits.masked_fill(masked, -std::numeric_limits<float>::infinity()), 2);  // [B, n, K, heads]
+    agg = (att.unsqueeze(4) * h).sum(2).reshape({B, n, out});
+  }
+  auto skip = residual ? residual(x) : x;
+  return torch::elu(agg) + skip;
+}
+
 GatScorerImpl::GatScorerImpl(const GatOptions& o) : options(o) { reset(); }
 
 void GatScorerImpl::reset() {
@@ -290,6 +543,8 @@ void GatScorerImpl::reset() {
   distance = register_buffer("distance", manhattan_matrix(options.rows(), options.cols()));
   target_mean = register_buffer("target_mean", torch::zeros({1}));
   target_std = register_buffer("target_std", torch::ones({1}));
+  // Not a buffer: derived from `distance`, so checkpoints of either form hold the same tensors.
+  local = options.radius() > 0 && options.radius() < distances - 1 ? local_graph(distance, options.radius()) : LocalGraph{};
 }
 
 torch::Tensor GatScorerImpl::node_features(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t) {
@@ -308,7 +563,12 @@ torch::Tensor GatScorerImpl::node_features(const torch::Tensor& state, const tor
 torch::Tensor GatScorerImpl::forward_nodes(const torch::Tensor& features, const torch::Tensor& dist) {
   const int64_t B = features.size(0), n = features.size(1);
   auto h = input(features.reshape({B * n, features.size(2)})).view({B, n, options.dim()});
-  for (const auto& layer : *layers) h = layer->as<GraphAttention>()->forward(h, dist);
+  if (is_local()) {
+    const LocalGraph graph = dist.is_same(distance) ? local : local_graph(dist, options.radius());
+    for (const auto& layer : *layers) h = layer->as<GraphAttention>()->forward(h, graph);
+  } else {
+    for (const auto& layer : *layers) h = layer->as<GraphAttention>()->forward(h, dist);
+  }
   auto pooled = torch::cat({h.mean(1), std::get<0>(h.max(1))}, 1);
   return head2(cdas::mish(head1(pooled))).squeeze(1) * target_std + target_mean;
 }

@@ -29,11 +29,15 @@ struct GatConfig {
   int dim = 32;    // node feature size inside the attention layers
   int heads = 4;   // attention heads (dim must be divisible by heads)
   int layers = 2;  // attention layers
+  // Manhattan radius each cell attends within (cost n (2r^2 + 2r + 1) per head instead of n^2);
+  // 0, or at least the grid's largest distance: dense.
+  int radius = 0;
   template <class V>
   void visit(V& v) {
     v.field("dim", dim, int_range(4, 1024));
     v.field("heads", heads, int_range(1, 64));
     v.field("layers", layers, int_range(1, 16));
+    v.field("radius", radius, int_range(0, 2048));
   }
 };
 

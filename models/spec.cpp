@@ -29,6 +29,7 @@ std::string ModelSpec::to_json() const {
   j["unet"] = {{"width", unet.width}, {"multipliers", unet.multipliers}, {"time_dim", unet.time_dim},
                {"state_dim", unet.state_dim}, {"groups", unet.groups}};
   j["gat"] = {{"dim", gat.dim}, {"heads", gat.heads}, {"layers", gat.layers}};
+  if (gat.radius > 0) j["gat"]["radius"] = gat.radius;  // written only when local: dense specs read as before
   return j.dump();
 }
 
@@ -78,6 +79,7 @@ ModelSpec ModelSpec::from_json(const std::string& text) {
   s.gat.dim = spec_int(g.at("dim"), "gat.dim");
   s.gat.heads = spec_int(g.at("heads"), "gat.heads");
   s.gat.layers = spec_int(g.at("layers"), "gat.layers");
+  s.gat.radius = g.contains("radius") ? spec_int(g.at("radius"), "gat.radius") : 0;
   s.check();
   return s;
 }
@@ -121,6 +123,7 @@ void ModelSpec::check() const {
   in("gat.dim", gat.dim, 1, 4096);
   in("gat.heads", gat.heads, 1, 64);
   in("gat.layers", gat.layers, 1, 64);
+  in("gat.radius", gat.radius, 0, 2048);
   if (gat.dim % gat.heads != 0)
     throw std::invalid_argument("spec key 'gat.dim' (" + std::to_string(gat.dim) + "): must be divisible by 'gat.heads' (" +
                                 std::to_string(gat.heads) + ")");
@@ -153,13 +156,22 @@ double ModelSpec::min_parameters() const {
   return p;
 }
 
+double ModelSpec::attended_cells() const {
+  const double n = static_cast<double>(rows) * cols;
+  if (gat.radius <= 0 || gat.radius >= rows + cols - 2) return n;
+  const double r = gat.radius;
+  return std::min(n, 2 * r * r + 2 * r + 1);  // the Manhattan ball of an interior cell
+}
+
 // Measured with /usr/bin/time on 8x8 (N = 1000 -> 2000, 4 steps): D-AS 0.155 MB a plan (this
 // gives 0.17), CD-AS 0.19 MB (this gives 0.30).
 double ModelSpec::floats_per_plan(bool with_gradient) const {
   const double n = static_cast<double>(rows) * cols;
-  if (arch == "gat")
-    return gat.layers * (with_gradient ? 8.0 * n * gat.dim + 2.0 * gat.heads * n * n
-                                       : 4.0 * n * gat.dim + 1.0 * gat.heads * n * n);
+  if (arch == "gat") {
+    const double K = attended_cells();
+    return gat.layers * (with_gradient ? 8.0 * n * gat.dim + 2.0 * gat.heads * n * K
+                                       : 4.0 * n * gat.dim + 1.0 * gat.heads * n * K);
+  }
   const double c0 = static_cast<double>(unet.width) * unet.multipliers.front();
   if (!with_gradient) return 6.0 * c0 * n;
   const bool full = family == "trajectory" || family == "diffuser";  // down, middle and up

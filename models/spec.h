@@ -41,6 +41,8 @@ struct ModelSpec {
   // per residual block, or per graph-attention layer its node features and each head's n x n
   // attention. What the planner's memory budget (limits.max_memory_mb) is checked against.
   double floats_per_plan(bool with_gradient) const;
+  // The cells each graph-attention node attends to: n when dense, at most 2r^2 + 2r + 1 when local.
+  double attended_cells() const;
   bool operator==(const ModelSpec& o) const { return to_json() == o.to_json(); }
 };
 

@@ -98,7 +98,7 @@ double gemm_gflops(int threads, int reps, std::vector<double>* samples) {
 // present, else an untrained model of a shipped checkpoint's sizes (the same grid kind, else
 // 8x8 at sigma 1/16), written as a bundle into `scratch`; `trained` is cleared then.
 std::string bench_model(const std::string& dir, int rows, int cols, double sigma, const std::string& family,
-                        const std::string& scratch, bool& trained) {
+                        const std::string& scratch, bool& trained, int gat_radius = -1) {
   const std::string grid = std::to_string(rows) + "x" + std::to_string(cols);
   auto path = [&](const std::string& g, double sg) {
     return (fs::path(dir) / fmt::format("{}_sigma{}_{}", g, sg, family)).string();
@@ -112,6 +112,7 @@ std::string bench_model(const std::string& dir, int rows, int cols, double sigma
     spec.rows = rows;
     spec.cols = cols;
     if (spec.family == "iql") spec.actions = ActionTable(Grid{rows, cols}, spec.fov_depth).size();
+    if (spec.arch == "gat" && gat_radius >= 0) spec.gat.radius = gat_radius;
     torch::manual_seed(0);
     const std::string out = (fs::path(scratch) / (grid + "_" + family)).string();
     write_bundle(out, make_model(spec), BundleSource{"untrained, sizes of " + tmpl, 0, "{}"});
@@ -127,11 +128,12 @@ struct PlannerPaths {
   bool trained = true;
 };
 
-PlannerPaths planner_paths(const std::string& dir, int rows, int cols, double sigma, const std::string& scratch) {
+PlannerPaths planner_paths(const std::string& dir, int rows, int cols, double sigma, const std::string& scratch,
+                           int gat_radius) {
   PlannerPaths p;
   p.trajectory = bench_model(dir, rows, cols, sigma, "trajectory", scratch, p.trained);
-  p.value = bench_model(dir, rows, cols, sigma, "return", scratch, p.trained);
-  p.distance = bench_model(dir, rows, cols, sigma, "distance", scratch, p.trained);
+  p.value = bench_model(dir, rows, cols, sigma, "return", scratch, p.trained, gat_radius);
+  p.distance = bench_model(dir, rows, cols, sigma, "distance", scratch, p.trained, gat_radius);
   return p;
 }
 
@@ -280,7 +282,7 @@ InstanceSetup configure(const BenchInstance& in, BenchWorld& world, const BenchO
   Config& pc = u.config;
   switch (in.kind) {
     case BenchKind::kPlanner: {
-      if (!world.planner) world.planner = planner_paths(o.checkpoints, in.rows, in.cols, pc.sensing.sigma, scratch);
+      if (!world.planner) world.planner = planner_paths(o.checkpoints, in.rows, in.cols, pc.sensing.sigma, scratch, o.gat_radius);
       pc.planner.trajectory = world.planner->trajectory;
       pc.planner.return_model = world.planner->value;
       pc.planner.distance = world.planner->distance;

@@ -27,6 +27,9 @@ struct BenchOptions {
   // Trained models are taken from <checkpoints>/<grid>_sigma<sigma>_{trajectory,return,distance};
   // grids without them get untrained models of the shipped sizes (timing only, marked so).
   std::string checkpoints = "checkpoints";
+  // The attention radius of the untrained GAT models (return, distance) of grids without trained
+  // ones: -1 keeps the shipped model's (dense), R > 0 attends within Manhattan distance R.
+  int gat_radius = -1;
 };
 
 BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const BenchOptions& options);

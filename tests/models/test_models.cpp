@@ -150,6 +150,97 @@ TEST(Models, FusedGraphAttentionEqualsTheReferenceOperations) {
   }
 }
 
+// Each cell's neighbourhood is the Manhattan ball: 2r^2 + 2r + 1 cells away from the border, its
+// own index first among the cells at distance 0, and the masked tail repeats the cell.
+TEST(Models, LocalGraphHoldsTheManhattanBallOfEveryCell) {
+  const int rows = 7, cols = 9, r = 2;
+  const auto g = local_graph(manhattan_matrix(rows, cols), r);
+  ASSERT_EQ(g.width(), 2 * r * r + 2 * r + 1);
+  for (int i = 0; i < rows * cols; ++i) {
+    const int ri = i / cols, ci = i % cols;
+    int expected = 0;
+    for (int j = 0; j < rows * cols; ++j) expected += std::abs(j / cols - ri) + std::abs(j % cols - ci) <= r;
+    ASSERT_EQ(g.count[i].item<int64_t>(), expected) << "cell " << i;
+    for (int k = 0; k < g.width(); ++k) {
+      const int64_t j = g.neighbors[i][k].item<int64_t>();
+      if (k < expected) {
+        EXPECT_EQ(g.distance[i][k].item<int64_t>(), std::abs(j / cols - ri) + std::abs(j % cols - ci));
+        EXPECT_LE(g.distance[i][k].item<int64_t>(), r);
+      } else {
+        EXPECT_EQ(j, i);
+      }
+    }
+  }
+}
+
+// The local kernel and its backward against the ATen gather-and-softmax, values and the gradients
+// of the input and of every parameter (the distance bias included); and the local form with a
+// radius that covers the grid against the dense layer.
+TEST(Models, FusedLocalAttentionEqualsTheReferenceOperations) {
+  torch::manual_seed(4);
+  for (auto [rows, cols, out, heads, radius] : {std::tuple{8, 8, 32, 2, 2}, std::tuple{6, 5, 32, 4, 3},
+                                                std::tuple{4, 4, 32, 1, 1}, std::tuple{3, 5, 12, 2, 2}}) {
+    GraphAttention layer(GraphAttentionOptions(out, out, heads, rows + cols - 1));
+    const auto dist = manhattan_matrix(rows, cols);
+    const auto graph = local_graph(dist, radius);
+    for (double scale : {1.0, 30.0}) {
+      auto x = (scale * torch::randn({5, rows * cols, out})).requires_grad_(true);
+      const auto w = torch::randn({5, rows * cols, out});
+      std::vector<torch::Tensor> grads[2], outs;
+      for (bool reference : {false, true}) {
+        layer->reference_path = reference;
+        layer->zero_grad();
+        auto y = layer->forward(x, graph);
+        outs.push_back(y.detach());
+        auto gx = torch::autograd::grad({(y * w).sum()}, {x}, {}, /*retain_graph=*/true)[0];
+        (y * w).sum().backward();
+        grads[reference].push_back(gx);
+        for (const auto& p : layer->parameters()) grads[reference].push_back(p.grad().clone());
+      }
+      const std::string where = std::to_string(rows) + "x" + std::to_string(cols) + " heads " + std::to_string(heads) +
+                                " radius " + std::to_string(radius) + " scale " + std::to_string(scale);
+      EXPECT_TRUE(outs[0].isfinite().all().item<bool>()) << where;
+      EXPECT_TRUE(torch::allclose(outs[0], outs[1], 1e-4, 1e-4 * scale)) << where;
+      for (size_t i = 0; i < grads[0].size(); ++i)
+        EXPECT_TRUE(torch::allclose(grads[0][i], grads[1][i], 1e-3, 1e-3 * scale))
+            << where << " gradient " << i << ": max difference "
+            << (grads[0][i] - grads[1][i]).abs().max().item<float>();
+    }
+    // A radius that reaches every cell is the dense layer.
+    layer->reference_path = false;
+    const auto x = torch::randn({3, rows * cols, out});
+    const auto dense = layer->forward(x, dist);
+    const auto full = layer->forward(x, local_graph(dist, rows + cols));
+    EXPECT_TRUE(torch::allclose(dense, full, 1e-5, 1e-5)) << rows << "x" << cols;
+    // A smaller radius changes the function (the far cells no longer contribute).
+    EXPECT_FALSE(torch::allclose(dense, layer->forward(x, graph), 1e-4, 1e-4)) << rows << "x" << cols;
+  }
+}
+
+// A local GAT scorer stays equivariant under a permutation of the cells with its distances, and
+// its spec round-trips through JSON with the radius (a dense spec's JSON has no radius key).
+TEST(Models, LocalGatIsPermutationEquivariantAndItsSpecRoundTrips) {
+  torch::manual_seed(5);
+  ModelSpec spec = small_spec("return", "gat", 5, 5, 4);
+  EXPECT_EQ(spec.to_json().find("radius"), std::string::npos);
+  spec.gat.radius = 2;
+  EXPECT_EQ(ModelSpec::from_json(spec.to_json()), spec);
+  EXPECT_DOUBLE_EQ(spec.attended_cells(), 13.0);
+  PlanModel m = make_model(spec);
+  auto* gat = dynamic_cast<GatScorerImpl*>(m.module.get());
+  ASSERT_NE(gat, nullptr);
+  ASSERT_TRUE(gat->is_local());
+  auto features = gat->node_features(torch::rand({2, 2, 5, 5}), torch::randn({2, 4, 5, 5}), torch::zeros({2}));
+  auto perm = torch::randperm(25, torch::kInt64);
+  auto dist = gat->distance.index_select(0, perm).index_select(1, perm);
+  auto a = gat->forward_nodes(features, gat->distance);
+  auto b = gat->forward_nodes(features.index_select(1, perm), dist);
+  EXPECT_TRUE(torch::allclose(a, b, 1e-5, 1e-5)) << a << b;
+  spec.gat.radius = 8;  // the largest distance of 5x5: dense
+  PlanModel dense = make_model(spec);
+  EXPECT_FALSE(dynamic_cast<GatScorerImpl*>(dense.module.get())->is_local());
+}
+
 TEST(Models, FusedGroupNormMishEqualsTheReferenceOperations) {
   torch::manual_seed(4);
   // 1x16 and 8x8 reach the fixed-size loops (16, 8 and 64 values per channel), 6x6 the generic one
