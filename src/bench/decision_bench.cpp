@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "core/files.h"
+#include "core/limits.h"
 
 #include <dlfcn.h>
 #include <fmt/format.h>
@@ -74,6 +75,7 @@ nlohmann::ordered_json make_row(const std::string& test, const std::string& poli
   r["ms_std"] = nullptr;
   r["GFLOP/s"] = nullptr;
   r["% GEMM peak"] = nullptr;
+  r["peak MB"] = nullptr;
   r["paper (s)"] = nullptr;
   r["speed-up"] = nullptr;
   return r;
@@ -358,6 +360,7 @@ std::vector<nlohmann::ordered_json> planner_split(const DiffusionPlannerPolicy& 
 // Times one instance: its row, then (for the planner) the rows of its parts.
 std::vector<nlohmann::ordered_json> time_instance(const BenchInstance& in, BenchWorld& world, const PolicyRegistry& registry,
                                                   const BenchOptions& o, const std::string& scratch, double peak) {
+  reset_peak_memory();  // the row's peak covers its policy's set-up (models loaded) and its decisions
   InstanceSetup u = configure(in, world, o, scratch);
   auto policy = registry.create(in.policy, PolicyContext{u.config, world.actions});  // the planner's sets one LibTorch thread
   const auto* planner = dynamic_cast<const DiffusionPlannerPolicy*>(policy.get());
@@ -383,6 +386,7 @@ std::vector<nlohmann::ordered_json> time_instance(const BenchInstance& in, Bench
   row["reps"] = st.count;
   row["ms_mean"] = st.mean * 1e3;
   row["ms_std"] = st.stddev * 1e3;
+  if (const double mb = peak_memory_mb(); mb > 0) row["peak MB"] = mb;
   std::vector<nlohmann::ordered_json> parts;
   if (planner) parts = planner_split(*planner, in, u, before, all_s, decisions, st.mean, peak, row);
   const auto paper = paper_setting(in.rows, in.cols);

@@ -18,4 +18,9 @@ std::int64_t max_memory_mb();
 // `bytes` exceeds the budget. `hint` says which setting makes it smaller.
 void check_memory(double bytes, const std::string& what, const std::string& hint = "");
 
+// The process's peak resident memory (Linux VmHWM) in MB since the last reset_peak_memory(), or
+// since the start when the kernel refuses the reset; -1 where /proc is not there.
+void reset_peak_memory();
+double peak_memory_mb();
+
 }  // namespace cdas
