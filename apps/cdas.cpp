@@ -169,10 +169,14 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
 
 int run_select(const std::string& in, const std::string& out, const cdas::EpisodeSelection& selection) {
   const auto s = cdas::select_episodes(in, out, selection);
-  spdlog::info("select: kept {} of {} episodes ({:.1f}%) of {} that recovered within {} measurements{}; wrote {}", s.kept,
-               s.episodes, 100.0 * static_cast<double>(s.kept) / static_cast<double>(s.episodes), in, s.recovered_within,
-               selection.median_of.empty() ? "" : fmt::format(" (median of {}: {})", selection.median_of, s.reference_median),
-               out);
+  const std::string rule =
+      !selection.paired_with.empty()
+          ? "recovered no later than the same scenario in " + selection.paired_with
+          : fmt::format("recovered within {} measurements{}", s.recovered_within,
+                        selection.median_of.empty() ? "" : fmt::format(" (median of {}: {})", selection.median_of, s.reference_median));
+  spdlog::info("select: kept {} of {} episodes ({:.1f}%) of {} that {}{}; wrote {}", s.kept, s.episodes,
+               100.0 * static_cast<double>(s.kept) / static_cast<double>(s.episodes), in, rule,
+               s.appended ? fmt::format(", then the {} episodes of {}", s.appended, selection.append) : std::string(), out);
   return 0;
 }
 
@@ -334,7 +338,7 @@ Command add_merge(CLI::App& app) {
 
 Command add_select(CLI::App& app) {
   struct Options {
-    std::string in, out, median_of;
+    std::string in, out, median_of, paired_with, append;
     int recovered_within = 0;
     bool overwrite = false;
   };
@@ -344,12 +348,22 @@ Command add_select(CLI::App& app) {
   cmd->add_option("-o,--out", o->out, "output episode file")->required();
   auto* within = cmd->add_option("--recovered-within", o->recovered_within, "keep episodes recovered within N measurements")
                      ->check(CLI::Range(1, 100000000));
-  cmd->add_option("--median-of", o->median_of, "the bound: the median first recovery of this episode file (e.g. EIG's)")
+  auto* median = cmd->add_option("--median-of", o->median_of,
+                                  "the bound: the median first recovery of this episode file (e.g. EIG's)")
+                     ->check(CLI::ExistingFile)
+                     ->excludes(within);
+  cmd->add_option("--paired-with", o->paired_with,
+                  "keep an episode that recovered no later than the same scenario's episode of this file "
+                  "(another policy's, generated with the same seed)")
       ->check(CLI::ExistingFile)
-      ->excludes(within);
+      ->excludes(within)
+      ->excludes(median);
+  cmd->add_option("--append", o->append, "write every episode of this file after the kept ones (e.g. the teacher's data)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--overwrite", o->overwrite, "replace an existing output file");
   return {cmd, [o] {
-            return run_select(o->in, o->out, cdas::EpisodeSelection{o->recovered_within, o->median_of, o->overwrite});
+            return run_select(o->in, o->out,
+                              cdas::EpisodeSelection{o->recovered_within, o->median_of, o->overwrite, o->paired_with, o->append});
           }};
 }
 

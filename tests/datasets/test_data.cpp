@@ -13,18 +13,14 @@
 #include "datasets/h5.h"
 #include "datasets/labels.h"
 #include "policies/builtin.h"
+#include "temp_dir.h"
 
 using namespace cdas;
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("cdas_data_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using test_util::temp_dir;
 
 Config tiny(int episodes, int threads = 1) {
   Config c = parse_config("grid: {rows: 4, cols: 4}\nsensing: {sigma: 0.2}\n", "t");

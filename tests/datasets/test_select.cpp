@@ -13,23 +13,20 @@
 #include "datasets/select.h"
 #include "policies/builtin.h"
 #include "cli.h"
+#include "temp_dir.h"
 
 using namespace cdas;
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("cdas_select_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using test_util::temp_dir;
 
 // 60 episodes of random search on 4x4 at low noise: first recoveries spread over the 12 steps.
 std::string generate(const fs::path& dir, const std::string& name, const std::string& policy,
-                     const std::string& setting = "grid: {rows: 4, cols: 4}") {
+                     const std::string& setting = "grid: {rows: 4, cols: 4}", std::int64_t seed = 0) {
   Config c = parse_config(setting + "\nsensing: {sigma: 0.0625}\n", "t");
+  c.seed = seed;
   c.data.episodes = 60;
   c.data.steps = 12;
   c.data.label_samples = 8;
@@ -132,6 +129,71 @@ TEST(Select, RefusesItsOwnInputNothingKeptAndNoBound) {
   expect_refused((dir / "none.h5").string(), EpisodeSelection{least - 1, ""}, "nothing to write");
   EXPECT_FALSE(fs::exists(dir / "none.h5"));
   EXPECT_EQ(fs::file_size(in), size);
+  fs::remove_all(dir);
+}
+
+// Paired: the same seed gives every policy the same scenarios (targets), so an episode is kept
+// when it recovered no later than the reference policy did on its own scenario.
+TEST(Select, PairedKeepsTheEpisodesNoLaterThanTheSameScenarioOfTheReference) {
+  const fs::path dir = temp_dir("paired");
+  const std::string in = generate(dir, "r.h5", "random"), ref = generate(dir, "eig.h5", "eig");
+  const auto f = EpisodeFile::open(in), g = EpisodeFile::open(ref);
+  std::vector<std::int64_t> want;
+  for (std::int64_t e = 0; e < f.episodes(); ++e) {
+    ASSERT_EQ(f.episode(e).targets, g.episode(e).targets) << "episode " << e << ": another scenario";
+    const int t = first_recovery(f, e);
+    if (t <= f.shape().steps && t <= first_recovery(g, e)) want.push_back(e);
+  }
+  EpisodeSelection sel;
+  sel.paired_with = ref;
+  const SelectSummary s = select_episodes(in, (dir / "kept.h5").string(), sel);
+  ASSERT_EQ(s.kept, static_cast<std::int64_t>(want.size()));
+  EXPECT_GT(s.kept, 0);
+  EXPECT_LT(s.kept, f.episodes());
+  const auto kept = EpisodeFile::open((dir / "kept.h5").string());
+  for (size_t k = 0; k < want.size(); ++k) EXPECT_EQ(kept.episode(static_cast<std::int64_t>(k)).action, f.episode(want[k]).action);
+  EXPECT_NE(kept.info().selection.find("no later than the same scenario"), std::string::npos) << kept.info().selection;
+  // Another seed's episodes are other scenarios: refused, naming both seeds.
+  const std::string other = generate(dir, "eig7.h5", "eig", "grid: {rows: 4, cols: 4}", 7);
+  sel.paired_with = other;
+  try {
+    select_episodes(in, (dir / "none.h5").string(), sel);
+    FAIL() << "paired with another seed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("has seed 7"), std::string::npos) << e.what();
+  }
+  // Two rules at once are refused.
+  sel.recovered_within = 3;
+  EXPECT_THROW(select_episodes(in, (dir / "none.h5").string(), sel), InputError);
+  EXPECT_FALSE(fs::exists(dir / "none.h5"));
+  fs::remove_all(dir);
+}
+
+// The kept episodes, then every episode of the appended file in its order; another setting is refused.
+TEST(Select, AppendWritesTheOtherFilesEpisodesAfterTheKeptOnes) {
+  const fs::path dir = temp_dir("append");
+  const std::string in = generate(dir, "r.h5", "random"), teacher = generate(dir, "eig.h5", "eig");
+  EpisodeSelection sel{6, ""};
+  sel.append = teacher;
+  const SelectSummary s = select_episodes(in, (dir / "mix.h5").string(), sel);
+  const auto mix = EpisodeFile::open((dir / "mix.h5").string()), t = EpisodeFile::open(teacher);
+  ASSERT_EQ(s.appended, t.episodes());
+  ASSERT_EQ(mix.episodes(), s.kept + t.episodes());
+  for (std::int64_t e = 0; e < t.episodes(); ++e) {
+    EXPECT_EQ(mix.episode(s.kept + e).action, t.episode(e).action) << e;
+    EXPECT_EQ(mix.episode(s.kept + e).reward, t.episode(e).reward) << e;
+  }
+  EXPECT_EQ(mix.info().episodes_total, mix.episodes());
+  EXPECT_NE(mix.info().selection.find("then all " + std::to_string(t.episodes()) + " episodes of"), std::string::npos);
+  const std::string big = generate(dir, "big.h5", "eig", "grid: {rows: 8, cols: 8}");
+  sel.append = big;
+  try {
+    select_episodes(in, (dir / "none.h5").string(), sel);
+    FAIL() << "appended another grid";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("another setting"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "none.h5"));
   fs::remove_all(dir);
 }
 

@@ -14,18 +14,12 @@
 #include "core/files.h"
 #include "eval/evaluate.h"
 #include "policies/builtin.h"
+#include "temp_dir.h"
 
 using namespace cdas;
 namespace fs = std::filesystem;
 
-namespace {
-fs::path temp_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("cdas_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-}  // namespace
+using test_util::temp_dir;
 
 TEST(Evaluate, SameResultsForAnyThreadCount) {
   PolicyRegistry r;
