@@ -1,5 +1,5 @@
 seed: 1
-threads: 0
+threads: 1
 device: "cpu"
 grid:
   rows: 1
@@ -56,6 +56,7 @@ model:
     dim: 32
     heads: 4
     layers: 2
+    radius: 0
 diffusion:
   steps: 64
   schedule: "cosine"
@@ -63,7 +64,7 @@ diffusion:
   prediction: "x0"
 train:
   model: "diffuser_value"
-  data: "datasets/8x8_sigma0.2.h5"
+  data: "datasets/8x8_sigma0.2_20k.h5"
   out: "checkpoints/8x8_sigma0.2_diffuser_value"
   steps: 2000
   batch: 128
@@ -81,6 +82,8 @@ train:
   val_windows: 2048
   checkpoint_every: 500
   noise_return: false
+  init: ""
+  dist_timeout_s: 300.0
 planner:
   trajectory: "checkpoints/1x16_sigma0.0625_trajectory"
   return: "checkpoints/1x16_sigma0.0625_return"
@@ -120,3 +123,7 @@ eval:
   policies: [eig, ts, random]
   out_dir: "runs/eval"
   plots: true
+  stop_at_recovery: false
+  reference: "eig"
+limits:
+  max_memory_mb: 8192

@@ -1,5 +1,5 @@
 seed: 1
-threads: 0
+threads: 1
 device: "cpu"
 grid:
   rows: 1
@@ -63,7 +63,7 @@ diffusion:
   prediction: "x0"
 train:
   model: "iql"
-  data: "datasets/8x8_sigma0.2.h5"
+  data: "datasets/8x8_sigma0.2_20k.h5"
   out: "checkpoints/8x8_sigma0.2_iql"
   steps: 10000
   batch: 256
@@ -81,6 +81,8 @@ train:
   val_windows: 4096
   checkpoint_every: 2500
   noise_return: false
+  init: ""
+  dist_timeout_s: 300.0
 planner:
   trajectory: "checkpoints/1x16_sigma0.0625_trajectory"
   return: "checkpoints/1x16_sigma0.0625_return"
@@ -120,3 +122,7 @@ eval:
   policies: [eig, ts, random]
   out_dir: "runs/eval"
   plots: true
+  stop_at_recovery: false
+  reference: "eig"
+limits:
+  max_memory_mb: 8192

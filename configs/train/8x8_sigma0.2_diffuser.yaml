@@ -1,9 +1,9 @@
-# Shipped checkpoint checkpoints/8x8_sigma0.2_diffuser (Diffuser: joint state-action plans) trained on configs/data/8x8_sigma0.2.yaml.
-# Reproduce: cdas generate --config configs/data/8x8_sigma0.2.yaml && cdas train --config configs/train/8x8_sigma0.2_diffuser.yaml
+# Shipped checkpoint checkpoints/8x8_sigma0.2_diffuser (Diffuser: joint state-action plans) trained on configs/data/8x8_sigma0.2_20k.yaml.
+# Reproduce: cdas generate --config configs/data/8x8_sigma0.2_20k.yaml && cdas train --config configs/train/8x8_sigma0.2_diffuser.yaml
 # Frames of (mean, variance, action) over H = 10, x0 prediction, the belief inpainted into frame 0;
 # the U-Net and schedule of rho (width 16, cosine, 64 steps) so that the two differ only in the states.
 seed: 1
-threads: 0
+threads: 1
 device: cpu
 windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
 diffusion: {steps: 64, schedule: cosine, clip: true}
@@ -11,9 +11,9 @@ model:
   unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
 train:
   model: diffuser
-  data: datasets/8x8_sigma0.2.h5
+  data: datasets/8x8_sigma0.2_20k.h5
   out: checkpoints/8x8_sigma0.2_diffuser
-  steps: 3000
+  steps: 8000
   batch: 128
   lr: 1.0e-3
   weight_decay: 1.0e-4

@@ -1,9 +1,9 @@
-# Shipped checkpoint checkpoints/8x8_sigma0.2_diffuser_value (Diffuser's value model on noised joint plans) trained on configs/data/8x8_sigma0.2.yaml.
-# Reproduce: cdas generate --config configs/data/8x8_sigma0.2.yaml && cdas train --config configs/train/8x8_sigma0.2_diffuser_value.yaml
+# Shipped checkpoint checkpoints/8x8_sigma0.2_diffuser_value (Diffuser's value model on noised joint plans) trained on configs/data/8x8_sigma0.2_20k.yaml.
+# Reproduce: cdas generate --config configs/data/8x8_sigma0.2_20k.yaml && cdas train --config configs/train/8x8_sigma0.2_diffuser_value.yaml
 # The U-Net encoder (UNetReturn) over joint frames, trained on noised plans at their step as
 # Diffuser's ValueDiffusion does; target R_t = sum_h gamma^h r_{t+h} over the window (H = 10).
 seed: 1
-threads: 0
+threads: 1
 device: cpu
 windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
 diffusion: {steps: 64, schedule: cosine, clip: true}
@@ -11,7 +11,7 @@ model:
   unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
 train:
   model: diffuser_value
-  data: datasets/8x8_sigma0.2.h5
+  data: datasets/8x8_sigma0.2_20k.h5
   out: checkpoints/8x8_sigma0.2_diffuser_value
   steps: 2000
   batch: 128

@@ -1,10 +1,10 @@
-# Shipped checkpoint checkpoints/8x8_sigma0.2_diffusion_policy (Diffusion Policy: plan denoiser, noise prediction) trained on configs/data/8x8_sigma0.2.yaml.
-# Reproduce: cdas generate --config configs/data/8x8_sigma0.2.yaml && cdas train --config configs/train/8x8_sigma0.2_diffusion_policy.yaml
+# Shipped checkpoint checkpoints/8x8_sigma0.2_diffusion_policy (Diffusion Policy: plan denoiser, noise prediction) trained on configs/data/8x8_sigma0.2_20k.yaml.
+# Reproduce: cdas generate --config configs/data/8x8_sigma0.2_20k.yaml && cdas train --config configs/train/8x8_sigma0.2_diffusion_policy.yaml
 # Chi et al.'s recipe: 100-step DDPM with the squared-cosine schedule, epsilon prediction, clipped
 # x0, AdamW 1e-4 (betas 0.95, 0.999, weight decay 1e-6), 500 warm-up steps then cosine, EMA with
 # power 0.75 (at most 0.9999), no gradient clipping; the U-Net of rho (width 16), H = 10.
 seed: 1
-threads: 0
+threads: 1
 device: cpu
 windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
 diffusion: {steps: 100, schedule: cosine, clip: true, prediction: epsilon}
@@ -12,9 +12,9 @@ model:
   unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
 train:
   model: trajectory
-  data: datasets/8x8_sigma0.2.h5
+  data: datasets/8x8_sigma0.2_20k.h5
   out: checkpoints/8x8_sigma0.2_diffusion_policy
-  steps: 6000
+  steps: 8000
   batch: 128
   lr: 1.0e-4
   weight_decay: 1.0e-6
