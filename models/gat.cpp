@@ -259,7 +259,8 @@ template <int D>
 __attribute__((always_inline)) inline void local_attention_forward_d(const NodeRows r, const int64_t* nb,
                                                                      const int64_t* cnt, int64_t K, const float* bias,
                                                                      float slope, float* att, float* agg,
-                                                                     int64_t out_stride) {
+                                                                     int64_t out_stride, float* dst) {
+  for (int64_t j = 0; j < r.n; ++j) dst[j] = r.dst(j);  // contiguous: the gathers below stay in L1
   for (int64_t i = 0; i < r.n; ++i) {
     const float si = r.src(i);
     const int64_t* ni = nb + i * K;
@@ -268,7 +269,7 @@ __attribute__((always_inline)) inline void local_attention_forward_d(const NodeR
     const int64_t c = cnt[i];
     float m = -std::numeric_limits<float>::infinity();
     for (int64_t k = 0; k < c; ++k) {
-      const float u = si + r.dst(ni[k]);
+      const float u = si + dst[ni[k]];
       a[k] = (u > 0 ? u : slope * u) + bi[k];
       m = std::max(m, a[k]);
     }
@@ -281,14 +282,15 @@ __attribute__((always_inline)) inline void local_attention_forward_d(const NodeR
   }
 }
 
+// scratch: n floats.
 CDAS_VECTOR_CLONES void local_attention_forward(const NodeRows r, const int64_t* nb, const int64_t* cnt, int64_t K,
                                                 const float* bias, float slope, float* att, float* agg,
-                                                int64_t out_stride) {
+                                                int64_t out_stride, float* scratch) {
   switch (r.d) {
-    case 8: return local_attention_forward_d<8>(r, nb, cnt, K, bias, slope, att, agg, out_stride);
-    case 16: return local_attention_forward_d<16>(r, nb, cnt, K, bias, slope, att, agg, out_stride);
-    case 32: return local_attention_forward_d<32>(r, nb, cnt, K, bias, slope, att, agg, out_stride);
-    default: return local_attention_forward_d<0>(r, nb, cnt, K, bias, slope, att, agg, out_stride);
+    case 8: return local_attention_forward_d<8>(r, nb, cnt, K, bias, slope, att, agg, out_stride, scratch);
+    case 16: return local_attention_forward_d<16>(r, nb, cnt, K, bias, slope, att, agg, out_stride, scratch);
+    case 32: return local_attention_forward_d<32>(r, nb, cnt, K, bias, slope, att, agg, out_stride, scratch);
+    default: return local_attention_forward_d<0>(r, nb, cnt, K, bias, slope, att, agg, out_stride, scratch);
   }
 }
 
@@ -298,10 +300,12 @@ template <int D>
 __attribute__((always_inline)) inline void local_attention_backward_d(const NodeRows r, const int64_t* nb,
                                                                       const int64_t* cnt, int64_t K, const float* att,
                                                                       const float* go, int64_t out_stride, float slope,
-                                                                      float* gp, float* gz) {
+                                                                      float* gp, float* gz, float* scratch) {
   const int64_t C = r.C;
-  float* gdst = gp + r.heads * r.d + r.heads + r.head;  // gdst of node j at gdst[j * C]
-  float ga[1024];                                       // K <= 1024 is checked by the caller
+  float* dst = scratch;       // the destination scores, contiguous
+  float* gdst = scratch + r.n;  // their gradients, added to gp at the end
+  for (int64_t j = 0; j < r.n; ++j) dst[j] = r.dst(j), gdst[j] = 0;
+  float ga[1024];  // K <= 1024 is checked by the caller
   for (int64_t i = 0; i < r.n; ++i) {
     const float si = r.src(i);
     const int64_t* ni = nb + i * K;
@@ -313,25 +317,27 @@ __attribute__((always_inline)) inline void local_attention_backward_d(const Node
     float gsrc = 0;
     for (int64_t k = 0; k < c; ++k) {
       const float z = a[k] * (ga[k] - dot);
-      const float u = si + r.dst(ni[k]) > 0 ? z : slope * z;
+      const float u = si + dst[ni[k]] > 0 ? z : slope * z;
       gsrc += u;
-      gdst[ni[k] * C] += u;
+      gdst[ni[k]] += u;
       if (gz) gz[i * K + k] = z;
     }
     if (gz)
       for (int64_t k = c; k < K; ++k) gz[i * K + k] = 0;
     gp[i * C + r.heads * r.d + r.head] += gsrc;
   }
+  for (int64_t j = 0; j < r.n; ++j) gp[j * C + r.heads * r.d + r.heads + r.head] += gdst[j];
 }
 
+// scratch: 2n floats.
 CDAS_VECTOR_CLONES void local_attention_backward(const NodeRows r, const int64_t* nb, const int64_t* cnt, int64_t K,
                                                  const float* att, const float* go, int64_t out_stride, float slope,
-                                                 float* gp, float* gz) {
+                                                 float* gp, float* gz, float* scratch) {
   switch (r.d) {
-    case 8: return local_attention_backward_d<8>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz);
-    case 16: return local_attention_backward_d<16>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz);
-    case 32: return local_attention_backward_d<32>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz);
-    default: return local_attention_backward_d<0>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz);
+    case 8: return local_attention_backward_d<8>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz, scratch);
+    case 16: return local_attention_backward_d<16>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz, scratch);
+    case 32: return local_attention_backward_d<32>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz, scratch);
+    default: return local_attention_backward_d<0>(r, nb, cnt, K, att, go, out_stride, slope, gp, gz, scratch);
   }
 }
 
@@ -354,10 +360,12 @@ class LocalAttentionFunction : public torch::autograd::Function<LocalAttentionFu
     float* A = att.data_ptr<float>();
     float* O = agg.data_ptr<float>();
     at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
+      std::vector<float> scratch(static_cast<size_t>(n));
       for (int64_t bh = begin; bh < end; ++bh) {
         const int64_t b = bh / heads, hd = bh % heads;
         local_attention_forward(NodeRows{P + b * n * C, C, n, d, heads, hd}, NB, CNT, K, E + hd * n * K,
-                                static_cast<float>(slope), A + bh * n * K, O + b * n * heads * d, heads * d);
+                                static_cast<float>(slope), A + bh * n * K, O + b * n * heads * d, heads * d,
+                                scratch.data());
       }
     });
     ctx->save_for_backward({proj, att, neighbors, count});
@@ -387,11 +395,12 @@ class LocalAttentionFunction : public torch::autograd::Function<LocalAttentionFu
     float* GZ = gz.defined() ? gz.data_ptr<float>() : nullptr;
     // Each head scatters into its own columns of gp, so (element, head) tasks never write the same float.
     at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
+      std::vector<float> scratch(static_cast<size_t>(2 * n));
       for (int64_t bh = begin; bh < end; ++bh) {
         const int64_t b = bh / heads, hd = bh % heads;
         local_attention_backward(NodeRows{P + b * n * C, C, n, d, heads, hd}, NB, CNT, K, A + bh * n * K,
                                  G + b * n * heads * d, heads * d, slope, GP + b * n * C,
-                                 GZ ? GZ + bh * n * K : nullptr);
+                                 GZ ? GZ + bh * n * K : nullptr, scratch.data());
       }
     });
     return {gp, gz.defined() ? gz.sum(0) : torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(),
