@@ -13,7 +13,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   return: checkpoints/16x16_J3k4_sigma0.0625_return
   distance: checkpoints/16x16_J3k4_sigma0.0625_distance
   samples: 100
-  steps: 32
+  steps: 8  # 32 steps would take about 40 min per planner for 50 trials here; few-step study: docs/bigger_areas.md
   alpha: 3.0  # the 8x8 J = 3, k = 4 choice (tuning trials, seed 1); not re-tuned on 16x16
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
