@@ -468,6 +468,18 @@ class GraphAttentionFunction : public torch::autograd::Function<GraphAttentionFu
 
 }  // namespace
 
+namespace {
+// The node projection and both attention scores in one product over all B*n nodes: the score
+// a_h . (W_h x) is the row a_h^T W_h of an extended weight. x [B, n, in] -> [B, n, out + 2 heads].
+torch::Tensor project_nodes(const GraphAttentionImpl& m, const torch::Tensor& x) {
+  const int64_t B = x.size(0), n = x.size(1), Hh = m.options.heads(), out = m.options.out(), in = m.options.in();
+  const auto Wh = m.proj->weight.view({Hh, out / Hh, in});
+  const auto weights =
+      torch::cat({m.proj->weight, (m.att_src.unsqueeze(2) * Wh).sum(1), (m.att_dst.unsqueeze(2) * Wh).sum(1)}, 0);
+  return torch::mm(x.reshape({B * n, in}), weights.t()).view({B, n, out + 2 * Hh});
+}
+}  // namespace
+
 GraphAttentionImpl::GraphAttentionImpl(const GraphAttentionOptions& o) : options(o) { reset(); }
 
 void GraphAttentionImpl::reset() {
@@ -487,11 +499,7 @@ void GraphAttentionImpl::reset() {
 
 torch::Tensor GraphAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& distance) {
   const int64_t B = x.size(0), n = x.size(1), Hh = options.heads(), out = options.out(), d = out / Hh;
-  // The node projection and both attention scores in one product over all B*n nodes: the score
-  // a_h . (W_h x) is the row a_h^T W_h of an extended weight.
-  const auto Wh = proj->weight.view({Hh, d, options.in()});
-  const auto weights = torch::cat({proj->weight, (att_src.unsqueeze(2) * Wh).sum(1), (att_dst.unsqueeze(2) * Wh).sum(1)}, 0);
-  const auto nodes = torch::mm(x.reshape({B * n, options.in()}), weights.t()).view({B, n, out + 2 * Hh});
+  const auto nodes = project_nodes(*this, x);
   const auto bias = distance_bias.index_select(1, distance.reshape({-1})).view({Hh, n, n});
   torch::Tensor agg;
   if (x.is_cpu() && x.scalar_type() == torch::kFloat32 && !reference_path) {
@@ -515,9 +523,7 @@ torch::Tensor GraphAttentionImpl::forward(const torch::Tensor& x, const LocalGra
     throw std::invalid_argument("GraphAttention: a local graph of " + std::to_string(graph.neighbors.size(0)) +
                                 " cells for " + std::to_string(n) + " nodes");
   if (K > 1024) throw std::invalid_argument("GraphAttention: local attention over more than 1024 neighbours; use the dense form");
-  const auto Wh = proj->weight.view({Hh, d, options.in()});
-  const auto weights = torch::cat({proj->weight, (att_src.unsqueeze(2) * Wh).sum(1), (att_dst.unsqueeze(2) * Wh).sum(1)}, 0);
-  const auto nodes = torch::mm(x.reshape({B * n, options.in()}), weights.t()).view({B, n, out + 2 * Hh});
+  const auto nodes = project_nodes(*this, x);
   const auto bias = distance_bias.index_select(1, graph.distance.reshape({-1})).view({Hh, n, K});
   torch::Tensor agg;
   if (x.is_cpu() && x.scalar_type() == torch::kFloat32 && !reference_path) {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <numeric>
 
@@ -27,6 +28,32 @@ void expect_all_gradients(const PlanModel& m) {
     ASSERT_TRUE(p.value().grad().defined()) << p.key();
     EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key() << " got no gradient";
   }
+}
+
+// The fused CPU kernel of a graph-attention layer against its ATen reference path: the outputs,
+// and the gradients of the input and of every parameter, for inputs of the given scale.
+void expect_fused_equals_reference(GraphAttention& layer, const std::function<torch::Tensor(const torch::Tensor&)>& forward,
+                                   int64_t n, int64_t width, double scale, const std::string& what) {
+  auto x = (scale * torch::randn({5, n, width})).requires_grad_(true);
+  const auto w = torch::randn({5, n, width});
+  std::vector<torch::Tensor> grads[2], outs;
+  for (bool reference : {false, true}) {
+    layer->reference_path = reference;
+    layer->zero_grad();
+    auto y = forward(x);
+    outs.push_back(y.detach());
+    auto gx = torch::autograd::grad({(y * w).sum()}, {x}, {}, /*retain_graph=*/true)[0];
+    (y * w).sum().backward();
+    grads[reference].push_back(gx);
+    for (const auto& p : layer->parameters()) grads[reference].push_back(p.grad().clone());
+  }
+  layer->reference_path = false;
+  const std::string where = what + " scale " + std::to_string(scale);
+  EXPECT_TRUE(outs[0].isfinite().all().item<bool>()) << where;
+  EXPECT_TRUE(torch::allclose(outs[0], outs[1], 1e-4, 1e-4 * scale)) << where;
+  for (size_t i = 0; i < grads[0].size(); ++i)
+    EXPECT_TRUE(torch::allclose(grads[0][i], grads[1][i], 1e-3, 1e-3 * scale))
+        << where << " gradient " << i << ": max difference " << (grads[0][i] - grads[1][i]).abs().max().item<float>();
 }
 
 }  // namespace
@@ -124,29 +151,10 @@ TEST(Models, FusedGraphAttentionEqualsTheReferenceOperations) {
                                         std::tuple{3, 5, 12, 2}}) {
     GraphAttention layer(GraphAttentionOptions(out, out, heads, rows + cols - 1));
     const auto dist = manhattan_matrix(rows, cols);
-    for (double scale : {1.0, 30.0}) {  // 30: scores far from 0, where an unshifted exp would overflow
-      auto x = (scale * torch::randn({5, rows * cols, out})).requires_grad_(true);
-      const auto w = torch::randn({5, rows * cols, out});
-      std::vector<torch::Tensor> grads[2], outs;
-      for (bool reference : {false, true}) {
-        layer->reference_path = reference;
-        layer->zero_grad();
-        auto y = layer->forward(x, dist);
-        outs.push_back(y.detach());
-        auto gx = torch::autograd::grad({(y * w).sum()}, {x}, {}, /*retain_graph=*/true)[0];
-        (y * w).sum().backward();
-        grads[reference].push_back(gx);
-        for (const auto& p : layer->parameters()) grads[reference].push_back(p.grad().clone());
-      }
-      const std::string where = std::to_string(rows) + "x" + std::to_string(cols) + " heads " + std::to_string(heads) +
-                                " scale " + std::to_string(scale);
-      EXPECT_TRUE(outs[0].isfinite().all().item<bool>()) << where;
-      EXPECT_TRUE(torch::allclose(outs[0], outs[1], 1e-4, 1e-4 * scale)) << where;
-      for (size_t i = 0; i < grads[0].size(); ++i)
-        EXPECT_TRUE(torch::allclose(grads[0][i], grads[1][i], 1e-3, 1e-3 * scale))
-            << where << " gradient " << i << ": max difference "
-            << (grads[0][i] - grads[1][i]).abs().max().item<float>();
-    }
+    for (double scale : {1.0, 30.0})  // 30: scores far from 0, where an unshifted exp would overflow
+      expect_fused_equals_reference(layer, [&](const torch::Tensor& x) { return layer->forward(x, dist); }, rows * cols,
+                                    out, scale,
+                                    std::to_string(rows) + "x" + std::to_string(cols) + " heads " + std::to_string(heads));
   }
 }
 
@@ -183,31 +191,12 @@ TEST(Models, FusedLocalAttentionEqualsTheReferenceOperations) {
     GraphAttention layer(GraphAttentionOptions(out, out, heads, rows + cols - 1));
     const auto dist = manhattan_matrix(rows, cols);
     const auto graph = local_graph(dist, radius);
-    for (double scale : {1.0, 30.0}) {
-      auto x = (scale * torch::randn({5, rows * cols, out})).requires_grad_(true);
-      const auto w = torch::randn({5, rows * cols, out});
-      std::vector<torch::Tensor> grads[2], outs;
-      for (bool reference : {false, true}) {
-        layer->reference_path = reference;
-        layer->zero_grad();
-        auto y = layer->forward(x, graph);
-        outs.push_back(y.detach());
-        auto gx = torch::autograd::grad({(y * w).sum()}, {x}, {}, /*retain_graph=*/true)[0];
-        (y * w).sum().backward();
-        grads[reference].push_back(gx);
-        for (const auto& p : layer->parameters()) grads[reference].push_back(p.grad().clone());
-      }
-      const std::string where = std::to_string(rows) + "x" + std::to_string(cols) + " heads " + std::to_string(heads) +
-                                " radius " + std::to_string(radius) + " scale " + std::to_string(scale);
-      EXPECT_TRUE(outs[0].isfinite().all().item<bool>()) << where;
-      EXPECT_TRUE(torch::allclose(outs[0], outs[1], 1e-4, 1e-4 * scale)) << where;
-      for (size_t i = 0; i < grads[0].size(); ++i)
-        EXPECT_TRUE(torch::allclose(grads[0][i], grads[1][i], 1e-3, 1e-3 * scale))
-            << where << " gradient " << i << ": max difference "
-            << (grads[0][i] - grads[1][i]).abs().max().item<float>();
-    }
+    for (double scale : {1.0, 30.0})
+      expect_fused_equals_reference(layer, [&](const torch::Tensor& x) { return layer->forward(x, graph); }, rows * cols,
+                                    out, scale,
+                                    std::to_string(rows) + "x" + std::to_string(cols) + " heads " + std::to_string(heads) +
+                                        " radius " + std::to_string(radius));
     // A radius that reaches every cell is the dense layer.
-    layer->reference_path = false;
     const auto x = torch::randn({3, rows * cols, out});
     const auto dense = layer->forward(x, dist);
     const auto full = layer->forward(x, local_graph(dist, rows + cols));
