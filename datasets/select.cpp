@@ -98,15 +98,15 @@ SelectSummary select_episodes(const std::string& in, const std::string& out, con
   if (!sel.paired_with.empty()) {
     kept = paired_keep(file, EpisodeFile::open(sel.paired_with));
     rule = "recovered no later than the same scenario's episode of '" + sel.paired_with + "'";
-  } else if (sel.recovered_within <= 0) {
-    const EpisodeFile ref = EpisodeFile::open(sel.median_of);
-    check_same_setting(ref, file, "reference");
-    summary.reference_median = median_first_recovery(ref);
-    summary.recovered_within = static_cast<int>(std::floor(summary.reference_median));
-    bound = std::to_string(summary.recovered_within) + " (the median first recovery of '" + sel.median_of + "', " +
-            std::to_string(summary.reference_median) + ")";
-  }
-  if (sel.paired_with.empty()) {
+  } else {
+    if (sel.recovered_within <= 0) {
+      const EpisodeFile ref = EpisodeFile::open(sel.median_of);
+      check_same_setting(ref, file, "reference");
+      summary.reference_median = median_first_recovery(ref);
+      summary.recovered_within = static_cast<int>(std::floor(summary.reference_median));
+      bound = std::to_string(summary.recovered_within) + " (the median first recovery of '" + sel.median_of + "', " +
+              std::to_string(summary.reference_median) + ")";
+    }
     for (std::int64_t e = 0; e < file.episodes(); ++e)
       if (first_recovery(file, e) <= summary.recovered_within) kept.push_back(e);
     rule = "recovered within " + bound + " measurements";
