@@ -17,6 +17,12 @@ GuidanceMode parse_guidance(const std::string& name) {
   throw std::invalid_argument("planner.guidance: expected posterior, diffuser or none, got '" + name + "'");
 }
 
+SamplerKind parse_sampler(const std::string& name) {
+  if (name == "ancestral") return SamplerKind::kAncestral;
+  if (name == "ddim") return SamplerKind::kDdim;
+  throw std::invalid_argument("planner.sampler: expected ancestral or ddim, got '" + name + "'");
+}
+
 GuidedSampler::GuidedSampler(PlanModel trajectory, std::optional<PlanModel> value, std::optional<PlanModel> distance,
                              SamplerOptions options)
     : trajectory_(std::move(trajectory)),
@@ -78,9 +84,13 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
   if (condition) x = condition(x);
   const bool guided = opt_.guidance != GuidanceMode::kNone && opt_.alpha > 0 && value_;
   const bool epsilon = s.prediction == "epsilon";
+  const bool ddim = opt_.sampler == SamplerKind::kDdim;
   double traj_s = 0, guide_s = 0;
   for (int i = schedule_.size() - 1; i >= 0; --i) {
     const double var = schedule_.posterior_variance[static_cast<size_t>(i)];
+    const double abar = schedule_.alphas_cumprod[static_cast<size_t>(i)];
+    const double abar_prev = schedule_.alphas_cumprod_prev[static_cast<size_t>(i)];
+    const double noise_var = ddim ? opt_.eta * opt_.eta * var : var;
     const int t_model = schedule_.timesteps[static_cast<size_t>(i)];
     if (guided && opt_.guidance == GuidanceMode::kDiffuser && t_model >= opt_.t_stopgrad) {
       const auto g0 = clock::now();
@@ -104,12 +114,16 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
       c10::InferenceMode inference;  // no autograd bookkeeping at all: x0 never needs a gradient
       auto xs = x.narrow(0, b, e - b);
       auto x0 = trajectory_.forward(states.narrow(0, b, e - b), xs, tt.narrow(0, b, e - b));
-      if (epsilon) {  // the network predicts the noise: x0 = (x_t - sqrt(1 - abar) eps) / sqrt(abar)
-        const double abar = schedule_.alphas_cumprod[static_cast<size_t>(i)];
+      if (epsilon)  // the network predicts the noise: x0 = (x_t - sqrt(1 - abar) eps) / sqrt(abar)
         x0 = (xs - std::sqrt(1.0 - abar) * x0) / std::sqrt(abar);
-      }
       if (opt_.clip) x0 = x0.clamp(-1.0, 1.0);
-      mean.narrow(0, b, e - b).copy_(schedule_.posterior_mean(x0, xs, i));
+      if (ddim) {  // the noise that the (clipped) x0 implies, carried to the next step's level
+        const auto eps = (xs - std::sqrt(abar) * x0) / std::sqrt(1.0 - abar);
+        mean.narrow(0, b, e - b).copy_(std::sqrt(abar_prev) * x0 +
+                                       std::sqrt(std::max(0.0, 1.0 - abar_prev - noise_var)) * eps);
+      } else {
+        mean.narrow(0, b, e - b).copy_(schedule_.posterior_mean(x0, xs, i));
+      }
     });
     traj_s += std::chrono::duration<double>(clock::now() - t0).count();
     if (guided && opt_.guidance == GuidanceMode::kPosterior) {
@@ -121,9 +135,9 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
       });
       guide_s += std::chrono::duration<double>(clock::now() - g0).count();
     }
-    if (i > 0) {
+    if (i > 0 && noise_var > 0) {
       auto z = torch::randn(x.sizes(), gen, torch::TensorOptions().dtype(torch::kFloat32)).to(device);
-      x = mean + std::sqrt(var) * z;
+      x = mean + std::sqrt(noise_var) * z;
     } else {
       x = mean;
     }

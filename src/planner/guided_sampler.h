@@ -5,7 +5,10 @@
 // mode instead takes n_guide_steps gradient steps on x_t before the mean (Janner et al.'s code).
 // A trajectory model trained to predict the noise (diffusion.prediction: epsilon, Diffusion
 // Policy) has its x0 recovered from x_t and the predicted noise; without guidance this is plain
-// DDPM ancestral sampling.
+// DDPM ancestral sampling. The `ddim` sampler (Song et al.) steps with
+// sqrt(abar') x0 + sqrt(1 - abar' - s^2) eps + s z, s^2 = eta^2 Sigma_t: eta = 1 is the ancestral
+// step, eta = 0 draws no noise after x_T. Guidance moves that mean by the same alpha * Sigma_t * grad,
+// so alpha means the same with either sampler.
 #pragma once
 
 #include <ATen/core/Generator.h>
@@ -21,6 +24,8 @@ namespace cdas {
 
 enum class GuidanceMode { kPosterior, kDiffuser, kNone };
 GuidanceMode parse_guidance(const std::string& name);
+enum class SamplerKind { kAncestral, kDdim };
+SamplerKind parse_sampler(const std::string& name);
 
 struct SamplerOptions {
   int samples = 1000;
@@ -28,6 +33,8 @@ struct SamplerOptions {
   double alpha = 10.0;
   double lambda = 0.0;
   GuidanceMode guidance = GuidanceMode::kPosterior;
+  SamplerKind sampler = SamplerKind::kAncestral;
+  double eta = 0.0;  // ddim: the share of the ancestral noise kept (0 = deterministic after x_T)
   int n_guide_steps = 2;
   int t_stopgrad = 2;
   bool clip = true;

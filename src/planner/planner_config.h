@@ -16,6 +16,8 @@ struct PlannerConfig {
   int samples = 1000;                  // N_diff plans per decision
   int horizon = 0;                     // H; 0 = the trajectory checkpoint's
   int steps = 32;                      // sampling steps (respaced from the training steps)
+  std::string sampler = "ancestral";   // ancestral (DDPM on the kept steps) | ddim
+  double eta = 0.0;                    // ddim only: share of the ancestral noise (0 = none after x_T, 1 = ancestral)
   // Guidance scale alpha of Algorithm 1: the posterior mean moves by alpha * Sigma_t * grad.
   // Diffuser's diffuser.scale is a different quantity (a step on x_t, n_guide_steps times per
   // sampling step, as in its code), so the two keys stay apart.
@@ -35,6 +37,8 @@ struct PlannerConfig {
     v.field("samples", samples, int_range(1, 10000000));
     v.field("horizon", horizon, int_range(0, 1024));
     v.field("steps", steps, int_range(1, 10000));
+    v.field("sampler", sampler, one_of({"ancestral", "ddim"}));
+    v.field("eta", eta, real_range(0.0, 1.0));
     v.field("alpha", alpha, real_range(0.0, 1e9));
     v.field("lambda", lambda, real_range(0.0, 1e9));
     v.field("guidance", guidance, one_of({"posterior", "diffuser", "none"}));

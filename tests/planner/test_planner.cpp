@@ -88,6 +88,42 @@ TEST(Sampler, ZeroAlphaIsPlainAncestralSampling) {
   EXPECT_TRUE(torch::allclose(guided, x, 1e-5, 1e-5)) << (guided - x).abs().max().item<float>();
 }
 
+TEST(Sampler, DdimAtEtaOneIsAncestralAndAtEtaZeroFollowsTheImpliedNoise) {
+  auto models = tiny_models(1, 16, 6);
+  auto state = torch::rand({2, 1, 16});
+  auto draw = [&](SamplerKind kind, double eta, double alpha) {
+    SamplerOptions o;
+    o.samples = 5;
+    o.steps = 8;
+    o.alpha = alpha;
+    o.sampler = kind;
+    o.eta = eta;
+    GuidedSampler sampler(models->trajectory, models->value, std::nullopt, o);
+    at::Generator g = at::detail::createCPUGenerator(42);
+    return sampler.sample(state, g);
+  };
+  // eta = 1: sqrt(abar') x0 + sqrt(1 - abar' - Sigma_t) eps is the q-posterior mean, guided or not.
+  for (double alpha : {0.0, 5.0}) {
+    const auto ancestral = draw(SamplerKind::kAncestral, 0, alpha), ddim = draw(SamplerKind::kDdim, 1.0, alpha);
+    EXPECT_TRUE(torch::allclose(ddim, ancestral, 1e-4, 1e-4)) << alpha << ": " << (ddim - ancestral).abs().max().item<float>();
+  }
+  // eta = 0: x_{t'} = sqrt(abar') x0 + sqrt(1 - abar') (x_t - sqrt(abar) x0) / sqrt(1 - abar), no noise.
+  torch::NoGradGuard ng;
+  const NoiseSchedule sched = NoiseSchedule(16, ScheduleKind::kCosine).respaced(8);
+  at::Generator g = at::detail::createCPUGenerator(42);
+  auto states = state.unsqueeze(0).expand({5, 2, 1, 16}).contiguous();
+  auto x = torch::randn({5, 6, 1, 16}, g, torch::kFloat32);
+  for (int i = sched.size() - 1; i >= 0; --i) {
+    const double abar = sched.alphas_cumprod[size_t(i)], prev = sched.alphas_cumprod_prev[size_t(i)];
+    auto x0 = models->trajectory.forward(states, x, torch::full({5}, float(sched.timesteps[size_t(i)]))).clamp(-1, 1);
+    x = std::sqrt(prev) * x0 + std::sqrt(1 - prev) * (x - std::sqrt(abar) * x0) / std::sqrt(1 - abar);
+  }
+  const auto deterministic = draw(SamplerKind::kDdim, 0.0, 0.0);
+  EXPECT_TRUE(torch::allclose(deterministic, x, 1e-5, 1e-5)) << (deterministic - x).abs().max().item<float>();
+  EXPECT_FALSE(torch::allclose(deterministic, draw(SamplerKind::kAncestral, 0, 0.0), 1e-3, 1e-3));
+  EXPECT_THROW(parse_sampler("ddpm"), std::invalid_argument);
+}
+
 TEST(Sampler, GuidanceMovesPlansTowardTheRewardedCell) {
   auto models = tiny_models(1, 16, 6);
   const int cell = 11;
