@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +20,7 @@
 #include "datasets/generate.h"
 #include "datasets/select.h"
 #include "eval/evaluate.h"
+#include "eval/summary.h"
 #include "trainers/trainer.h"
 #include "bench/decision_bench.h"
 #include "explain/coverage_bound.h"
@@ -101,6 +103,13 @@ int run_merge_eval(const std::vector<std::string>& dirs, const std::string& out)
   const auto merged = cdas::merge_evaluations(dirs, out, cdas::config_parser());
   spdlog::info("merged {} shards ({} trials)", dirs.size(), merged.config->eval.trials);
   report_evaluation(*merged.config, merged.summaries, out);
+  return 0;
+}
+
+int run_compare(const std::vector<std::string>& args) {
+  std::vector<cdas::RunPolicy> runs;
+  for (const auto& a : args) runs.push_back(cdas::parse_run_policy(a));
+  std::fputs(cdas::comparison_table(cdas::compare_runs(runs)).c_str(), stdout);
   return 0;
 }
 
@@ -311,6 +320,16 @@ Command add_merge_eval(CLI::App& app) {
   return {cmd, [o] { return run_merge_eval(o->inputs, o->out); }};
 }
 
+Command add_compare(CLI::App& app) {
+  auto args = std::make_shared<std::vector<std::string>>();
+  auto* cmd = app.add_subcommand(
+      "compare", "paired differences of one policy across evaluations of the same trials (e.g. two model rounds)");
+  cmd->add_option("runs", *args, "BASE:POLICY OTHER:POLICY ...: a results.json (or its folder) and a policy it ran")
+      ->required()
+      ->expected(2, 1000);
+  return {cmd, [args] { return run_compare(*args); }};
+}
+
 Command add_generate(CLI::App& app) {
   struct Options {
     CommonOptions common;
@@ -461,11 +480,32 @@ Command add_policies(CLI::App& app) {
 }
 
 Command add_show_config(CLI::App& app) {
-  auto o = std::make_shared<CommonOptions>();
-  auto* cmd = app.add_subcommand("config", "print the resolved config as YAML");
-  add_common(cmd, *o);
+  struct Options {
+    CommonOptions common;
+    std::string key;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("config", "print the resolved config as YAML, or one key's value");
+  add_common(cmd, o->common);
+  cmd->add_option("--key", o->key, "print only this key's value (e.g. data.out), for scripts");
   return {cmd, [o] {
-            std::cout << cdas::load_config(o->config_path, o->overrides).to_yaml();
+            const cdas::Config config = cdas::load_config(o->common.config_path, o->common.overrides);
+            if (o->key.empty()) {
+              std::cout << config.to_yaml();
+              return 0;
+            }
+            nlohmann::json node = nlohmann::json::parse(config.to_json());
+            std::string walked;
+            for (size_t begin = 0; begin <= o->key.size();) {
+              const size_t dot = std::min(o->key.find('.', begin), o->key.size());
+              const std::string part = o->key.substr(begin, dot - begin);
+              walked += (walked.empty() ? "" : ".") + part;
+              if (!node.is_object() || !node.contains(part))
+                throw cdas::InputError("config --key: no key '" + walked + "' in the resolved config");
+              node = nlohmann::json(node.at(part));
+              begin = dot + 1;
+            }
+            std::cout << (node.is_string() ? node.get<std::string>() : node.dump()) << "\n";
             return 0;
           }};
 }
@@ -477,7 +517,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_flag("-v,--verbose", verbose, "more log output (-vv for trace)");
   app.add_flag("-q,--quiet", quiet, "only warnings and errors");
-  std::vector<Command> commands = {add_evaluate(app), add_merge_eval(app), add_generate(app), add_merge(app),
+  std::vector<Command> commands = {add_evaluate(app), add_merge_eval(app), add_compare(app), add_generate(app), add_merge(app),
                                    add_select(app),   add_train(app),    add_export(app),     add_bench(app)};
   for (auto& c : add_explain(app)) commands.push_back(std::move(c));
   commands.push_back(add_policies(app));

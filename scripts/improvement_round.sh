@@ -7,7 +7,7 @@
 # Round 0 is the shipped model (trained on the EIG episodes). Usage:
 #   scripts/improvement_round.sh SETTING ROUND     e.g. scripts/improvement_round.sh 8x8_sigma0.35 1
 # Steps already done (their output exists) are skipped, so a killed round continues where it stopped.
-# Then: /usr/bin/python3 scripts/pair_runs.py runs/rounds/<setting>_round0/results.json:das runs/rounds/<setting>_round<r>/results.json:das
+# Then: cdas compare runs/rounds/<setting>_round0:das runs/rounds/<setting>_round<r>:das
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
@@ -18,9 +18,9 @@ for f in "$data_cfg" "$train_cfg" "configs/eval/$s.yaml" "configs/data/$s.yaml";
   [ -f "$f" ] || { echo "improvement_round: no $f" >&2; exit 2; }
 done
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[round] $label: $((SECONDS - t0)) s"; }
-episodes=$(sed -n 's/^  out: //p' "$data_cfg")
+episodes=$("$CDAS" config --config "$data_cfg" --key data.out)
 kept=${episodes%.h5}_kept.h5
-ckpt=$(sed -n 's/^  out: //p' "$train_cfg")
+ckpt=$("$CDAS" config --config "$train_cfg" --key train.out)
 # The bound: the median first recovery of 2000 episodes of the round-0 data (its first 2000: each
 # episode is seeded alone, so they are those of the full file).
 reference=datasets/${s}_reference2000.h5
@@ -38,5 +38,5 @@ eval_round() {  # test trials of D-AS with round $1's trajectory model
 }
 [ "$r" -gt 1 ] || eval_round 0 "checkpoints/${s}_trajectory"
 eval_round "$r" "$ckpt"
-/usr/bin/python3 scripts/pair_runs.py "runs/rounds/${s}_round0/results.json:das" \
-  $(for ((k = 1; k <= r; ++k)); do [ -f "runs/rounds/${s}_round$k/results.json" ] && echo "runs/rounds/${s}_round$k/results.json:das"; done)
+"$CDAS" compare "runs/rounds/${s}_round0:das" \
+  $(for ((k = 1; k <= r; ++k)); do [ -f "runs/rounds/${s}_round$k/results.json" ] && echo "runs/rounds/${s}_round$k:das"; done)

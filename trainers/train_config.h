@@ -58,7 +58,7 @@ struct TrainConfig {
     v.field("val_windows", val_windows, int_range(1, 100000000));
     v.field("checkpoint_every", checkpoint_every, int_range(1, 100000000));
     v.field("noise_return", noise_return, any_bool());
-    v.field("init", init, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint path or empty"});
+    v.field("init", init, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint, run folder or bundle path, or empty"});
     v.field("dist_timeout_s", dist_timeout_s, real_range(1.0, 86400.0));
   }
 };

@@ -213,8 +213,10 @@ void init_models(PlanModel& model, PlanModel& ema, ModelFamily& family, const Wi
     ema.target_mean = ema.module->named_buffers(true)["target_mean"];
     ema.target_std = ema.module->named_buffers(true)["target_std"];
   }
-  family.fit_targets(model, train);
-  if (start) copy_weights(model, *start);
+  if (start)
+    copy_weights(model, *start);
+  else
+    family.fit_targets(model, train);
   if (group) {  // every rank starts from rank 0's weights (and normalisation buffers)
     std::vector<torch::Tensor> state;
     for (const auto& p : model.module->parameters()) state.push_back(p);
@@ -224,14 +226,19 @@ void init_models(PlanModel& model, PlanModel& ema, ModelFamily& family, const Wi
   copy_weights(ema, model);
 }
 
-// train.init: the checkpoint to fine-tune, which must hold the architecture the config builds.
+// train.init: the checkpoint (file or run folder) or exported bundle to fine-tune, which must hold
+// the architecture the config builds.
 std::unique_ptr<PlanModel> starting_weights(const TrainLayerConfig& c, const ModelSpec& spec) {
   if (c.train.init.empty()) return nullptr;
-  const CheckpointMeta old = read_checkpoint_meta(checkpoint_file(c.train.init));
-  if (!(old.spec == spec))
-    throw ConfigError(c.source + ": key 'train.init': checkpoint '" + c.train.init + "' has architecture " +
-                      old.spec.to_json() + ", the config builds " + spec.to_json());
-  auto start = std::make_unique<PlanModel>(load_model(c.train.init, spec.family));
+  std::unique_ptr<PlanModel> start;
+  try {
+    start = std::make_unique<PlanModel>(load_model(c.train.init, spec.family));
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(c.source + ": key 'train.init': " + e.what());
+  }
+  if (!(start->spec == spec))
+    throw ConfigError(c.source + ": key 'train.init': '" + c.train.init + "' has architecture " +
+                      start->spec.to_json() + ", the config builds " + spec.to_json());
   spdlog::info("train: starting from the weights of {}", c.train.init);
   return start;
 }

@@ -288,6 +288,22 @@ std::shared_ptr<EvalLayerConfig> read_shard_config(const std::string& path, cons
   return eval;
 }
 
+// results.json of `cdas evaluate`, parsed, its schema checked.
+nlohmann::json read_results(const std::string& path, const std::string& expected) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such file (expected " + expected + ")");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_file(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  const auto schema = j.is_object() ? j.find("schema") : j.end();
+  if (schema == j.end() || !schema->is_string() || schema->get<std::string>() != "cdas.evaluate/2")
+    throw InputError(path + ": key 'schema': expected 'cdas.evaluate/2', got " +
+                     (schema == j.end() ? std::string("none") : schema->dump()));
+  return j;
+}
+
 }  // namespace
 
 MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
@@ -300,17 +316,7 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
   int count = -1;
   for (const auto& dir : shard_dirs) {
     const std::string path = dir + "/results.json";
-    if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such file (expected a shard's results)");
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(read_file(path));
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-    }
-    const auto schema = j.is_object() ? j.find("schema") : j.end();
-    if (schema == j.end() || !schema->is_string() || schema->get<std::string>() != "cdas.evaluate/2")
-      throw InputError(path + ": key 'schema': expected 'cdas.evaluate/2', got " +
-                       (schema == j.end() ? std::string("none") : schema->dump()));
+    const nlohmann::json j = read_results(path, "a shard's results");
     const std::shared_ptr<EvalLayerConfig> shard_config = read_shard_config(dir + "/config.yaml", parse);
     const EvalLayerConfig& c = *shard_config;
     const std::string id = shard_identity(*shard_config);
@@ -366,6 +372,105 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
   merged.config->eval.out_dir = out_dir;
   write_evaluation(*merged.config, merged.summaries);
   return merged;
+}
+
+RunPolicy parse_run_policy(const std::string& arg) {
+  const auto colon = arg.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == arg.size())
+    throw InputError("compare: '" + arg + "': expected RESULTS:POLICY (a results.json or its folder, and a policy it ran)");
+  RunPolicy r{arg.substr(0, colon), arg.substr(colon + 1)};
+  if (std::filesystem::is_directory(r.path)) r.path += "/results.json";
+  return r;
+}
+
+std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs) {
+  if (runs.size() < 2) throw InputError("compare: give a base RESULTS:POLICY and at least one other");
+  // The keys that make the trials: the same seed, setting and trial count give the same trials.
+  static const char* const kTrialKeys[] = {"seed", "grid", "sensing", "targets", "team", "cost", "recovery"};
+  std::vector<ComparedRun> out;
+  nlohmann::json base;
+  std::string base_reference;
+  std::vector<TrialRecord> base_reference_trials;
+  for (const auto& run : runs) {
+    const nlohmann::json j = read_results(run.path, "the results.json of cdas evaluate");
+    ComparedRun c;
+    c.source = run;
+    try {
+      const auto& policies = j.at("policies");
+      if (!policies.contains(run.policy)) {
+        std::string ran;
+        for (const auto& [name, _] : policies.items()) ran += (ran.empty() ? "" : ", ") + name;
+        throw InputError(run.path + ": no policy '" + run.policy + "' (it ran " + ran + ")");
+      }
+      c.summary = summarize_policy(run.policy, trials_from_json(policies.at(run.policy).at("trials"), run.path));
+      const std::string reference = j.value("reference", std::string());
+      std::vector<TrialRecord> reference_trials;
+      if (!reference.empty() && policies.contains(reference))
+        reference_trials = trials_from_json(policies.at(reference).at("trials"), run.path);
+      if (out.empty()) {
+        base = j;
+        base_reference = reference;
+        base_reference_trials = std::move(reference_trials);
+      } else {
+        const std::string& first = out.front().source.path;
+        for (const char* key : kTrialKeys)
+          if (j.at("config").value(key, nlohmann::json()) != base.at("config").value(key, nlohmann::json()))
+            throw InputError(run.path + ": key '" + key + "' differs from " + first + ": not the same trials");
+        for (const char* key : {"trials", "max_measurements"})
+          if (j.at(key) != base.at(key))
+            throw InputError(run.path + ": '" + key + "' is " + j.at(key).dump() + ", " + first + " has " +
+                             base.at(key).dump());
+        // The reference (EIG by default) depends on the trial alone: the same records, the same trials.
+        if (reference == base_reference && !reference_trials.empty() && !base_reference_trials.empty())
+          for (size_t i = 0; i < reference_trials.size() && i < base_reference_trials.size(); ++i)
+            if (censored_measurements(reference_trials[i]) != censored_measurements(base_reference_trials[i]) ||
+                censored_cost_s(reference_trials[i]) != censored_cost_s(base_reference_trials[i]))
+              throw InputError(run.path + ": its reference '" + reference + "' differs from " + first + "'s in trial " +
+                               std::to_string(reference_trials[i].trial) + ": not the same trials");
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(run.path + ": missing or malformed field (" + std::string(e.what()) + ")");
+    }
+    if (!out.empty()) {
+      const auto& b = out.front().summary.trials;
+      const auto& t = c.summary.trials;
+      if (t.size() != b.size()) throw InputError(run.path + ": holds other trials than " + out.front().source.path);
+      std::vector<double> dm, dc;
+      for (size_t i = 0; i < t.size(); ++i) {
+        if (t[i].trial != b[i].trial) throw InputError(run.path + ": holds other trials than " + out.front().source.path);
+        dm.push_back(censored_measurements(t[i]) - censored_measurements(b[i]));
+        dc.push_back(censored_cost_s(t[i]) - censored_cost_s(b[i]));
+      }
+      c.delta_measurements = mean_and_se(dm);
+      c.delta_cost_s = mean_and_se(dc);
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::string comparison_table(const std::vector<ComparedRun>& runs) {
+  std::ostringstream os;
+  auto pm = [](const Stat& s, const char* fmt) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, fmt, s.mean, s.se);
+    return std::string(buf);
+  };
+  os << "| run | policy | trials | censored measurements | Δ measurements vs base, paired | censored cost (s) | Δ cost vs base, paired |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i];
+    std::string dm = "-", dc = "-";
+    if (i > 0) {
+      const Stat& d = r.delta_measurements;
+      dm = pm(d, "%+.2f ± %.2f") + (d.mean < -2 * d.se ? " (fewer, > 2 SE)" : d.mean > 2 * d.se ? " (more, > 2 SE)" : "");
+      dc = pm(r.delta_cost_s, "%+.1f ± %.1f");
+    }
+    os << "| " << r.source.path << (i == 0 ? " (base)" : "") << " | " << r.source.policy << " | "
+       << r.summary.trials.size() << " | " << pm(r.summary.censored_measurements, "%.2f ± %.2f") << " | " << dm << " | "
+       << pm(r.summary.censored_cost, "%.1f ± %.1f") << " | " << dc << " |\n";
+  }
+  return os.str();
 }
 
 }  // namespace cdas

@@ -95,4 +95,23 @@ struct MergedEvaluation {
 MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
                                    const ConfigParser& parse);
 
+// `cdas compare`: one policy from each of several evaluations of the same trials (for example
+// D-AS with round-0 and round-1 models, or at 8 and 32 sampling steps), paired against the first.
+// The runs must share the seed, the setting (grid, sensing, targets, team, cost, recovery), the
+// trial count and max_measurements, and their reference policy (EIG by default, which depends on
+// the trial alone) must have the same records.
+struct RunPolicy {
+  std::string path;    // a results.json
+  std::string policy;
+};
+RunPolicy parse_run_policy(const std::string& arg);  // "RESULTS:POLICY"; RESULTS a file or its folder
+struct ComparedRun {
+  RunPolicy source;
+  PolicySummary summary;
+  Stat delta_measurements, delta_cost_s;  // this run minus the first, paired (zero for the first)
+};
+std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs);
+std::string comparison_table(const std::vector<ComparedRun>& runs);
+
 }  // namespace cdas
+

@@ -13,6 +13,7 @@
 #include "config/config.h"
 #include "core/files.h"
 #include "eval/evaluate.h"
+#include "eval/summary.h"
 #include "policies/builtin.h"
 #include "temp_dir.h"
 
@@ -182,6 +183,51 @@ TEST(Cli, ThreeShardsMergeIntoTheOneGoResults) {
                     dir / "log"),
             2);  // bad input
   EXPECT_NE(read_file((dir / "log").string()).find("in no shard"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ConfigKeyPrintsOneResolvedValue) {
+  const fs::path dir = temp_dir("cli_config_key");
+  ASSERT_EQ(run_cli("config --set data.out=some/where.h5 --set grid.rows=5 --key data.out", dir / "out"), 0);
+  EXPECT_EQ(read_file((dir / "out").string()), "some/where.h5\n");
+  ASSERT_EQ(run_cli("config --set grid.rows=5 --key grid.rows", dir / "out"), 0);
+  EXPECT_EQ(read_file((dir / "out").string()), "5\n");
+  EXPECT_EQ(run_cli("config --key grid.depth", dir / "out"), 2);
+  EXPECT_NE(read_file((dir / "out").string()).find("no key 'grid.depth'"), std::string::npos) << read_file((dir / "out").string());
+  fs::remove_all(dir);
+}
+
+TEST(Cli, CompareGivesPairedDifferencesAcrossRunsOfTheSameTrials) {
+  const fs::path dir = temp_dir("cli_compare");
+  const std::string common = "evaluate -q --set grid.rows=4 --set grid.cols=4 --set eval.trials=6 "
+                             "--set eval.max_measurements=8 --set eval.plots=false --set targets.k=2 ";
+  for (const auto& [name, extra] : {std::pair{"a", "--set eval.policies=[eig,random]"},
+                                    std::pair{"b", "--set eval.policies=[eig,ts]"},
+                                    std::pair{"other_seed", "--set eval.policies=[eig,ts] --set seed=3"}})
+    ASSERT_EQ(run_cli(common + extra + " --set eval.out_dir=" + (dir / name).string(), dir / "log"), 0)
+        << read_file((dir / "log").string());
+  const auto runs = compare_runs({parse_run_policy((dir / "a").string() + ":random"),
+                                  parse_run_policy((dir / "b/results.json").string() + ":ts")});
+  ASSERT_EQ(runs.size(), 2u);
+  const auto a = nlohmann::json::parse(read_file((dir / "a/results.json").string()));
+  const auto b = nlohmann::json::parse(read_file((dir / "b/results.json").string()));
+  // A paired mean difference is the difference of the means; its SE is that of the per-trial differences.
+  const double ma = a["policies"]["random"]["censored_measurements"]["mean"].get<double>();
+  const double mb = b["policies"]["ts"]["censored_measurements"]["mean"].get<double>();
+  EXPECT_NEAR(runs[1].delta_measurements.mean, mb - ma, 1e-9);
+  std::vector<double> d;
+  for (size_t i = 0; i < runs[0].summary.trials.size(); ++i)
+    d.push_back(censored_measurements(runs[1].summary.trials[i]) - censored_measurements(runs[0].summary.trials[i]));
+  EXPECT_NEAR(runs[1].delta_measurements.se, mean_and_se(d).se, 1e-12);
+  EXPECT_EQ(runs[1].delta_measurements.count, 6);
+  const std::string table = comparison_table(runs);
+  EXPECT_NE(table.find("(base) | random | 6 |"), std::string::npos) << table;
+
+  ASSERT_EQ(run_cli("compare " + (dir / "a").string() + ":random " + (dir / "other_seed").string() + ":ts", dir / "log"), 2);
+  EXPECT_NE(read_file((dir / "log").string()).find("key 'seed' differs"), std::string::npos) << read_file((dir / "log").string());
+  ASSERT_EQ(run_cli("compare " + (dir / "a").string() + ":random " + (dir / "b").string() + ":das", dir / "log"), 2);
+  EXPECT_NE(read_file((dir / "log").string()).find("no policy 'das' (it ran eig, ts)"), std::string::npos)
+      << read_file((dir / "log").string());
   fs::remove_all(dir);
 }
 #endif

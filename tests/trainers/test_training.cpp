@@ -163,6 +163,15 @@ TEST(Training, InitStartsFromACheckpointsWeightsAndRefusesAnotherArchitecture) {
   train_model(tune, o);
   EXPECT_LT(max_weight_difference(load_model(tune.train.out, "return"), start), 1e-6f);
 
+  // An exported bundle of the checkpoint starts the same weights.
+  const std::string bundle = (run.dir / "bundle").string();
+  export_bundle(first, bundle);
+  Config from_bundle = tune;
+  from_bundle.train.init = bundle;
+  from_bundle.train.out = (run.dir / "from_bundle").string();
+  train_model(from_bundle, o);
+  EXPECT_LT(max_weight_difference(load_model(from_bundle.train.out, "return"), start), 1e-6f);
+
   // The same run without train.init starts from the seed's random weights.
   Config fresh = tune;
   fresh.train.init = "";
@@ -180,5 +189,16 @@ TEST(Training, InitStartsFromACheckpointsWeightsAndRefusesAnotherArchitecture) {
     const std::string w = e.what();
     EXPECT_NE(w.find("train.init"), std::string::npos) << w;
     EXPECT_NE(w.find("architecture"), std::string::npos) << w;
+  }
+  Config missing = tune;
+  missing.train.init = (run.dir / "no_such_run").string();
+  missing.train.out = (run.dir / "missing").string();
+  try {
+    train_model(missing, o);
+    FAIL() << "fine-tuned a checkpoint that does not exist";
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("train.init"), std::string::npos) << w;
+    EXPECT_NE(w.find("no_such_run"), std::string::npos) << w;
   }
 }
