@@ -13,7 +13,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   return: checkpoints/8x8_sigma0.2_return
   distance: checkpoints/8x8_sigma0.2_distance
   samples: 100
-  steps: 32
+  steps: 32  # not 8: D-AS at 8 steps was +0.60 ± 0.29 censored measurements on tuning trials (seed 1, 100; docs/bigger_areas.md)
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials): alpha 3 / 10 / 30 gave 3.28 / 4.02 / 3.94 censored measurements
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
