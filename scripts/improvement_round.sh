@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # One improvement round of a planner on its own data, for one setting:
 #   D-AS with round r-1's trajectory model generates episodes (configs/rounds/<setting>_round<r>_data.yaml),
-#   `cdas select` keeps those recovered within the median first recovery of the round-0 (EIG) data,
-#   rho is fine-tuned on them (configs/rounds/<setting>_round<r>_trajectory.yaml, from round r-1's weights),
+#   the behaviour policy (EIG) runs the same scenarios (the same config with data.policy eig),
+#   `cdas select` keeps the D-AS episodes that recovered no later than EIG did on their scenario and
+#   appends the teacher's reference episodes, and rho is fine-tuned on that mix
+#   (configs/rounds/<setting>_round<r>_trajectory.yaml, from round r-1's weights),
 #   and D-AS with the new rho runs the setting's test trials (seed 0; everything else as shipped).
 # Round 0 is the shipped model (trained on the EIG episodes). Usage:
 #   scripts/improvement_round.sh SETTING ROUND     e.g. scripts/improvement_round.sh 8x8_sigma0.35 1
@@ -19,15 +21,17 @@ for f in "$data_cfg" "$train_cfg" "configs/eval/$s.yaml" "configs/data/$s.yaml";
 done
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[round] $label: $((SECONDS - t0)) s"; }
 episodes=$("$CDAS" config --config "$data_cfg" --key data.out)
-kept=${episodes%.h5}_kept.h5
+kept=${episodes%.h5}_kept.h5 paired=${episodes%.h5}_eig.h5
 ckpt=$("$CDAS" config --config "$train_cfg" --key train.out)
-# The bound: the median first recovery of 2000 episodes of the round-0 data (its first 2000: each
-# episode is seeded alone, so they are those of the full file).
+# The teacher's episodes appended to the kept ones: the first 2000 of the round-0 data (each episode
+# is seeded alone, so they are those of the full file).
 reference=datasets/${s}_reference2000.h5
 [ -f "$reference" ] || timed "generate the EIG reference" "$CDAS" generate -q --config "configs/data/$s.yaml" \
   --set data.episodes=2000 -o "$reference"
 [ -f "$episodes" ] || timed "generate $episodes (D-AS, round $((r - 1)) models)" "$CDAS" generate --config "$data_cfg"
-[ -f "$kept" ] || timed "select" "$CDAS" select "$episodes" --median-of "$reference" -o "$kept"
+[ -f "$paired" ] || timed "generate $paired (EIG on the same scenarios)" "$CDAS" generate -q --config "$data_cfg" \
+  --set data.policy=eig -o "$paired"
+[ -f "$kept" ] || timed "select" "$CDAS" select "$episodes" --paired-with "$paired" --append "$reference" -o "$kept"
 [ -f "$ckpt/checkpoint.pt" ] || timed "fine-tune $ckpt" "$CDAS" train -q --config "$train_cfg"
 
 eval_round() {  # test trials of D-AS with round $1's trajectory model

@@ -56,6 +56,7 @@ model:
     dim: 32
     heads: 2
     layers: 1
+    radius: 0
 diffusion:
   steps: 64
   schedule: "cosine"
@@ -90,6 +91,8 @@ planner:
   samples: 1000
   horizon: 0
   steps: 32
+  sampler: "ancestral"
+  eta: 0.0
   alpha: 10.0
   lambda: 0.0
   guidance: "posterior"

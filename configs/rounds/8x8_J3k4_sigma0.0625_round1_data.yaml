@@ -1,7 +1,7 @@
 # Improvement round 1, 8x8 J = 3, k = 4, sigma = 1/16: D-AS with the round-0 trajectory model (checkpoints/8x8_J3k4_sigma0.0625_trajectory)
 # generates its own episodes on scenarios of a fresh data seed (2), with the planner's fast setting
-# (N = 32 plans, 4 sampling steps). `cdas select` keeps those recovered within the median of the
-# Gaussian EIG episodes (round 0's data), and configs/rounds/8x8_J3k4_sigma0.0625_round1_trajectory.yaml
+# (N = 32 plans, 4 sampling steps). `cdas select` keeps those that recovered no later than EIG on the same
+# scenario and appends 2000 of the teacher's episodes, and configs/rounds/8x8_J3k4_sigma0.0625_round1_trajectory.yaml
 # fine-tunes rho on them. The whole round: scripts/improvement_round.sh 8x8_J3k4_sigma0.0625 1
 seed: 2
 threads: 0

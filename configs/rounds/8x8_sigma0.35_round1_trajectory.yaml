@@ -1,5 +1,5 @@
 # Improvement round 1, 8x8 sigma = 0.35: fine-tunes round 0's rho (checkpoints/8x8_sigma0.35_trajectory) on the D-AS
-# episodes of configs/rounds/8x8_sigma0.35_round1_data.yaml that `cdas select` kept. 2000 steps at a
+# episodes of configs/rounds/8x8_sigma0.35_round1_data.yaml that `cdas select` kept, with 2000 of the teacher's appended. 2000 steps at a
 # third of round 0's learning rate. The whole round: scripts/improvement_round.sh 8x8_sigma0.35 1
 seed: 1
 threads: 1
