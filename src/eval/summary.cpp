@@ -83,29 +83,38 @@ PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecor
   return s;
 }
 
+namespace {
+
+// s minus ref over the same trials (the callers check that they are; a mismatch is a bug here).
+PairedDelta paired_delta(const PolicySummary& s, const PolicySummary& ref) {
+  const std::vector<TrialRecord>& base = ref.trials;
+  if (s.trials.size() != base.size())
+    throw std::logic_error("paired differences: '" + s.policy + "' and '" + ref.policy + "' ran different trials");
+  std::vector<double> dm, dc, da;
+  for (size_t i = 0; i < base.size(); ++i) {
+    if (s.trials[i].trial != base[i].trial)
+      throw std::logic_error("paired differences: trial " + std::to_string(s.trials[i].trial) + " of '" + s.policy +
+                             "' against trial " + std::to_string(base[i].trial) + " of '" + ref.policy + "'");
+    dm.push_back(censored_measurements(s.trials[i]) - censored_measurements(base[i]));
+    dc.push_back(censored_cost_s(s.trials[i]) - censored_cost_s(base[i]));
+    da.push_back(recovery_auc(s.trials[i]) - recovery_auc(base[i]));
+  }
+  PairedDelta d;
+  d.reference = ref.policy;
+  d.measurements = mean_and_se(dm);
+  d.cost_s = mean_and_se(dc);
+  d.auc = mean_and_se(da);
+  return d;
+}
+
+}  // namespace
+
 void pair_against(std::vector<PolicySummary>& summaries, const std::string& reference) {
   const auto ref = std::find_if(summaries.begin(), summaries.end(),
                                 [&](const PolicySummary& s) { return s.policy == reference; });
   if (reference.empty() || ref == summaries.end()) return;
-  const std::vector<TrialRecord>& base = ref->trials;
-  for (auto& s : summaries) {
-    if (s.policy == reference) continue;
-    if (s.trials.size() != base.size())
-      throw std::logic_error("paired differences: '" + s.policy + "' and '" + reference + "' ran different trials");
-    std::vector<double> dm, dc, da;
-    for (size_t i = 0; i < base.size(); ++i) {
-      if (s.trials[i].trial != base[i].trial)
-        throw std::logic_error("paired differences: trial " + std::to_string(s.trials[i].trial) + " of '" + s.policy +
-                               "' against trial " + std::to_string(base[i].trial) + " of '" + reference + "'");
-      dm.push_back(censored_measurements(s.trials[i]) - censored_measurements(base[i]));
-      dc.push_back(censored_cost_s(s.trials[i]) - censored_cost_s(base[i]));
-      da.push_back(recovery_auc(s.trials[i]) - recovery_auc(base[i]));
-    }
-    s.paired.reference = reference;
-    s.paired.measurements = mean_and_se(dm);
-    s.paired.cost_s = mean_and_se(dc);
-    s.paired.auc = mean_and_se(da);
-  }
+  for (auto& s : summaries)
+    if (s.policy != reference) s.paired = paired_delta(s, *ref);
 }
 
 namespace {
@@ -435,14 +444,11 @@ std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs) {
       const auto& b = out.front().summary.trials;
       const auto& t = c.summary.trials;
       if (t.size() != b.size()) throw InputError(run.path + ": holds other trials than " + out.front().source.path);
-      std::vector<double> dm, dc;
-      for (size_t i = 0; i < t.size(); ++i) {
+      for (size_t i = 0; i < t.size(); ++i)
         if (t[i].trial != b[i].trial) throw InputError(run.path + ": holds other trials than " + out.front().source.path);
-        dm.push_back(censored_measurements(t[i]) - censored_measurements(b[i]));
-        dc.push_back(censored_cost_s(t[i]) - censored_cost_s(b[i]));
-      }
-      c.delta_measurements = mean_and_se(dm);
-      c.delta_cost_s = mean_and_se(dc);
+      const PairedDelta d = paired_delta(c.summary, out.front().summary);
+      c.delta_measurements = d.measurements;
+      c.delta_cost_s = d.cost_s;
     }
     out.push_back(std::move(c));
   }
