@@ -2,7 +2,6 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -494,18 +493,7 @@ Command add_show_config(CLI::App& app) {
               std::cout << config.to_yaml();
               return 0;
             }
-            nlohmann::json node = nlohmann::json::parse(config.to_json());
-            std::string walked;
-            for (size_t begin = 0; begin <= o->key.size();) {
-              const size_t dot = std::min(o->key.find('.', begin), o->key.size());
-              const std::string part = o->key.substr(begin, dot - begin);
-              walked += (walked.empty() ? "" : ".") + part;
-              if (!node.is_object() || !node.contains(part))
-                throw cdas::InputError("config --key: no key '" + walked + "' in the resolved config");
-              node = nlohmann::json(node.at(part));
-              begin = dot + 1;
-            }
-            std::cout << (node.is_string() ? node.get<std::string>() : node.dump()) << "\n";
+            std::cout << config.value_of(o->key) << "\n";
             return 0;
           }};
 }

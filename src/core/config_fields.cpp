@@ -355,6 +355,40 @@ std::string CoreLayerConfig::to_string() const {
   return out.str();
 }
 
+std::string CoreLayerConfig::value_of(const std::string& key) const {
+  std::istringstream lines(to_string());
+  std::string line, value, section;
+  bool found = false;
+  while (std::getline(lines, line)) {
+    if (line.compare(0, key.size() + 3, key + " = ") == 0) {
+      value = line.substr(key.size() + 3);
+      found = true;
+    } else if (line.compare(0, key.size() + 1, key + ".") == 0) {
+      section += line + "\n";
+    }
+  }
+  if (found) return value;
+  if (!section.empty()) return section.substr(0, section.size() - 1);
+  // Unknown: name the keys of the deepest section that exists.
+  std::string parent = key;
+  std::vector<std::string> children;
+  while (children.empty()) {
+    const size_t dot = parent.rfind('.');
+    parent = dot == std::string::npos ? "" : parent.substr(0, dot);
+    const std::string prefix = parent.empty() ? "" : parent + ".";
+    std::istringstream all(to_string());
+    while (std::getline(all, line)) {
+      if (line.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string rest = line.substr(prefix.size());
+      const std::string child = rest.substr(0, std::min(rest.find('.'), rest.find(" = ")));
+      if (std::find(children.begin(), children.end(), child) == children.end()) children.push_back(child);
+    }
+    if (parent.empty()) break;
+  }
+  throw ConfigError(source + ": no key '" + key + "' in the config; the keys " +
+                    (parent.empty() ? std::string("at the top") : "of '" + parent + "'") + " are " + join(children, ", "));
+}
+
 namespace {
 // Documents in a YAML stream: a line that starts with "---" opens one, and content before the
 // first such line is one more. (yaml-cpp 0.7's LoadAll loops forever on some inputs, such as a

@@ -112,6 +112,10 @@ struct CoreLayerConfig {
   std::string to_json() const;
   // One line per key: "grid.rows = 1".
   std::string to_string() const;
+  // One dotted key's value as to_string() prints it ("data.out" -> "datasets/x.h5"), or a
+  // section's lines ("planner" -> "planner.samples = 100", ...). ConfigError for an unknown key,
+  // listing the keys of the deepest section that exists.
+  std::string value_of(const std::string& key) const;
 
  protected:
   void visit_core_keys(ConfigVisitor& v) {  // first in the file

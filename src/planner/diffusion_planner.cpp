@@ -99,8 +99,8 @@ namespace {
 SamplerOptions sampler_options(const PlannerLayerConfig& c, bool cost_aware, const PlanModel& trajectory) {
   SamplerOptions o;
   o.samples = c.planner.samples;
-  o.steps = c.planner.steps;
-  o.alpha = c.planner.alpha;
+  o.steps = c.planner.steps_for(cost_aware);
+  o.alpha = c.planner.alpha_for(cost_aware);
   o.lambda = cost_aware ? c.planner.lambda : 0.0;
   o.guidance = parse_guidance(c.planner.guidance);
   o.sampler = parse_sampler(c.planner.sampler);
@@ -109,8 +109,8 @@ SamplerOptions sampler_options(const PlannerLayerConfig& c, bool cost_aware, con
   o.t_stopgrad = c.planner.t_stopgrad;
   o.clip = trajectory.spec.clip;
   o.workers = c.planner.workers;
-  if (c.planner.steps > trajectory.spec.diffusion_steps)
-    throw ConfigError(c.source + ": key 'planner.steps': " + std::to_string(c.planner.steps) +
+  if (o.steps > trajectory.spec.diffusion_steps)
+    throw ConfigError(c.source + ": key '" + c.planner.steps_key(cost_aware) + "': " + std::to_string(o.steps) +
                       " sampling steps, but the trajectory model was trained with " +
                       std::to_string(trajectory.spec.diffusion_steps));
   return o;

@@ -9,6 +9,20 @@
 
 namespace cdas {
 
+// planner.das / planner.cdas: one planner's own sampling steps and guidance scale, where the
+// two were tuned apart (CD-AS kept its quality at 8 steps where D-AS did not). 0 / -1 = the
+// shared planner.steps / planner.alpha.
+struct PlannerPolicyOverrides {
+  int steps = 0;
+  double alpha = -1.0;
+  template <class V>
+  void visit(V& v) {
+    v.field("steps", steps, int_range(0, 10000));
+    v.field("alpha", alpha, Constraint<double>{[](const double& a) { return a == -1.0 || (a >= 0.0 && a <= 1e9); },
+                                               "-1 (planner.alpha) or a number in [0, 1e9]"});
+  }
+};
+
 struct PlannerConfig {
   std::string trajectory = "checkpoints/1x16_sigma0.0625_trajectory";  // rho checkpoint (folder or file)
   std::string return_model = "checkpoints/1x16_sigma0.0625_return";    // nu checkpoint (key planner.return)
@@ -29,6 +43,23 @@ struct PlannerConfig {
   // Threads that share one decision's plans (each denoises and guides a slice of the batch).
   // `cdas evaluate` already runs trials in parallel on `threads`: raise this with threads: 1.
   int workers = 1;
+  PlannerPolicyOverrides das;
+  PlannerPolicyOverrides cdas;
+
+  // The steps and alpha one planner uses, and the key each came from (for error messages).
+  int steps_for(bool cost_aware) const {
+    const int own = (cost_aware ? cdas : das).steps;
+    return own > 0 ? own : steps;
+  }
+  double alpha_for(bool cost_aware) const {
+    const double own = (cost_aware ? cdas : das).alpha;
+    return own >= 0.0 ? own : alpha;
+  }
+  std::string steps_key(bool cost_aware) const {
+    return (cost_aware ? cdas : das).steps > 0 ? std::string("planner.") + (cost_aware ? "cdas" : "das") + ".steps"
+                                               : "planner.steps";
+  }
+
   template <class V>
   void visit(V& v) {
     v.field("trajectory", trajectory, nonempty_string("a checkpoint path"));
@@ -45,6 +76,8 @@ struct PlannerConfig {
     v.field("n_guide_steps", n_guide_steps, int_range(1, 100));
     v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
     v.field("workers", workers, int_range(1, 256));
+    v.section("das", das);
+    v.section("cdas", cdas);
   }
 };
 

@@ -193,9 +193,42 @@ TEST(Cli, ConfigKeyPrintsOneResolvedValue) {
   ASSERT_EQ(run_cli("config --set grid.rows=5 --key grid.rows", dir / "out"), 0);
   EXPECT_EQ(read_file((dir / "out").string()), "5\n");
   EXPECT_EQ(run_cli("config --key grid.depth", dir / "out"), 2);
-  EXPECT_NE(read_file((dir / "out").string()).find("no key 'grid.depth'"), std::string::npos) << read_file((dir / "out").string());
+  EXPECT_NE(read_file((dir / "out").string()).find("no key 'grid.depth' in the config; the keys of 'grid' are rows, cols"),
+            std::string::npos) << read_file((dir / "out").string());
+  // A section prints its keys, one per line.
+  ASSERT_EQ(run_cli("config --set planner.cdas.steps=8 --key planner.cdas", dir / "out"), 0);
+  EXPECT_EQ(read_file((dir / "out").string()), "planner.cdas.steps = 8\nplanner.cdas.alpha = -1.0\n");
   fs::remove_all(dir);
 }
+
+#ifdef CDAS_SOURCE_DIR
+TEST(Cli, EachPlannerTakesItsOwnStepsWhereTheConfigGivesThem) {
+  const fs::path dir = temp_dir("cli_planner_overrides");
+  const std::string src = CDAS_SOURCE_DIR;
+  const std::string models = " --set planner.trajectory=" + src + "/checkpoints/8x8_sigma0.2_trajectory --set planner.return=" +
+                             src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
+                             "/checkpoints/8x8_sigma0.2_distance";
+  // The shared planner.steps (65) is more than the model's 64 training steps: D-AS takes its own
+  // 4 and runs, CD-AS takes the shared value, and the error names the key it came from.
+  const std::string common = "evaluate -q --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.trials=1 "
+                             "--set eval.max_measurements=1 --set eval.plots=false --set planner.samples=8 "
+                             "--set planner.steps=65 --set planner.das.steps=4" + models;
+  EXPECT_EQ(run_cli(common + " --set eval.policies=[das] --set eval.out_dir=" + (dir / "das").string(), dir / "log"), 0)
+      << read_file((dir / "log").string());
+  EXPECT_EQ(run_cli(common + " --set eval.policies=[cdas] --set eval.out_dir=" + (dir / "cdas").string(), dir / "log"), 2);
+  EXPECT_NE(read_file((dir / "log").string()).find("key 'planner.steps': 65 sampling steps, but the trajectory model was "
+                                                   "trained with 64"), std::string::npos) << read_file((dir / "log").string());
+  EXPECT_EQ(run_cli(common + " --set planner.cdas.steps=100 --set eval.policies=[cdas] --set eval.out_dir=" +
+                        (dir / "cdas").string(), dir / "log"), 2);
+  EXPECT_NE(read_file((dir / "log").string()).find("key 'planner.cdas.steps': 100 sampling steps"), std::string::npos)
+      << read_file((dir / "log").string());
+  // -1 keeps planner.alpha; any other negative value is refused.
+  EXPECT_EQ(run_cli("config --set planner.das.alpha=-2", dir / "log"), 2);
+  EXPECT_NE(read_file((dir / "log").string()).find("-1 (planner.alpha) or a number in [0, 1e9]"), std::string::npos)
+      << read_file((dir / "log").string());
+  fs::remove_all(dir);
+}
+#endif
 
 TEST(Cli, CompareGivesPairedDifferencesAcrossRunsOfTheSameTrials) {
   const fs::path dir = temp_dir("cli_compare");
