@@ -22,6 +22,13 @@ Stat mean_and_se(const std::vector<double>& values) {
 }
 
 namespace {
+// "mean ± SE" in `fmt`, "-" for a statistic over no trials.
+std::string pm(const Stat& s, const char* fmt = "%.2f ± %.2f") {
+  if (s.count == 0) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, s.mean, s.se);
+  return buf;
+}
 int max_measurements_of(const TrialRecord& r) { return static_cast<int>(r.recovered.size()) - 1; }
 }  // namespace
 
@@ -255,12 +262,6 @@ std::string summary_table(const EvalLayerConfig& config, const std::vector<Polic
       << (ref.empty() ? "" : " | Δ vs " + ref) << " | censored cost (s)" << (ref.empty() ? "" : " | Δ cost vs " + ref)
       << " | recovery AUC | recovery at T=" << M << " | measurements to recovery (recovered only) | decision mean / p95 |\n";
   out << "|---|---|---|" << (ref.empty() ? "" : "---|") << "---|" << (ref.empty() ? "" : "---|") << "---|---|---|---|\n";
-  auto pm = [](const Stat& s, const char* fmt = "%.2f ± %.2f") {
-    if (s.count == 0) return std::string("-");
-    char buf[64];
-    std::snprintf(buf, sizeof buf, fmt, s.mean, s.se);
-    return std::string(buf);
-  };
   for (const auto& s : summaries) {
     const std::string timing = format_seconds(s.decision_mean_s) + " / " + format_seconds(s.decision_p95_s);
     const bool paired = !s.paired.reference.empty();
@@ -457,11 +458,6 @@ std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs) {
 
 std::string comparison_table(const std::vector<ComparedRun>& runs) {
   std::ostringstream os;
-  auto pm = [](const Stat& s, const char* fmt) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, fmt, s.mean, s.se);
-    return std::string(buf);
-  };
   os << "| run | policy | trials | censored measurements | Δ measurements vs base, paired | censored cost (s) | Δ cost vs base, paired |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < runs.size(); ++i) {
