@@ -1,39 +1,51 @@
 #!/usr/bin/env bash
 # Regenerates the results of docs/results.md from scratch: the data of each setting, its models
-# (rho, nu, d), the tuning runs (seed 1) and the test runs (seed 0), then the table.
+# (rho, nu, d), the guidance scale alpha of D-AS chosen on tuning trials (seed 1), the test runs
+# (seed 0) of every policy with that alpha, then one table over every setting.
 # Usage: scripts/reproduce_results.sh [setting ...]   (default: every setting below)
-# Times on the 2-core development machine (one thread per training, the other core evaluating):
-#   data: 8x8 sigma 0.2 20k episodes 52 s; J3k4 10k x 64 steps 132 s; sigma 0.35 20k 200 s
-#   models per setting: rho 8000 steps 610-710 s, nu 24-46 s, d 33-35 s
-#   tuning per alpha (50 trials of D-AS and EIG): about 70 s (sigma 0.2) to 150 s (J3k4)
-#   test runs (100 trials, every policy): 5-15 min per config, most of it D-AS, CD-AS and CAST
+#        SKIP_TRAIN=1 keeps the shipped checkpoints (and skips the data they need).
+# Times on the 2-core development machine, one thread per job, two jobs sharing the cores:
+#   data: 8x8 20k episodes 50-200 s (sigma 0.2 Gaussian EIG .. sigma 0.5 bernoulli EIG);
+#         J3 k4 10k x 64 steps 130-340 s; 1x16 5000 episodes under 10 s
+#   models per setting: rho 8000 steps 610-710 s alone, about 1400 s with another job; nu, d 1 min
+#   tuning (D-AS and EIG, two alphas): 50 trials 5-30 min (8x8), 200 trials about 15 min (1x16)
+#   test runs (every policy): 8x8 100 trials 20-90 min a setting, most of it D-AS, CD-AS and
+#         CAST; 1x16 200 trials about 20 min
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
 settings=("$@")
-[ ${#settings[@]} -gt 0 ] || settings=(8x8_sigma0.2 8x8_J3k4_sigma0.0625 8x8_sigma0.35)
+[ ${#settings[@]} -gt 0 ] || settings=(8x8_sigma0.0625 8x8_sigma0.2 8x8_sigma0.35 8x8_sigma0.5 8x8_J3k4_sigma0.0625 8x8_J3k4_sigma0.35
+                                       1x16_sigma0.0625 1x16_sigma0.2)
 
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[reproduce] $label: $((SECONDS - t0)) s"; }
 
 for s in "${settings[@]}"; do
-  for m in trajectory return distance; do
-    cfg=configs/train/${s}_$m.yaml
-    data=$(sed -n 's/^  data: //p' "$cfg")
-    [ -f "$data" ] || timed "generate $(basename "$data")" "$CDAS" generate -q --config "configs/data/$(basename "$data" .h5).yaml"
-    timed "train ${s}_$m" "$CDAS" train -q --overwrite --config "$cfg"
+  if [ -z "${SKIP_TRAIN:-}" ]; then
+    for m in trajectory return distance; do
+      cfg=configs/train/${s}_$m.yaml
+      data=$("$CDAS" config --config "$cfg" --key train.data)
+      [ -f "$data" ] || timed "generate $(basename "$data")" "$CDAS" generate -q --config "configs/data/$(basename "$data" .h5).yaml"
+      timed "train ${s}_$m" "$CDAS" train -q --overwrite --config "$cfg"
+    done
+  fi
+  # Tuning trials (seed 1): the guidance scale of D-AS, the one with fewer censored measurements.
+  trials=50; [ "${s#1x16}" != "$s" ] && trials=200
+  for a in 3 10; do
+    timed "tune $s alpha $a" "$CDAS" evaluate -q --config "configs/eval/$s.yaml" --set seed=1 --set eval.trials=$trials \
+      --set 'eval.policies=[das, eig]' --set planner.alpha=$a --set eval.plots=false --set eval.out_dir=runs/tune/${s}_a$a
   done
-  # Tuning trials (seed 1): the guidance scale of D-AS. The shipped eval configs carry the choice.
-  for a in 3 10 30; do
-    timed "tune $s alpha $a" "$CDAS" evaluate -q --config "configs/eval/$s.yaml" --set seed=1 --set eval.trials=50 \
-      --set eval.policies=[das,eig] --set planner.alpha=$a --set eval.plots=false --set eval.out_dir=runs/tune/${s}_a$a
+  alpha=$(/usr/bin/python3 -c "
+import json
+m = {a: json.load(open('runs/tune/${s}_a%s/results.json' % a))['policies']['das']['censored_measurements']['mean'] for a in ('3', '10')}
+print(min(m, key=m.get))")
+  shipped=$("$CDAS" config --config "configs/eval/$s.yaml" --key planner.alpha)
+  echo "[reproduce] $s: alpha $alpha chosen on tuning trials (the shipped config has $shipped)"
+  # Test trials (seed 0): every config of the setting (c_s = 50, the lossy team) with that alpha.
+  for cfg in configs/eval/$s.yaml configs/eval/${s}_*.yaml; do
+    [ -f "$cfg" ] || continue
+    timed "evaluate $(basename "$cfg" .yaml)" "$CDAS" evaluate -q --config "$cfg" --set planner.alpha=$alpha
   done
 done
-
-# Test trials (seed 0), as shipped.
-for cfg in configs/eval/8x8_sigma0.2.yaml configs/eval/8x8_sigma0.2_cs50.yaml configs/eval/8x8_J3k4_sigma0.0625.yaml \
-           configs/eval/8x8_J3k4_sigma0.0625_cs50.yaml configs/eval/8x8_J3k4_sigma0.0625_lossy.yaml \
-           configs/eval/8x8_sigma0.35.yaml configs/eval/8x8_sigma0.35_cs50.yaml; do
-  timed "evaluate $(basename "$cfg" .yaml)" "$CDAS" evaluate -q --config "$cfg"
-done
-/usr/bin/python3 scripts/results_table.py runs/eval/8x8_*/results.json > runs/results_table.md
+/usr/bin/python3 scripts/results_table.py runs/eval/*/results.json > runs/results_table.md
 echo "[reproduce] table: runs/results_table.md"
