@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """One markdown table from the results.json of several `cdas evaluate` runs: per setting and policy
 the censored measurements and cost (every trial counts), the paired difference against the run's
-reference (EIG) +- SE, the recovery rate at a few T, and the decision time.
+reference (EIG) +- SE, the recovery rate at a few T, and the decision time. A policy that an earlier
+file already gave with the same config and trials (EIG in every run of a setting) is listed once.
 Usage: /usr/bin/python3 scripts/results_table.py [--T 5,10,20] runs/eval/a/results.json ... > table.md"""
 import json
 import sys
@@ -15,6 +16,15 @@ def setting_name(res):
         name += f' lossy (p_drop {t["p_drop"]:g}, delay {t["delay_s"]:g} s)'
     name += f' c_s={cost["sensing_s"]:g}'
     return name
+
+
+def run_identity(res):
+    """The config without what does not change a policy's trials (the other policies, the output)."""
+    c = json.loads(json.dumps(res["config"]))
+    for k in ("policies", "out_dir", "plots"):
+        c["eval"].pop(k, None)
+    c.pop("threads", None)
+    return json.dumps(c, sort_keys=True) + json.dumps(res.get("shard"))
 
 
 def pm(stat, fmt="{:.2f} ± {:.2f}"):
@@ -78,6 +88,7 @@ def main(argv):
             " | ".join(f"rec. T={T}" for T in Ts) + " | decision mean |")
     print(head)
     print("|" + "---|" * (10 + len(Ts)))
+    listed = set()
     for p in paths:
         with open(p) as f:
             res = json.load(f)
@@ -85,6 +96,10 @@ def main(argv):
         M = res["max_measurements"]
         seed = res["config"]["seed"]
         for pol in res["policy_order"]:
+            key = (run_identity(res), pol)
+            if key in listed:
+                continue
+            listed.add(key)
             r = res["policies"][pol]
             paired = r.get("paired")
             rec = r["recovery"]["mean"]
