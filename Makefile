@@ -3,7 +3,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CDAS := $(BUILD_DIR)/bin/cdas
-# The 1x16 config runs as shipped (D-AS, EIG, TS, CAST, random); on 8x8 D-AS, CD-AS and the search
+# The 1x16 config runs every policy it lists on 50 of its 200 test trials; on 8x8 D-AS, CD-AS and the search
 # baselines to T = 20 (the learned baselines are left out to keep the demo short; see README).
 DEMO_1D := configs/eval/1x16_sigma0.0625.yaml
 DEMO_2D := configs/eval/8x8_sigma0.0625.yaml
@@ -80,7 +80,7 @@ test-all: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 demo: build
-	$(CDAS) evaluate --config $(DEMO_1D) --set eval.out_dir=runs/demo/1x16_sigma0.0625
+	$(CDAS) evaluate --config $(DEMO_1D) --set eval.out_dir=runs/demo/1x16_sigma0.0625 --set eval.trials=50
 	$(CDAS) evaluate --config $(DEMO_2D) --set eval.out_dir=runs/demo/8x8_sigma0.0625 --set eval.policies=[das,cdas,eig,ts,cast,random] --set eval.max_measurements=20
 
 # Per-decision table at the paper's settings (cdas bench), then the micro-benchmarks.

@@ -14,11 +14,13 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   distance: checkpoints/1x16_sigma0.2_distance
   samples: 1000  # every N from 100 to 10,000 is within about one SE in 1x16 (README sweep); 100 with 16 steps is the fast one
   steps: 16
-  alpha: 10.0
+  alpha: 3.0  # chosen on tuning trials (seed 1, 200 trials): alpha 3 / 10 gave 3.15 / 3.60 censored measurements (EIG 3.25)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
 eval:
-  trials: 20
+  trials: 200  # test trials (seed 0); choices were made on seed 1
   max_measurements: 30
-  policies: [das, eig, ts, cast, random]
+  policies: [das, cdas, eig, eig_bernoulli, ts, cast, random]
+  reference: eig
+  stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/1x16_sigma0.2

@@ -14,7 +14,7 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   distance: checkpoints/8x8_sigma0.0625_distance
   samples: 100
   steps: 8  # chosen on tuning trials (seed 1; D-AS 50, CD-AS 100): 8 steps within one paired SE of 32 (docs/bigger_areas.md)
-  alpha: 10.0
+  alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials, 8 steps): alpha 3 / 10 gave 3.56 / 3.72 censored measurements (EIG 3.26)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
 # The learned baselines, each trained on this setting's EIG episodes (configs/train/8x8_sigma0.0625_*.yaml).
@@ -29,7 +29,11 @@ diffuser:
   n_guide_steps: 2
   t_stopgrad: 2
 eval:
-  trials: 10
+  trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
-  policies: [das, cdas, eig, ts, cast, iql, diffusion_policy, diffuser, random]
+  # The learned baselines' sigma = 1/16 models had 5000 episodes and smaller budgets than rho (the
+  # sigma = 0.2 ones were retrained to match): add them with --set eval.policies=[..., iql, diffusion_policy, diffuser].
+  policies: [das, cdas, eig, eig_bernoulli, ts, cast, random]
+  reference: eig
+  stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/8x8_sigma0.0625

@@ -14,7 +14,7 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   distance: checkpoints/8x8_sigma0.0625_distance
   samples: 100
   steps: 8  # chosen on tuning trials (seed 1; D-AS 50, CD-AS 100): 8 steps within one paired SE of 32 (docs/bigger_areas.md)
-  alpha: 10.0
+  alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials, 8 steps): alpha 3 / 10 gave 3.56 / 3.72 censored measurements (EIG 3.26)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
 eval:
