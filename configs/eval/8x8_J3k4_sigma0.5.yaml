@@ -1,0 +1,26 @@
+# 8x8 grid, sigma = 0.5, k = 4 target(s), J = 3 agent(s), sensing time c_s = 0 s: one look does not decide.
+seed: 0
+threads: 0  # 0 = all cores
+grid: {rows: 8, cols: 8}
+sensing: {sigma: 0.5, fov_depth: 3}
+targets: {k: 4}
+team: {agents: 3, p_drop: 0.0, delay_s: 0.0}
+cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
+recovery: {rule: probability}
+cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
+planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs/train/8x8_J3k4_sigma0.5_*.yaml)
+  trajectory: checkpoints/8x8_J3k4_sigma0.5_trajectory
+  return: checkpoints/8x8_J3k4_sigma0.5_return
+  distance: checkpoints/8x8_J3k4_sigma0.5_distance
+  samples: 100
+  steps: 32
+  alpha: 3.0  # not tuned here (no time): J3 k4 sigma = 0.35 chose 3 on its tuning trials; D-AS and CD-AS not yet run on the test trials
+  lambda: 0.1  # cdas only: return traded per metre of travel
+  guidance: posterior
+eval:
+  trials: 100  # test trials (seed 0); choices were made on seed 1
+  max_measurements: 80
+  policies: [das, cdas, eig, eig_bernoulli, ts, cast, random]
+  reference: eig
+  stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
+  out_dir: runs/eval/8x8_J3k4_sigma0.5
