@@ -15,7 +15,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
 settings=("$@")
-[ ${#settings[@]} -gt 0 ] || settings=(8x8_sigma0.0625 8x8_sigma0.2 8x8_sigma0.35 8x8_sigma0.5 8x8_J3k4_sigma0.0625 8x8_J3k4_sigma0.35
+[ ${#settings[@]} -gt 0 ] || settings=(8x8_sigma0.0625 8x8_sigma0.2 8x8_sigma0.35 8x8_sigma0.5 8x8_J3k4_sigma0.0625 8x8_J3k4_sigma0.35 8x8_J3k4_sigma0.5
                                        1x16_sigma0.0625 1x16_sigma0.2)
 
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[reproduce] $label: $((SECONDS - t0)) s"; }
