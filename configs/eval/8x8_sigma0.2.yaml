@@ -17,6 +17,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials): alpha 3 / 10 / 30 gave 3.28 / 4.02 / 3.94 censored measurements
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
+  cdas: {steps: 8}  # CD-AS alone: 8 steps within one paired SE of 32 on tuning trials (seed 1, 100: -0.15 ± 0.34 measurements, +0.0 ± 0.4 s)
 # The learned baselines, each trained on this setting's EIG episodes (configs/train/8x8_sigma0.2_*.yaml).
 iql: {checkpoint: checkpoints/8x8_sigma0.2_iql, sample: false}
 diffusion_policy: {checkpoint: checkpoints/8x8_sigma0.2_diffusion_policy, steps: 100, n_action_steps: 1}

@@ -209,10 +209,11 @@ TEST(Cli, EachPlannerTakesItsOwnStepsWhereTheConfigGivesThem) {
                              src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
                              "/checkpoints/8x8_sigma0.2_distance";
   // The shared planner.steps (65) is more than the model's 64 training steps: D-AS takes its own
-  // 4 and runs, CD-AS takes the shared value, and the error names the key it came from.
+  // 4 and runs, CD-AS takes the shared value (its own reset to 0, whatever the shipped config
+  // gives it), and the error names the key it came from.
   const std::string common = "evaluate -q --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.trials=1 "
                              "--set eval.max_measurements=1 --set eval.plots=false --set planner.samples=8 "
-                             "--set planner.steps=65 --set planner.das.steps=4" + models;
+                             "--set planner.steps=65 --set planner.das.steps=4 --set planner.cdas.steps=0" + models;
   EXPECT_EQ(run_cli(common + " --set eval.policies=[das] --set eval.out_dir=" + (dir / "das").string(), dir / "log"), 0)
       << read_file((dir / "log").string());
   EXPECT_EQ(run_cli(common + " --set eval.policies=[cdas] --set eval.out_dir=" + (dir / "cdas").string(), dir / "log"), 2);
