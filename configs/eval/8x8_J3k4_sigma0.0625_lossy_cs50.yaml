@@ -17,6 +17,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials): alpha 3 / 10 gave 8.02 / 8.22 censored team measurements (EIG 8.08)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
+  cdas: {steps: 8}  # CD-AS alone: 8 steps within one paired SE of 32 on tuning trials (seed 1, 100: -0.08 ± 0.48 measurements, +0.3 ± 0.8 s)
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
