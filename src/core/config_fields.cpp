@@ -356,19 +356,15 @@ std::string CoreLayerConfig::to_string() const {
 }
 
 std::string CoreLayerConfig::value_of(const std::string& key) const {
-  std::istringstream lines(to_string());
-  std::string line, value, section;
-  bool found = false;
-  while (std::getline(lines, line)) {
-    if (line.compare(0, key.size() + 3, key + " = ") == 0) {
-      value = line.substr(key.size() + 3);
-      found = true;
-    } else if (line.compare(0, key.size() + 1, key + ".") == 0) {
-      section += line + "\n";
-    }
+  std::vector<std::string> lines;
+  std::istringstream text(to_string());
+  for (std::string line; std::getline(text, line);) lines.push_back(line);
+  std::string section;
+  for (const auto& line : lines) {
+    if (line.compare(0, key.size() + 3, key + " = ") == 0) return line.substr(key.size() + 3);
+    if (line.compare(0, key.size() + 1, key + ".") == 0) section += (section.empty() ? "" : "\n") + line;
   }
-  if (found) return value;
-  if (!section.empty()) return section.substr(0, section.size() - 1);
+  if (!section.empty()) return section;
   // Unknown: name the keys of the deepest section that exists.
   std::string parent = key;
   std::vector<std::string> children;
@@ -376,8 +372,7 @@ std::string CoreLayerConfig::value_of(const std::string& key) const {
     const size_t dot = parent.rfind('.');
     parent = dot == std::string::npos ? "" : parent.substr(0, dot);
     const std::string prefix = parent.empty() ? "" : parent + ".";
-    std::istringstream all(to_string());
-    while (std::getline(all, line)) {
+    for (const auto& line : lines) {
       if (line.compare(0, prefix.size(), prefix) != 0) continue;
       const std::string rest = line.substr(prefix.size());
       const std::string child = rest.substr(0, std::min(rest.find('.'), rest.find(" = ")));
