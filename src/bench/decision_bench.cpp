@@ -291,6 +291,8 @@ InstanceSetup configure(const BenchInstance& in, BenchWorld& world, const BenchO
       pc.planner.horizon = 0;
       pc.planner.samples = in.samples;
       pc.planner.steps = in.steps;
+      // The sweep's steps are what is timed: a config's per-planner steps (planner.cdas.steps) would hide them.
+      pc.planner.das.steps = pc.planner.cdas.steps = 0;
       // `threads` for the planner = sampler workers, each with one LibTorch thread (on these
       // small networks, LibTorch's own intra-op threads gave no gain: see README).
       pc.planner.workers = in.threads;
