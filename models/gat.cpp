@@ -341,6 +341,16 @@ CDAS_VECTOR_CLONES void local_attention_backward(const NodeRows r, const int64_t
   }
 }
 
+// Runs fn(b, hd, scratch) for every (batch element, head) pair, split over the threads; each task
+// gets scratch_floats floats of its own.
+template <class Fn>
+void for_each_element_head(int64_t B, int64_t heads, int64_t scratch_floats, const Fn& fn) {
+  at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
+    std::vector<float> scratch(static_cast<size_t>(scratch_floats));
+    for (int64_t bh = begin; bh < end; ++bh) fn(bh / heads, bh % heads, scratch.data());
+  });
+}
+
 // proj [B, n, C], bias [heads, n, K] (gathered at the neighbours) -> agg [B, n, heads*d].
 class LocalAttentionFunction : public torch::autograd::Function<LocalAttentionFunction> {
  public:
@@ -359,14 +369,10 @@ class LocalAttentionFunction : public torch::autograd::Function<LocalAttentionFu
     const int64_t* CNT = count.data_ptr<int64_t>();
     float* A = att.data_ptr<float>();
     float* O = agg.data_ptr<float>();
-    at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
-      std::vector<float> scratch(static_cast<size_t>(n));
-      for (int64_t bh = begin; bh < end; ++bh) {
-        const int64_t b = bh / heads, hd = bh % heads;
-        local_attention_forward(NodeRows{P + b * n * C, C, n, d, heads, hd}, NB, CNT, K, E + hd * n * K,
-                                static_cast<float>(slope), A + bh * n * K, O + b * n * heads * d, heads * d,
-                                scratch.data());
-      }
+    for_each_element_head(B, heads, n, [&](int64_t b, int64_t hd, float* scratch) {
+      local_attention_forward(NodeRows{P + b * n * C, C, n, d, heads, hd}, NB, CNT, K, E + hd * n * K,
+                              static_cast<float>(slope), A + (b * heads + hd) * n * K, O + b * n * heads * d,
+                              heads * d, scratch);
     });
     ctx->save_for_backward({proj, att, neighbors, count});
     ctx->saved_data["heads"] = heads;
@@ -394,14 +400,11 @@ class LocalAttentionFunction : public torch::autograd::Function<LocalAttentionFu
     float* GP = gp.data_ptr<float>();
     float* GZ = gz.defined() ? gz.data_ptr<float>() : nullptr;
     // Each head scatters into its own columns of gp, so (element, head) tasks never write the same float.
-    at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
-      std::vector<float> scratch(static_cast<size_t>(2 * n));
-      for (int64_t bh = begin; bh < end; ++bh) {
-        const int64_t b = bh / heads, hd = bh % heads;
-        local_attention_backward(NodeRows{P + b * n * C, C, n, d, heads, hd}, NB, CNT, K, A + bh * n * K,
-                                 G + b * n * heads * d, heads * d, slope, GP + b * n * C,
-                                 GZ ? GZ + bh * n * K : nullptr, scratch.data());
-      }
+    for_each_element_head(B, heads, 2 * n, [&](int64_t b, int64_t hd, float* scratch) {
+      const int64_t bh = b * heads + hd;
+      local_attention_backward(NodeRows{P + b * n * C, C, n, d, heads, hd}, NB, CNT, K, A + bh * n * K,
+                               G + b * n * heads * d, heads * d, slope, GP + b * n * C,
+                               GZ ? GZ + bh * n * K : nullptr, scratch);
     });
     return {gp, gz.defined() ? gz.sum(0) : torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(),
             torch::Tensor()};
@@ -423,13 +426,9 @@ class GraphAttentionFunction : public torch::autograd::Function<GraphAttentionFu
     const float* E = eb.data_ptr<float>();
     float* A = att.data_ptr<float>();
     float* O = agg.data_ptr<float>();
-    at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
-      std::vector<float> scratch(static_cast<size_t>(3 * n));
-      for (int64_t bh = begin; bh < end; ++bh) {
-        const int64_t b = bh / heads, hd = bh % heads;
-        attention_forward(NodeRows{P + b * n * C, C, n, d, heads, hd}, E + hd * n * n, static_cast<float>(slope),
-                          A + bh * n * n, O + b * n * heads * d, heads * d, scratch.data());
-      }
+    for_each_element_head(B, heads, 3 * n, [&](int64_t b, int64_t hd, float* scratch) {
+      attention_forward(NodeRows{P + b * n * C, C, n, d, heads, hd}, E + hd * n * n, static_cast<float>(slope),
+                        A + (b * heads + hd) * n * n, O + b * n * heads * d, heads * d, scratch);
     });
     ctx->save_for_backward({proj, att});
     ctx->saved_data["heads"] = heads;
@@ -454,13 +453,10 @@ class GraphAttentionFunction : public torch::autograd::Function<GraphAttentionFu
     const float* G = go.data_ptr<float>();
     float* GP = gp.data_ptr<float>();
     float* GZ = gz.defined() ? gz.data_ptr<float>() : nullptr;
-    at::parallel_for(0, B * heads, 1, [&](int64_t begin, int64_t end) {
-      std::vector<float> scratch(static_cast<size_t>((2 + d + n) * n));
-      for (int64_t bh = begin; bh < end; ++bh) {
-        const int64_t b = bh / heads, hd = bh % heads;
-        attention_backward(NodeRows{P + b * n * C, C, n, d, heads, hd}, A + bh * n * n, G + b * n * heads * d,
-                           heads * d, slope, GP + b * n * C, GZ ? GZ + bh * n * n : nullptr, scratch.data());
-      }
+    for_each_element_head(B, heads, (2 + d + n) * n, [&](int64_t b, int64_t hd, float* scratch) {
+      const int64_t bh = b * heads + hd;
+      attention_backward(NodeRows{P + b * n * C, C, n, d, heads, hd}, A + bh * n * n, G + b * n * heads * d,
+                         heads * d, slope, GP + b * n * C, GZ ? GZ + bh * n * n : nullptr, scratch);
     });
     return {gp, gz.defined() ? gz.sum(0) : torch::Tensor(), torch::Tensor(), torch::Tensor()};
   }
