@@ -35,10 +35,7 @@ for s in "${settings[@]}"; do
     timed "tune $s alpha $a" "$CDAS" evaluate -q --config "configs/eval/$s.yaml" --set seed=1 --set eval.trials=$trials \
       --set 'eval.policies=[das, eig]' --set planner.alpha=$a --set eval.plots=false --set eval.out_dir=runs/tune/${s}_a$a
   done
-  alpha=$(/usr/bin/python3 -c "
-import json
-m = {a: json.load(open('runs/tune/${s}_a%s/results.json' % a))['policies']['das']['censored_measurements']['mean'] for a in ('3', '10')}
-print(min(m, key=m.get))")
+  alpha=$(/usr/bin/python3 scripts/pick_best.py --policy das 3=runs/tune/${s}_a3/results.json 10=runs/tune/${s}_a10/results.json)
   shipped=$("$CDAS" config --config "configs/eval/$s.yaml" --key planner.alpha)
   echo "[reproduce] $s: alpha $alpha chosen on tuning trials (the shipped config has $shipped)"
   # Test trials (seed 0): every config of the setting (c_s = 50, the lossy team) with that alpha.

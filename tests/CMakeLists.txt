@@ -46,3 +46,9 @@ add_test(NAME BundleReadableWithNumpy
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 add_subdirectory(layers)
+
+# The result scripts (results_table.py, pick_best.py) on the output of a tiny `cdas evaluate`.
+if(TARGET cdas)
+  add_test(NAME ResultScriptsReadEvaluateOutput
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_result_scripts.py $<TARGET_FILE:cdas> ${PROJECT_SOURCE_DIR}/scripts)
+endif()

@@ -1,0 +1,67 @@
+#!/usr/bin/python3
+"""The result scripts on real `cdas evaluate` output: results_table.py lists a policy that two runs
+of the same trials share once and pairs every row with the reference; pick_best.py names the run
+with fewer censored measurements and names a bad argument. Usage: test_result_scripts.py CDAS SCRIPTS_DIR"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+CDAS, SCRIPTS = sys.argv[1], sys.argv[2]
+PY = "/usr/bin/python3"
+
+
+def evaluate(out_dir, policies):
+    subprocess.run([CDAS, "evaluate", "-q", "--set", "grid.rows=1", "--set", "grid.cols=16", "--set", "eval.trials=6",
+                    "--set", "eval.max_measurements=10", "--set", f"eval.policies=[{', '.join(policies)}]",
+                    "--set", "eval.reference=eig", "--set", "eval.stop_at_recovery=true", "--set", "eval.plots=false",
+                    "--set", "threads=1", "--set", f"eval.out_dir={out_dir}"], check=True, stdout=subprocess.DEVNULL)
+    return os.path.join(out_dir, "results.json")
+
+
+class ResultScripts(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.a = evaluate(os.path.join(cls.tmp.name, "a"), ["eig", "random"])
+        cls.b = evaluate(os.path.join(cls.tmp.name, "b"), ["eig", "ts"])
+
+    def script(self, name, *args, check=True):
+        return subprocess.run([PY, os.path.join(SCRIPTS, name), *args], capture_output=True, text=True, check=check)
+
+    def test_table_lists_shared_reference_once(self):
+        rows = [l for l in self.script("results_table.py", self.a, self.b).stdout.splitlines() if l.startswith("| 1x16")]
+        self.assertEqual([r.split("|")[2].strip() for r in rows], ["eig", "random", "ts"])
+        self.assertIn("reference", rows[0])
+        self.assertIn("6 (0)", rows[1])
+
+    def test_pick_best_names_fewer_censored_measurements(self):
+        means = {}
+        for label, path in (("a", self.a), ("b", self.b)):
+            with open(path) as f:
+                p = json.load(f)["policies"]
+            means[label] = p["random" if label == "a" else "ts"]["censored_measurements"]["mean"]
+        with open(self.a) as f:
+            res = json.load(f)
+        res["policies"]["ts"] = res["policies"]["random"]  # both runs now have a 'ts' to compare
+        fake = os.path.join(self.tmp.name, "a_ts.json")
+        with open(fake, "w") as f:
+            json.dump(res, f)
+        picked = self.script("pick_best.py", "--policy", "ts", f"a={fake}", f"b={self.b}").stdout.strip()
+        self.assertEqual(picked, "a" if means["a"] <= means["b"] else "b")
+        tie = self.script("pick_best.py", "--policy", "eig", f"first={self.a}", f"second={self.b}").stdout.strip()
+        self.assertEqual(tie, "first")  # the same EIG trials: a tie goes to the first
+
+    def test_pick_best_names_what_is_wrong(self):
+        bad = self.script("pick_best.py", "no_equals_sign", check=False)
+        self.assertNotEqual(bad.returncode, 0)
+        self.assertIn("'no_equals_sign' is not LABEL=path/to/results.json", bad.stderr)
+        missing = self.script("pick_best.py", "--policy", "das", f"a={self.a}", check=False)
+        self.assertNotEqual(missing.returncode, 0)
+        self.assertIn("has no policy 'das' (it has eig, random)", missing.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1])
