@@ -398,7 +398,7 @@ std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs) {
   // The keys that make the trials: the same seed, setting and trial count give the same trials.
   static const char* const kTrialKeys[] = {"seed", "grid", "sensing", "targets", "team", "cost", "recovery"};
   std::vector<ComparedRun> out;
-  nlohmann::json base;
+  nlohmann::json base;  // the first run's trial keys, trials and max_measurements (not its records)
   std::string base_reference;
   std::vector<TrialRecord> base_reference_trials;
   for (const auto& run : runs) {
@@ -418,13 +418,14 @@ std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs) {
       if (!reference.empty() && policies.contains(reference))
         reference_trials = trials_from_json(policies.at(reference).at("trials"), run.path);
       if (out.empty()) {
-        base = j;
+        for (const char* key : kTrialKeys) base["config"][key] = j.at("config").value(key, nlohmann::json());
+        for (const char* key : {"trials", "max_measurements"}) base[key] = j.at(key);
         base_reference = reference;
         base_reference_trials = std::move(reference_trials);
       } else {
         const std::string& first = out.front().source.path;
         for (const char* key : kTrialKeys)
-          if (j.at("config").value(key, nlohmann::json()) != base.at("config").value(key, nlohmann::json()))
+          if (j.at("config").value(key, nlohmann::json()) != base.at("config").at(key))
             throw InputError(run.path + ": key '" + key + "' differs from " + first + ": not the same trials");
         for (const char* key : {"trials", "max_measurements"})
           if (j.at(key) != base.at(key))
