@@ -15,6 +15,11 @@ struct DataConfig {
   std::string out = "datasets/episodes.h5";
   int label_samples = 64;      // Monte Carlo samples per reward label
   std::string policy = "eig";  // behaviour policy (a registered name)
+  // Roll-in (DAgger-style): another policy acts for the first m team measurements of an episode,
+  // m uniform in [0, rollin_steps] per episode, and only the `policy` measurements after it are
+  // recorded, so the teacher's actions are learned in the states the roll-in policy reaches.
+  std::string rollin_policy;  // empty: no roll-in
+  int rollin_steps = 0;
   template <class V>
   void visit(V& v) {
     v.field("episodes", episodes, int_range(1, 100000000));
@@ -22,6 +27,9 @@ struct DataConfig {
     v.field("out", out, nonempty_string("a non-empty path"));
     v.field("label_samples", label_samples, int_range(1, 10000000));
     v.field("policy", policy, nonempty_string("a policy name"));
+    v.field("rollin_policy", rollin_policy,
+            Constraint<std::string>{[](const std::string&) { return true; }, "a policy name, or empty for none"});
+    v.field("rollin_steps", rollin_steps, int_range(0, 100000));
   }
 };
 

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <exception>
 #include <filesystem>
+#include <stdexcept>
+#include <utility>
 
 #include "core/parallel.h"
 #include "core/progress.h"
@@ -18,22 +20,30 @@ namespace cdas {
 namespace {
 
 constexpr std::uint64_t kLabelStream = 5;
+constexpr std::uint64_t kRollinStream = 6;
 
 // Records the team's measurements in completion order, with the acting agent's belief and
-// position at the time it decided, and its reward label.
+// position at the time it decided, and its reward label. With a roll-in of m measurements, the
+// decisions taken while fewer than m team measurements were complete are the roll-in policy's:
+// their measurements are not recorded, and the record starts at the state the roll-in left.
 class EpisodeRecorder final : public TeamObserver {
  public:
   EpisodeRecorder(const DataLayerConfig& c, const ActionTable& actions, std::uint64_t episode_seed, EpisodeRecord& rec,
-                  const EpisodeShape& shape)
+                  const EpisodeShape& shape, int rollin)
       : actions_(actions),
         rec_(rec),
         shape_(shape),
         seed_(episode_seed),
         labeler_(parse_ts_sampler(c.label.sampler), parse_recovery_rule(c.recovery.rule), c.data.label_samples),
-        pending_(static_cast<size_t>(c.team.agents)) {}
+        pending_(static_cast<size_t>(c.team.agents)),
+        rollin_(rollin) {}
+
+  int recorded() const { return recorded_; }
 
   void on_decision(const AgentView& v, int action) override {
     Pending& p = pending_[static_cast<size_t>(v.agent)];
+    p.rollin = v.step < rollin_;
+    if (p.rollin) return;
     p.mean.assign(v.belief.mean().data(), v.belief.mean().data() + v.belief.cells());
     p.var.assign(v.belief.var().data(), v.belief.var().data() + v.belief.cells());
     p.position = v.position;
@@ -42,9 +52,13 @@ class EpisodeRecorder final : public TeamObserver {
   }
 
   void on_measurement(const StepRecord& r) override {
-    const size_t t = static_cast<size_t>(r.t), n = static_cast<size_t>(shape_.cells()),
-                 Q = static_cast<size_t>(shape_.max_cells);
     const Pending& p = pending_[static_cast<size_t>(r.agent)];
+    if (p.rollin || recorded_ == shape_.steps) {
+      if (recorded_ == 0) rec_.recovered[0] = r.recovered;  // recovery at the state the record starts from
+      return;
+    }
+    const size_t t = static_cast<size_t>(recorded_++), n = static_cast<size_t>(shape_.cells()),
+                 Q = static_cast<size_t>(shape_.max_cells);
     const auto& act = actions_.action(r.action);
     rec_.action[t * 4 + 0] = actions_.grid().row(act.cell);
     rec_.action[t * 4 + 1] = actions_.grid().col(act.cell);
@@ -81,6 +95,7 @@ class EpisodeRecorder final : public TeamObserver {
     std::vector<double> mean, var;
     int position = 0;
     double reward = 0;
+    bool rollin = false;
   };
   const ActionTable& actions_;
   EpisodeRecord& rec_;
@@ -89,6 +104,22 @@ class EpisodeRecorder final : public TeamObserver {
   RewardLabeler labeler_;
   std::vector<Pending> pending_;
   std::uint64_t decisions_ = 0;
+  int rollin_ = 0;
+  int recorded_ = 0;
+};
+
+// Acts as `rollin` while fewer than `m` team measurements are complete, then as `policy`.
+class RolledInPolicy final : public Policy {
+ public:
+  RolledInPolicy(std::unique_ptr<Policy> rollin, std::unique_ptr<Policy> policy, int m)
+      : rollin_(std::move(rollin)), policy_(std::move(policy)), m_(m) {}
+  int decide(const AgentView& view, Rng& rng) override {
+    return view.step < m_ ? rollin_->decide(view, rng) : policy_->decide(view, rng);
+  }
+
+ private:
+  std::unique_ptr<Policy> rollin_, policy_;
+  int m_;
 };
 
 EpisodeShape shape_of(const DataLayerConfig& c, const ActionTable& actions) {
@@ -138,25 +169,48 @@ void simulate_episode(const DataLayerConfig& c, const PolicyRegistry& registry, 
   const Scenario scenario = sample_scenario(actions.grid(), c.targets.k, c.team.agents, scenario_rng);
   for (size_t j = 0; j < scenario.targets.size(); ++j) rec.targets[j] = scenario.targets[j];
   const std::uint64_t episode_seed = derive_seed(seed, {ue});
+  int rollin = 0;
+  if (!c.data.rollin_policy.empty()) {
+    Rng rollin_rng(derive_seed(seed, {ue, kRollinStream}));
+    rollin = static_cast<int>(rollin_rng.below(static_cast<std::uint64_t>(c.data.rollin_steps) + 1));
+  }
   const PolicyContext ctx{c, actions};
   std::vector<std::unique_ptr<Policy>> owned;
   std::vector<Policy*> team;
   for (int j = 0; j < c.team.agents; ++j) {
-    owned.push_back(registry.create(c.data.policy, ctx));
+    if (rollin > 0)
+      owned.push_back(std::make_unique<RolledInPolicy>(registry.create(c.data.rollin_policy, ctx),
+                                                       registry.create(c.data.policy, ctx), rollin));
+    else
+      owned.push_back(registry.create(c.data.policy, ctx));
     team.push_back(owned.back().get());
   }
-  EpisodeRecorder recorder(c, actions, episode_seed, rec, shape);
+  EpisodeRecorder recorder(c, actions, episode_seed, rec, shape, rollin);
   const TeamSimulator sim(actions, TeamSettings::from_config(c));
-  const EpisodeResult res = sim.run(scenario, team, c.data.steps, episode_seed, &recorder);
-  rec.recovered[0] = res.recovered[0];
+  // At most rollin + agents - 1 decisions are the roll-in's (each agent has one in flight), so
+  // this many measurements leave data.steps of the policy's to record.
+  const int measurements = rollin > 0 ? c.data.steps + rollin + c.team.agents - 1 : c.data.steps;
+  const EpisodeResult res = sim.run(scenario, team, measurements, episode_seed, &recorder);
+  if (rollin == 0) rec.recovered[0] = res.recovered[0];
+  if (recorder.recorded() != c.data.steps)  // the bound above makes this unreachable
+    throw std::logic_error("generate: episode " + std::to_string(episode) + " recorded " +
+                           std::to_string(recorder.recorded()) + " of " + std::to_string(c.data.steps) + " steps");
 }
 
 GenerateSummary generate_episodes(const DataLayerConfig& c, const PolicyRegistry& registry, const GenerateOptions& o) {
-  if (!registry.contains(c.data.policy)) {
+  for (const auto& [key, name] : {std::pair<const char*, const std::string&>{"data.policy", c.data.policy},
+                                   {"data.rollin_policy", c.data.rollin_policy}}) {
+    if (name.empty() || registry.contains(name)) continue;  // an empty data.policy is refused when read
     std::string known;
     for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
-    throw ConfigError(c.source + ": key 'data.policy': unknown policy '" + c.data.policy + "'; known: " + known);
+    throw ConfigError(c.source + ": key '" + key + "': unknown policy '" + name + "'; known: " + known);
   }
+  if (c.data.rollin_policy.empty() != (c.data.rollin_steps == 0))
+    throw ConfigError(c.source + ": keys 'data.rollin_policy' and 'data.rollin_steps' go together: " +
+                      (c.data.rollin_policy.empty() ? "data.rollin_steps = " + std::to_string(c.data.rollin_steps) +
+                                                          " needs a data.rollin_policy"
+                                                    : "data.rollin_policy '" + c.data.rollin_policy +
+                                                          "' needs data.rollin_steps >= 1"));
   const ActionTable actions(Grid{c.grid.rows, c.grid.cols}, c.sensing.fov_depth);
   const std::int64_t E = c.data.episodes;
   const std::int64_t first = E * o.shard_index / o.shard_count;

@@ -1,46 +1,58 @@
 #!/usr/bin/env bash
-# One improvement round of a planner on its own data, for one setting:
-#   D-AS with round r-1's trajectory model generates episodes (configs/rounds/<setting>_round<r>_data.yaml),
-#   the behaviour policy (EIG) runs the same scenarios (the same config with data.policy eig),
-#   `cdas select` keeps the D-AS episodes that recovered no later than EIG did on their scenario and
-#   appends the teacher's reference episodes, and rho is fine-tuned on that mix
-#   (configs/rounds/<setting>_round<r>_trajectory.yaml, from round r-1's weights),
-#   and D-AS with the new rho runs the setting's test trials (seed 0; everything else as shipped).
+# One improvement round of a planner on its own data, for one setting, with one of two recipes:
+#   select (configs/rounds/<setting>_round<r>_*.yaml): D-AS with round r-1's trajectory model
+#     generates episodes, the behaviour policy (EIG) runs the same scenarios (the same config with
+#     data.policy eig), `cdas select` keeps the D-AS episodes that recovered no later than EIG did
+#     on their scenario and appends the teacher's reference episodes, and rho is fine-tuned on that mix.
+#   rollin (configs/rounds/<setting>_rollin<r>_*.yaml, DAgger-style): D-AS with round r-1's model
+#     acts for the first m measurements of each episode (data.rollin_policy), then the teacher, whose
+#     measurements alone are recorded; rho is fine-tuned on those.
+# Then D-AS with the new rho runs the setting's test trials (seed 0; everything else as shipped).
 # Round 0 is the shipped model (trained on the EIG episodes). Usage:
-#   scripts/improvement_round.sh SETTING ROUND     e.g. scripts/improvement_round.sh 8x8_sigma0.35 1
+#   scripts/improvement_round.sh SETTING ROUND [select|rollin]   e.g. scripts/improvement_round.sh 8x8_sigma0.35 1
 # Steps already done (their output exists) are skipped, so a killed round continues where it stopped.
-# Then: cdas compare runs/rounds/<setting>_round0:das runs/rounds/<setting>_round<r>:das
+# Then: cdas compare runs/rounds/<setting>_round0:das runs/rounds/<setting>_<recipe round>:das
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
-s=$1 r=$2
+s=$1 r=$2 recipe=${3:-select}
 [ "$r" -ge 1 ] || { echo "improvement_round: ROUND must be 1 or more (round 0 is the shipped model)" >&2; exit 2; }
-data_cfg=configs/rounds/${s}_round${r}_data.yaml train_cfg=configs/rounds/${s}_round${r}_trajectory.yaml
+case $recipe in
+  select) name=round ;;
+  rollin) name=rollin ;;
+  *) echo "improvement_round: RECIPE '$recipe' is not select or rollin" >&2; exit 2 ;;
+esac
+data_cfg=configs/rounds/${s}_$name${r}_data.yaml train_cfg=configs/rounds/${s}_$name${r}_trajectory.yaml
 for f in "$data_cfg" "$train_cfg" "configs/eval/$s.yaml" "configs/data/$s.yaml"; do
   [ -f "$f" ] || { echo "improvement_round: no $f" >&2; exit 2; }
 done
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[round] $label: $((SECONDS - t0)) s"; }
 episodes=$("$CDAS" config --config "$data_cfg" --key data.out)
-kept=${episodes%.h5}_kept.h5 paired=${episodes%.h5}_eig.h5
 ckpt=$("$CDAS" config --config "$train_cfg" --key train.out)
-# The teacher's episodes appended to the kept ones: the first 2000 of the round-0 data (each episode
-# is seeded alone, so they are those of the full file).
-reference=datasets/${s}_reference2000.h5
-[ -f "$reference" ] || timed "generate the EIG reference" "$CDAS" generate -q --config "configs/data/$s.yaml" \
-  --set data.episodes=2000 -o "$reference"
-[ -f "$episodes" ] || timed "generate $episodes (D-AS, round $((r - 1)) models)" "$CDAS" generate --config "$data_cfg"
-[ -f "$paired" ] || timed "generate $paired (EIG on the same scenarios)" "$CDAS" generate -q --config "$data_cfg" \
-  --set data.policy=eig -o "$paired"
-[ -f "$kept" ] || timed "select" "$CDAS" select "$episodes" --paired-with "$paired" --append "$reference" -o "$kept"
+if [ "$recipe" = select ]; then
+  kept=${episodes%.h5}_kept.h5 paired=${episodes%.h5}_eig.h5
+  # The teacher's episodes appended to the kept ones: the first 2000 of the round-0 data (each
+  # episode is seeded alone, so they are those of the full file).
+  reference=datasets/${s}_reference2000.h5
+  [ -f "$reference" ] || timed "generate the EIG reference" "$CDAS" generate -q --config "configs/data/$s.yaml" \
+    --set data.episodes=2000 -o "$reference"
+  [ -f "$episodes" ] || timed "generate $episodes (D-AS, round $((r - 1)) models)" "$CDAS" generate --config "$data_cfg"
+  [ -f "$paired" ] || timed "generate $paired (EIG on the same scenarios)" "$CDAS" generate -q --config "$data_cfg" \
+    --set data.policy=eig -o "$paired"
+  [ -f "$kept" ] || timed "select" "$CDAS" select "$episodes" --paired-with "$paired" --append "$reference" -o "$kept"
+else
+  [ -f "$episodes" ] || timed "generate $episodes (teacher after a D-AS roll-in, round $((r - 1)) models)" \
+    "$CDAS" generate --config "$data_cfg"
+fi
 [ -f "$ckpt/checkpoint.pt" ] || timed "fine-tune $ckpt" "$CDAS" train -q --config "$train_cfg"
 
-eval_round() {  # test trials of D-AS with round $1's trajectory model
-  local round=$1 traj=$2 out=runs/rounds/${s}_round$1
-  [ -f "$out/results.json" ] || timed "evaluate D-AS round $round" "$CDAS" evaluate -q --config "configs/eval/$s.yaml" \
-    --set "planner.trajectory=$traj" --set "eval.policies=[das,eig,eig_bernoulli]" --set eval.plots=false \
+eval_round() {  # test trials of D-AS with the trajectory model $2, into runs/rounds/<setting>_$1
+  local out=runs/rounds/${s}_$1
+  [ -f "$out/results.json" ] || timed "evaluate D-AS $1" "$CDAS" evaluate -q --config "configs/eval/$s.yaml" \
+    --set "planner.trajectory=$2" --set "eval.policies=[das,eig,eig_bernoulli]" --set eval.plots=false \
     --set "eval.out_dir=$out"
 }
-[ "$r" -gt 1 ] || eval_round 0 "checkpoints/${s}_trajectory"
-eval_round "$r" "$ckpt"
+eval_round round0 "checkpoints/${s}_trajectory"
+eval_round "$name$r" "$ckpt"
 "$CDAS" compare "runs/rounds/${s}_round0:das" \
-  $(for ((k = 1; k <= r; ++k)); do [ -f "runs/rounds/${s}_round$k/results.json" ] && echo "runs/rounds/${s}_round$k:das"; done)
+  $(for ((k = 1; k <= r; ++k)); do [ -f "runs/rounds/${s}_$name$k/results.json" ] && echo "runs/rounds/${s}_$name$k:das"; done)

@@ -356,6 +356,87 @@ TEST(Episodes, UncommittedWriterLeavesNoFile) {
   fs::remove_all(dir);
 }
 
+// Roll-in: a random policy acts first, then EIG; only EIG's measurements are recorded. Every
+// recorded action maximises the Gaussian EIG, sum over the sensed cells of log(1 + var/sigma^2)/2,
+// of the variance recorded with it; an episode whose roll-in drew m = 0 is the plain EIG episode.
+TEST(Episodes, RollInRecordsOnlyThePolicysMeasurementsFromTheStatesItLeft) {
+  const fs::path dir = temp_dir("rollin");
+  const auto r = registry();
+  GenerateOptions o;
+  o.progress = false;
+  o.out = (dir / "plain.h5").string();
+  const Config plain = tiny(40);
+  generate_episodes(plain, r, o);
+  Config c = plain;
+  c.data.rollin_policy = "random";
+  c.data.rollin_steps = 3;
+  o.out = (dir / "rollin.h5").string();
+  generate_episodes(c, r, o);
+  o.out = (dir / "again.h5").string();
+  generate_episodes(c, r, o);
+  const auto a = EpisodeFile::open((dir / "plain.h5").string()), b = EpisodeFile::open((dir / "rollin.h5").string());
+  expect_same(b.all(), EpisodeFile::open((dir / "again.h5").string()).all());
+  const EpisodeShape& s = b.shape();
+  const ActionTable actions(Grid{s.rows, s.cols}, b.info().fov_depth);
+  const double sigma2 = c.sensing.sigma * c.sensing.sigma;
+  const size_t n = static_cast<size_t>(s.cells());
+  int rolled_in = 0;
+  for (std::int64_t e = 0; e < b.episodes(); ++e) {
+    const EpisodeRecord pe = a.episode(e), be = b.episode(e);
+    for (int t = 0; t < s.steps; ++t) {
+      auto gain = [&](int id) {
+        double g = 0;
+        const auto cells = actions.cells(id);
+        for (int k = 0; k < cells.size; ++k) g += 0.5 * std::log1p(be.var[size_t(t) * n + size_t(cells[k])] / sigma2);
+        return g;
+      };
+      double best = -1;
+      for (int id = 0; id < actions.size(); ++id) best = std::max(best, gain(id));
+      EXPECT_NEAR(gain(be.action[size_t(t) * 4 + 3]), best, 1e-5) << "episode " << e << " step " << t;
+    }
+    const bool from_prior = std::equal(be.var.begin(), be.var.begin() + std::ptrdiff_t(n), pe.var.begin());
+    if (from_prior) {
+      expect_same(be, pe);
+    } else {
+      ++rolled_in;
+      EXPECT_EQ(be.targets, pe.targets);  // the same scenario, entered later
+    }
+  }
+  EXPECT_GT(rolled_in, 20);  // m = 0 has probability 1/4
+  EXPECT_LT(rolled_in, 40);
+  fs::remove_all(dir);
+}
+
+TEST(Episodes, RollInKeysAreCheckedTogether) {
+  const fs::path dir = temp_dir("rollin_keys");
+  GenerateOptions o;
+  o.progress = false;
+  o.out = (dir / "x.h5").string();
+  Config c = tiny(2);
+  c.data.rollin_policy = "nope";
+  c.data.rollin_steps = 2;
+  try {
+    generate_episodes(c, registry(), o);
+    FAIL() << "an unknown roll-in policy was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'data.rollin_policy': unknown policy 'nope'; known: "), std::string::npos)
+        << e.what();
+  }
+  c.data.rollin_policy = "random";
+  c.data.rollin_steps = 0;
+  EXPECT_THROW(generate_episodes(c, registry(), o), ConfigError);
+  c.data.rollin_policy = "";
+  c.data.rollin_steps = 3;
+  try {
+    generate_episodes(c, registry(), o);
+    FAIL() << "roll-in steps without a policy were accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("data.rollin_steps = 3 needs a data.rollin_policy"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.h5"));
+  fs::remove_all(dir);
+}
+
 TEST(Episodes, ShardFlagIsValidated) {
   int i = 0, n = 0;
   parse_shard("2/5", i, n);
