@@ -359,13 +359,16 @@ TEST(Episodes, UncommittedWriterLeavesNoFile) {
 // Roll-in: a random policy acts first, then EIG; only EIG's measurements are recorded. Every
 // recorded action maximises the Gaussian EIG, sum over the sensed cells of log(1 + var/sigma^2)/2,
 // of the variance recorded with it; an episode whose roll-in drew m = 0 is the plain EIG episode.
-TEST(Episodes, RollInRecordsOnlyThePolicysMeasurementsFromTheStatesItLeft) {
+// With J agents, a decision is the roll-in's while fewer than m team measurements are complete,
+// and its measurement is left out even when it completes after the switch.
+static void check_rollin(int agents) {
   const fs::path dir = temp_dir("rollin");
   const auto r = registry();
   GenerateOptions o;
   o.progress = false;
   o.out = (dir / "plain.h5").string();
-  const Config plain = tiny(40);
+  Config plain = tiny(40);
+  plain.team.agents = agents;
   generate_episodes(plain, r, o);
   Config c = plain;
   c.data.rollin_policy = "random";
@@ -392,7 +395,7 @@ TEST(Episodes, RollInRecordsOnlyThePolicysMeasurementsFromTheStatesItLeft) {
       };
       double best = -1;
       for (int id = 0; id < actions.size(); ++id) best = std::max(best, gain(id));
-      EXPECT_NEAR(gain(be.action[size_t(t) * 4 + 3]), best, 1e-5) << "episode " << e << " step " << t;
+      EXPECT_NEAR(gain(be.action[size_t(t) * 4 + 3]), best, 1e-5) << agents << " agents, episode " << e << " step " << t;
     }
     const bool from_prior = std::equal(be.var.begin(), be.var.begin() + std::ptrdiff_t(n), pe.var.begin());
     if (from_prior) {
@@ -405,6 +408,11 @@ TEST(Episodes, RollInRecordsOnlyThePolicysMeasurementsFromTheStatesItLeft) {
   EXPECT_GT(rolled_in, 20);  // m = 0 has probability 1/4
   EXPECT_LT(rolled_in, 40);
   fs::remove_all(dir);
+}
+
+TEST(Episodes, RollInRecordsOnlyThePolicysMeasurementsFromTheStatesItLeft) {
+  check_rollin(1);
+  check_rollin(3);
 }
 
 TEST(Episodes, RollInKeysAreCheckedTogether) {
