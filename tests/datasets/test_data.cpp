@@ -420,27 +420,21 @@ TEST(Episodes, RollInKeysAreCheckedTogether) {
   GenerateOptions o;
   o.progress = false;
   o.out = (dir / "x.h5").string();
-  Config c = tiny(2);
-  c.data.rollin_policy = "nope";
-  c.data.rollin_steps = 2;
-  try {
-    generate_episodes(c, registry(), o);
-    FAIL() << "an unknown roll-in policy was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'data.rollin_policy': unknown policy 'nope'; known: "), std::string::npos)
-        << e.what();
-  }
-  c.data.rollin_policy = "random";
-  c.data.rollin_steps = 0;
-  EXPECT_THROW(generate_episodes(c, registry(), o), ConfigError);
-  c.data.rollin_policy = "";
-  c.data.rollin_steps = 3;
-  try {
-    generate_episodes(c, registry(), o);
-    FAIL() << "roll-in steps without a policy were accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("data.rollin_steps = 3 needs a data.rollin_policy"), std::string::npos) << e.what();
-  }
+  const auto refused_with = [&](const std::string& policy, int steps, const std::string& expected) {
+    Config c = tiny(2);
+    c.data.rollin_policy = policy;
+    c.data.rollin_steps = steps;
+    try {
+      generate_episodes(c, registry(), o);
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "rollin_policy '" << policy << "' with rollin_steps " << steps << " was accepted";
+  };
+  refused_with("nope", 2, "key 'data.rollin_policy': unknown policy 'nope'; known: ");
+  refused_with("random", 0, "data.rollin_policy 'random' needs data.rollin_steps >= 1");
+  refused_with("", 3, "data.rollin_steps = 3 needs a data.rollin_policy");
   EXPECT_FALSE(fs::exists(dir / "x.h5"));
   fs::remove_all(dir);
 }
