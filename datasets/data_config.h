@@ -62,6 +62,14 @@ struct DataLayerConfig : virtual PolicyLayerConfig {
   DataConfig data;
   LabelConfig label;
   WindowsConfig windows;
+  // Checks between keys (Config::validate calls it): the roll-in keys go together.
+  void validate_data() const {
+    if (data.rollin_policy.empty() == (data.rollin_steps == 0)) return;
+    throw ConfigError(source + ": keys 'data.rollin_policy' and 'data.rollin_steps' go together: " +
+                      (data.rollin_policy.empty()
+                           ? "data.rollin_steps = " + std::to_string(data.rollin_steps) + " needs a data.rollin_policy"
+                           : "data.rollin_policy '" + data.rollin_policy + "' needs data.rollin_steps >= 1"));
+  }
 };
 
 }  // namespace cdas

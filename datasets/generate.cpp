@@ -200,17 +200,10 @@ void simulate_episode(const DataLayerConfig& c, const PolicyRegistry& registry, 
 GenerateSummary generate_episodes(const DataLayerConfig& c, const PolicyRegistry& registry, const GenerateOptions& o) {
   for (const auto& [key, name] : {std::pair<const char*, const std::string&>{"data.policy", c.data.policy},
                                    {"data.rollin_policy", c.data.rollin_policy}}) {
-    if (name.empty() || registry.contains(name)) continue;  // an empty data.policy is refused when read
-    std::string known;
-    for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
-    throw ConfigError(c.source + ": key '" + key + "': unknown policy '" + name + "'; known: " + known);
+    if (!name.empty() && !registry.contains(name))  // an empty data.policy is refused when read
+      throw ConfigError(c.source + ": key '" + key + "': unknown policy '" + name + "'; known: " + registry.names_joined());
   }
-  if (c.data.rollin_policy.empty() != (c.data.rollin_steps == 0))
-    throw ConfigError(c.source + ": keys 'data.rollin_policy' and 'data.rollin_steps' go together: " +
-                      (c.data.rollin_policy.empty() ? "data.rollin_steps = " + std::to_string(c.data.rollin_steps) +
-                                                          " needs a data.rollin_policy"
-                                                    : "data.rollin_policy '" + c.data.rollin_policy +
-                                                          "' needs data.rollin_steps >= 1"));
+  c.validate_data();  // a config built in code has not been through load_config's validation
   const ActionTable actions(Grid{c.grid.rows, c.grid.cols}, c.sensing.fov_depth);
   const std::int64_t E = c.data.episodes;
   const std::int64_t first = E * o.shard_index / o.shard_count;

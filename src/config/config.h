@@ -40,6 +40,7 @@ struct Config final : TrainLayerConfig, PlannerLayerConfig, EvalLayerConfig {
   }
   void validate() const override {
     validate_sim();
+    validate_data();
     validate_eval();
   }
 };

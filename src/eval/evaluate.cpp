@@ -78,11 +78,9 @@ namespace {
 
 void check_policies(const EvalLayerConfig& config, const PolicyRegistry& registry) {
   for (const auto& name : config.eval.policies)
-    if (!registry.contains(name)) {
-      std::string known;
-      for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
-      throw ConfigError(config.source + ": key 'eval.policies': unknown policy '" + name + "'; known: " + known);
-    }
+    if (!registry.contains(name))
+      throw ConfigError(config.source + ": key 'eval.policies': unknown policy '" + name + "'; known: " +
+                        registry.names_joined());
   const std::string& ref = config.eval.reference;
   if (!ref.empty() && !registry.contains(ref))
     throw ConfigError(config.source + ": key 'eval.reference': unknown policy '" + ref + "'");

@@ -22,9 +22,7 @@ void PolicyRegistry::add(const std::string& name, std::string summary, PolicyFac
 std::unique_ptr<Policy> PolicyRegistry::create(const std::string& name, const PolicyContext& ctx) const {
   auto it = entries_.find(name);
   if (it == entries_.end()) {
-    std::string known;
-    for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown policy '" + name + "'; known policies: " + known);
+    throw std::invalid_argument("unknown policy '" + name + "'; known policies: " + names_joined());
   }
   return it->second.factory(ctx);
 }
@@ -32,6 +30,12 @@ std::unique_ptr<Policy> PolicyRegistry::create(const std::string& name, const Po
 std::vector<std::string> PolicyRegistry::names() const {
   std::vector<std::string> out;
   for (const auto& kv : entries_) out.push_back(kv.first);
+  return out;
+}
+
+std::string PolicyRegistry::names_joined() const {
+  std::string out;
+  for (const auto& kv : entries_) out += (out.empty() ? "" : ", ") + kv.first;
   return out;
 }
 

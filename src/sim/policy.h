@@ -58,6 +58,7 @@ class PolicyRegistry {
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
   std::unique_ptr<Policy> create(const std::string& name, const PolicyContext& ctx) const;
   std::vector<std::string> names() const;
+  std::string names_joined() const;  // "eig, random, ...", for the errors that name an unknown policy
   const std::string& summary(const std::string& name) const;
 
  private:

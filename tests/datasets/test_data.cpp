@@ -436,6 +436,13 @@ TEST(Episodes, RollInKeysAreCheckedTogether) {
   refused_with("random", 0, "data.rollin_policy 'random' needs data.rollin_steps >= 1");
   refused_with("", 3, "data.rollin_steps = 3 needs a data.rollin_policy");
   EXPECT_FALSE(fs::exists(dir / "x.h5"));
+  try {  // and a config file is refused when it is read, before anything runs
+    parse_config("data: {rollin_policy: random}\n", "f.yaml");
+    ADD_FAILURE() << "a roll-in policy without steps was read";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("f.yaml: keys 'data.rollin_policy' and 'data.rollin_steps' go together"),
+              std::string::npos) << e.what();
+  }
   fs::remove_all(dir);
 }
 
