@@ -23,6 +23,24 @@ int select_best(const std::vector<double>& scores) {
   return best;
 }
 
+int select_by_vote(const std::vector<double>& scores, const std::vector<int>& actions, int H, int top) {
+  if (top <= 1 || scores.size() <= 1) return select_best(scores);
+  std::vector<int> order(scores.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  // Best first; equal scores keep their index order, as select_best does.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return scores[static_cast<size_t>(a)] > scores[static_cast<size_t>(b)]; });
+  const size_t K = std::min(order.size(), static_cast<size_t>(top));
+  auto first = [&](int p) { return actions[static_cast<size_t>(p) * static_cast<size_t>(H)]; };
+  std::map<int, int> votes;  // first action -> plans among the top K
+  int most = 0;
+  for (size_t r = 0; r < K; ++r) most = std::max(most, ++votes[first(order[r])]);
+  // The best-scored plan whose first action has the most votes: ties go to the better plan.
+  for (size_t r = 0; r < K; ++r)
+    if (votes[first(order[r])] == most) return order[r];
+  return order[0];
+}
+
 std::shared_ptr<const PlannerModels> load_planner_models(const PlannerLayerConfig& c, bool cost_aware) {
   auto models = std::make_shared<PlannerModels>();
   auto check = [&](const PlanModel& m, const std::string& key, const std::string& path) {
@@ -57,11 +75,12 @@ std::shared_ptr<const PlannerModels> load_planner_models(const PlannerLayerConfi
 }
 
 DiffusionPlannerPolicy::DiffusionPlannerPolicy(std::shared_ptr<const PlannerModels> models, const ActionTable& actions,
-                                               SamplerOptions options, double cell_size_m)
+                                               SamplerOptions options, double cell_size_m, int vote_top)
     : models_(std::move(models)),
       decoder_(actions),
       sampler_(models_->trajectory, models_->value, models_->distance, options),
-      cell_size_m_(cell_size_m) {}
+      cell_size_m_(cell_size_m),
+      vote_top_(vote_top) {}
 
 int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   torch::NoGradGuard no_grad;
@@ -90,7 +109,7 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   last_.scores.resize(static_cast<size_t>(N));
   for (int p = 0; p < N; ++p)
     last_.scores[static_cast<size_t>(p)] = v[p] - lambda * last_.travel_cells[static_cast<size_t>(p)] * cell_size_m_;
-  last_.best = select_best(last_.scores);
+  last_.best = select_by_vote(last_.scores, last_.actions, H, vote_top_);
   return last_.actions[static_cast<size_t>(last_.best) * static_cast<size_t>(H)];
 }
 
@@ -173,7 +192,8 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
           auto models = cache->get(c, cost_aware);
           SamplerOptions options = sampler_options(c, cost_aware, models->trajectory);
           options.max_batch = decision_max_batch(c, *models, cost_aware ? "cdas" : "das");
-          return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions, options, c.cost.cell_size_m);
+          return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions, options, c.cost.cell_size_m,
+                                                          c.planner.vote_top);
         });
   }
 }

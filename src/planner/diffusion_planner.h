@@ -26,14 +26,14 @@ std::shared_ptr<const PlannerModels> load_planner_models(const PlannerLayerConfi
 class DiffusionPlannerPolicy final : public Policy {
  public:
   DiffusionPlannerPolicy(std::shared_ptr<const PlannerModels> models, const ActionTable& actions,
-                         SamplerOptions options, double cell_size_m);
+                         SamplerOptions options, double cell_size_m, int vote_top = 0);
   int decide(const AgentView& view, Rng& rng) override;
 
   // The last decision's plans and scores (for tests and tools).
   struct Decision {
     std::vector<int> actions;  // [N * H]
     std::vector<double> travel_cells, scores;
-    int best = -1;
+    int best = -1;  // the plan whose first action is executed
   };
   const Decision& last() const { return last_; }
   const SamplerTiming& timing() const { return timing_; }  // summed over decisions
@@ -45,11 +45,17 @@ class DiffusionPlannerPolicy final : public Policy {
   ActionDecoder decoder_;
   GuidedSampler sampler_;
   double cell_size_m_;
+  int vote_top_;
   Decision last_;
   SamplerTiming timing_;
 };
 
 // Picks the index of the best score (the first on ties).
 int select_best(const std::vector<double>& scores);
+
+// planner.vote_top: among the `top` best-scored plans (actions [N * H], plan p's first action at
+// p * H), the first action most of them share; returns the best-scored plan that holds it.
+// top <= 1 is select_best; top above N counts every plan.
+int select_by_vote(const std::vector<double>& scores, const std::vector<int>& actions, int H, int top);
 
 }  // namespace cdas

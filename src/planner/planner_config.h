@@ -43,6 +43,11 @@ struct PlannerConfig {
   // Threads that share one decision's plans (each denoises and guides a slice of the batch).
   // `cdas evaluate` already runs trials in parallel on `threads`: raise this with threads: 1.
   int workers = 1;
+  // Which first action is executed: 0 = the best-scored plan's (Algorithm 1); K >= 1 = the first
+  // action most of the K best-scored plans share (ties: the better plan's), so that one plan the
+  // return model over-rates cannot decide alone. On 8x8 sigma = 0.35, N = 200 plans did worse
+  // than N = 100 (docs/results.md), which is what taking the maximum of a noisy score does.
+  int vote_top = 0;
   PlannerPolicyOverrides das;
   PlannerPolicyOverrides cdas;
 
@@ -76,6 +81,7 @@ struct PlannerConfig {
     v.field("n_guide_steps", n_guide_steps, int_range(1, 100));
     v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
     v.field("workers", workers, int_range(1, 256));
+    v.field("vote_top", vote_top, int_range(0, 10000000));
     v.section("das", das);
     v.section("cdas", cdas);
   }

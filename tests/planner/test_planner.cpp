@@ -193,6 +193,21 @@ TEST(Selection, PicksTheBestScore) {
   EXPECT_EQ(select_best({-5.0}), 0);
 }
 
+TEST(Selection, VoteTakesTheFirstActionMostOfTheTopPlansShare) {
+  // Five plans of H = 2; first actions 7, 3, 3, 9, 3 and scores ranking them 0 > 1 > 3 > 2 > 4.
+  const std::vector<double> scores{0.9, 0.8, 0.5, 0.6, 0.1};
+  const std::vector<int> actions{7, 1, 3, 1, 3, 2, 9, 1, 3, 5};
+  EXPECT_EQ(select_by_vote(scores, actions, 2, 0), 0);  // 0 and 1: the best plan, as select_best
+  EXPECT_EQ(select_by_vote(scores, actions, 2, 1), 0);
+  // Top 2 (plans 0, 1): one vote each, the tie goes to the better plan.
+  EXPECT_EQ(select_by_vote(scores, actions, 2, 2), 0);
+  // Top 3 (plans 0, 1, 3): 7, 3, 9 — a tie again.
+  EXPECT_EQ(select_by_vote(scores, actions, 2, 3), 0);
+  // Top 4 adds plan 2: action 3 has two votes, and plan 1 is its best-scored plan.
+  EXPECT_EQ(select_by_vote(scores, actions, 2, 4), 1);
+  EXPECT_EQ(select_by_vote(scores, actions, 2, 1000), 1);  // more than N: every plan votes
+}
+
 TEST(Sampler, WorkersSplitTheBatchWithoutChangingThePlans) {
   for (auto [rows, cols, H] : {std::tuple{1, 16, 6}, std::tuple{8, 8, 4}}) {
     auto models = tiny_models(rows, cols, H);
