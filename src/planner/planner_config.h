@@ -45,8 +45,7 @@ struct PlannerConfig {
   int workers = 1;
   // Which first action is executed: 0 = the best-scored plan's (Algorithm 1); K >= 1 = the first
   // action most of the K best-scored plans share (ties: the better plan's), so that one plan the
-  // return model over-rates cannot decide alone. On 8x8 sigma = 0.35, N = 200 plans did worse
-  // than N = 100 (docs/results.md), which is what taking the maximum of a noisy score does.
+  // return model over-rates cannot decide alone (measured in docs/results.md: a tie on 8x8).
   int vote_top = 0;
   PlannerPolicyOverrides das;
   PlannerPolicyOverrides cdas;
