@@ -200,8 +200,7 @@ void simulate_episode(const DataLayerConfig& c, const PolicyRegistry& registry, 
 GenerateSummary generate_episodes(const DataLayerConfig& c, const PolicyRegistry& registry, const GenerateOptions& o) {
   for (const auto& [key, name] : {std::pair<const char*, const std::string&>{"data.policy", c.data.policy},
                                    {"data.rollin_policy", c.data.rollin_policy}}) {
-    if (!name.empty() && !registry.contains(name))  // an empty data.policy is refused when read
-      throw ConfigError(c.source + ": key '" + key + "': unknown policy '" + name + "'; known: " + registry.names_joined());
+    if (!name.empty()) registry.require(c.source, key, name);  // an empty data.policy is refused when read
   }
   c.validate_data();  // a config built in code has not been through load_config's validation
   const ActionTable actions(Grid{c.grid.rows, c.grid.cols}, c.sensing.fov_depth);

@@ -77,13 +77,9 @@ ShardInfo shard_trials(int trials, int shard_index, int shard_count) {
 namespace {
 
 void check_policies(const EvalLayerConfig& config, const PolicyRegistry& registry) {
-  for (const auto& name : config.eval.policies)
-    if (!registry.contains(name))
-      throw ConfigError(config.source + ": key 'eval.policies': unknown policy '" + name + "'; known: " +
-                        registry.names_joined());
+  for (const auto& name : config.eval.policies) registry.require(config.source, "eval.policies", name);
   const std::string& ref = config.eval.reference;
-  if (!ref.empty() && !registry.contains(ref))
-    throw ConfigError(config.source + ": key 'eval.reference': unknown policy '" + ref + "'");
+  if (!ref.empty()) registry.require(config.source, "eval.reference", ref);
   if (!ref.empty() && std::find(config.eval.policies.begin(), config.eval.policies.end(), ref) == config.eval.policies.end())
     spdlog::warn("eval.reference '{}' is not among eval.policies: no paired differences", ref);
 }

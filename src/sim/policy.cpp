@@ -2,6 +2,8 @@
 
 #include "sim/policy.h"
 
+#include "core/errors.h"
+
 namespace cdas {
 
 int argmax_cell_sum(const ActionTable& actions, const double* cell_value, Rng& rng) {
@@ -37,6 +39,11 @@ std::string PolicyRegistry::names_joined() const {
   std::string out;
   for (const auto& kv : entries_) out += (out.empty() ? "" : ", ") + kv.first;
   return out;
+}
+
+void PolicyRegistry::require(const std::string& source, const std::string& key, const std::string& name) const {
+  if (!contains(name))
+    throw ConfigError(source + ": key '" + key + "': unknown policy '" + name + "'; known: " + names_joined());
 }
 
 const std::string& PolicyRegistry::summary(const std::string& name) const { return entries_.at(name).summary; }

@@ -59,6 +59,9 @@ class PolicyRegistry {
   std::unique_ptr<Policy> create(const std::string& name, const PolicyContext& ctx) const;
   std::vector<std::string> names() const;
   std::string names_joined() const;  // "eig, random, ...", for the errors that name an unknown policy
+  // A config key's policy name: throws ConfigError "<source>: key '<key>': unknown policy
+  // '<name>'; known: ..." when it is not registered.
+  void require(const std::string& source, const std::string& key, const std::string& name) const;
   const std::string& summary(const std::string& name) const;
 
  private:

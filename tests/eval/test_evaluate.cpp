@@ -80,6 +80,10 @@ TEST(Cli, ConfigErrorsExitWithTwoAndNameTheKey) {
   EXPECT_NE(read_file((dir / "log3").string()).find("sensing.sigma"), std::string::npos);
   EXPECT_EQ(run_cli("evaluate --set eval.policies=[eig,nope]", dir / "log4"), 2);
   EXPECT_NE(read_file((dir / "log4").string()).find("unknown policy 'nope'"), std::string::npos);
+  EXPECT_EQ(run_cli("evaluate --set eval.reference=nope", dir / "log4r"), 2);
+  const std::string log4r = read_file((dir / "log4r").string());
+  EXPECT_NE(log4r.find("key 'eval.reference': unknown policy 'nope'; known: "), std::string::npos) << log4r;
+  EXPECT_NE(log4r.find("eig_bernoulli"), std::string::npos) << log4r;
   // Every kind of bad input exits 2: an unknown flag, a damaged file, shards that do not belong.
   EXPECT_EQ(run_cli("evaluate --no-such-flag", dir / "log5"), 2);
   EXPECT_EQ(run_cli("bench --reps 0", dir / "log6"), 2);
