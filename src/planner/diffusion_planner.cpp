@@ -75,12 +75,13 @@ std::shared_ptr<const PlannerModels> load_planner_models(const PlannerLayerConfi
 }
 
 DiffusionPlannerPolicy::DiffusionPlannerPolicy(std::shared_ptr<const PlannerModels> models, const ActionTable& actions,
-                                               SamplerOptions options, double cell_size_m, int vote_top)
+                                               SamplerOptions options, double cell_size_m, PlanRanking ranking)
     : models_(std::move(models)),
       decoder_(actions),
       sampler_(models_->trajectory, models_->value, models_->distance, options),
       cell_size_m_(cell_size_m),
-      vote_top_(vote_top) {}
+      ranking_(ranking),
+      plan_gain_(ranking.gain_form) {}
 
 int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   torch::NoGradGuard no_grad;
@@ -93,23 +94,37 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   const torch::Tensor plans = sampler_.sample(state, gen, &timing_).cpu().contiguous();
   const int N = static_cast<int>(plans.size(0)), H = static_cast<int>(plans.size(1));
   decoder_.decode(plans, view.position, last_.actions, last_.travel_cells);
-  auto frames = decoder_.frames_of(last_.actions, N, H).to(device);
-  auto states = state.unsqueeze(0).expand({N, 2, g.rows, g.cols});
-  // Scored in the sampler's chunks, so this call stays within the same memory.
-  const int64_t chunk = sampler_.options().max_batch > 0 ? sampler_.options().max_batch : N;
-  auto value = torch::empty({N}, frames.options());
-  for (int64_t b = 0; b < N; b += chunk) {
-    const int64_t e = std::min<int64_t>(N, b + chunk);
-    value.narrow(0, b, e - b).copy_(models_->value.forward(states.narrow(0, b, e - b).contiguous(), frames.narrow(0, b, e - b),
-                                                            torch::zeros({e - b}, frames.options())));
-  }
-  value = value.cpu().contiguous();
-  const float* v = value.data_ptr<float>();
   const double lambda = sampler_.options().lambda;
   last_.scores.resize(static_cast<size_t>(N));
   for (int p = 0; p < N; ++p)
-    last_.scores[static_cast<size_t>(p)] = v[p] - lambda * last_.travel_cells[static_cast<size_t>(p)] * cell_size_m_;
-  last_.best = select_by_vote(last_.scores, last_.actions, H, vote_top_);
+    last_.scores[static_cast<size_t>(p)] = -lambda * last_.travel_cells[static_cast<size_t>(p)] * cell_size_m_;
+  if (ranking_.return_weight != 0.0) {
+    auto frames = decoder_.frames_of(last_.actions, N, H).to(device);
+    auto states = state.unsqueeze(0).expand({N, 2, g.rows, g.cols});
+    // Scored in the sampler's chunks, so this call stays within the same memory.
+    const int64_t chunk = sampler_.options().max_batch > 0 ? sampler_.options().max_batch : N;
+    auto value = torch::empty({N}, frames.options());
+    for (int64_t b = 0; b < N; b += chunk) {
+      const int64_t e = std::min<int64_t>(N, b + chunk);
+      value.narrow(0, b, e - b).copy_(models_->value.forward(states.narrow(0, b, e - b).contiguous(),
+                                                              frames.narrow(0, b, e - b),
+                                                              torch::zeros({e - b}, frames.options())));
+    }
+    value = value.cpu().contiguous();
+    const float* v = value.data_ptr<float>();
+    for (int p = 0; p < N; ++p) last_.scores[static_cast<size_t>(p)] += ranking_.return_weight * v[p];
+  }
+  last_.gains.clear();
+  if (ranking_.gain_weight != 0.0) {
+    plan_gain_.reset();
+    last_.gains.resize(static_cast<size_t>(N));
+    for (int p = 0; p < N; ++p) {
+      const size_t at = static_cast<size_t>(p);
+      last_.gains[at] = plan_gain_(view.belief, view.actions, last_.actions.data() + at * static_cast<size_t>(H), H);
+      last_.scores[at] += ranking_.gain_weight * last_.gains[at];
+    }
+  }
+  last_.best = select_by_vote(last_.scores, last_.actions, H, ranking_.vote_top);
   return last_.actions[static_cast<size_t>(last_.best) * static_cast<size_t>(H)];
 }
 
@@ -192,8 +207,12 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
           auto models = cache->get(c, cost_aware);
           SamplerOptions options = sampler_options(c, cost_aware, models->trajectory);
           options.max_batch = decision_max_batch(c, *models, cost_aware ? "cdas" : "das");
-          return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions, options, c.cost.cell_size_m,
-                                                          c.planner.vote_top);
+          PlanRanking ranking;
+          ranking.return_weight = c.planner.return_weight;
+          ranking.gain_weight = c.planner.gain_weight;
+          ranking.gain_form = c.planner.gain_form == "gaussian" ? EigForm::kGaussian : EigForm::kBernoulli;
+          ranking.vote_top = c.planner.vote_top;
+          return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions, options, c.cost.cell_size_m, ranking);
         });
   }
 }

@@ -1,13 +1,15 @@
 // D-AS / CD-AS (Algorithm 1 and, per agent, Algorithm 2): sample N plans with the guided
 // sampler from the agent's own belief, decode each frame to a valid action, score every decoded
 // plan by nu(s, plan, 0) - lambda * (true travel in metres from the agent's cell), execute the
-// best plan's first action, replan at the next decision. `das` is lambda = 0.
+// best plan's first action, replan at the next decision. `das` is lambda = 0. Beyond the paper,
+// the score can weigh in the plan's closed-form information gain under the belief (PlanGain).
 #pragma once
 
 #include <memory>
 #include <optional>
 
 #include "planner/decode.h"
+#include "policies/plan_gain.h"
 #include "planner/guided_sampler.h"
 #include "sim/policy.h"
 #include "planner/planner_config.h"
@@ -23,16 +25,27 @@ struct PlannerModels {
 // Loads the planner's checkpoints and checks them against the config's grid and horizon.
 std::shared_ptr<const PlannerModels> load_planner_models(const PlannerLayerConfig& config, bool cost_aware);
 
+// How the decoded plans are ranked: score = return_weight * nu + gain_weight * gain - lambda *
+// travel, and which plan's first action is executed (vote_top, see select_by_vote). The
+// defaults are Algorithm 1's.
+struct PlanRanking {
+  double return_weight = 1.0;
+  double gain_weight = 0.0;
+  EigForm gain_form = EigForm::kBernoulli;
+  int vote_top = 0;
+};
+
 class DiffusionPlannerPolicy final : public Policy {
  public:
   DiffusionPlannerPolicy(std::shared_ptr<const PlannerModels> models, const ActionTable& actions,
-                         SamplerOptions options, double cell_size_m, int vote_top = 0);
+                         SamplerOptions options, double cell_size_m, PlanRanking ranking = {});
   int decide(const AgentView& view, Rng& rng) override;
 
   // The last decision's plans and scores (for tests and tools).
   struct Decision {
     std::vector<int> actions;  // [N * H]
     std::vector<double> travel_cells, scores;
+    std::vector<double> gains;  // each plan's information gain (empty when gain_weight is 0)
     int best = -1;  // the plan whose first action is executed
   };
   const Decision& last() const { return last_; }
@@ -45,7 +58,8 @@ class DiffusionPlannerPolicy final : public Policy {
   ActionDecoder decoder_;
   GuidedSampler sampler_;
   double cell_size_m_;
-  int vote_top_;
+  PlanRanking ranking_;
+  PlanGain plan_gain_;
   Decision last_;
   SamplerTiming timing_;
 };

@@ -47,6 +47,12 @@ struct PlannerConfig {
   // action most of the K best-scored plans share (ties: the better plan's), so that one plan the
   // return model over-rates cannot decide alone (measured in docs/results.md: a tie on 8x8).
   int vote_top = 0;
+  // What the decoded plans are ranked by: return_weight * nu + gain_weight * (the plan's expected
+  // information gain under the agent's belief, in nats, closed form; gain_form as eig.form) -
+  // lambda * travel. 1 / 0 is Algorithm 1; 0 / 1 ranks by the belief alone (docs/results.md).
+  double return_weight = 1.0;
+  double gain_weight = 0.0;
+  std::string gain_form = "bernoulli";
   PlannerPolicyOverrides das;
   PlannerPolicyOverrides cdas;
 
@@ -81,6 +87,9 @@ struct PlannerConfig {
     v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
     v.field("workers", workers, int_range(1, 256));
     v.field("vote_top", vote_top, int_range(0, 10000000));
+    v.field("return_weight", return_weight, real_range(0.0, 1e9));
+    v.field("gain_weight", gain_weight, real_range(0.0, 1e9));
+    v.field("gain_form", gain_form, one_of({"bernoulli", "gaussian"}));
     v.section("das", das);
     v.section("cdas", cdas);
   }

@@ -255,3 +255,31 @@ TEST(Planner, ChunkedDecisionsPickTheSamePlan) {
   EXPECT_EQ(picked[0], picked[2]);
   EXPECT_EQ(picked[1], picked[3]);
 }
+
+TEST(Planner, GainRankingExecutesThePlanThatLearnsTheMost) {
+  // planner.return_weight 0, gain_weight 1: every score is the plan's closed-form gain under the
+  // belief, and the executed plan is the one with the largest.
+  const ActionTable actions(Grid{8, 8}, 3);
+  KalmanBelief b(64, 0.35);
+  for (int c = 0; c < 32; ++c) b.observe(c, 0.0);  // the top half has been seen once: less to learn there
+  const CostModel cost;
+  const AgentView v{actions, b, cost, 0, 1, 3, 0.0, 0};
+  SamplerOptions o;
+  o.samples = 16;
+  o.steps = 4;
+  PlanRanking ranking;
+  ranking.return_weight = 0.0;
+  ranking.gain_weight = 1.0;
+  DiffusionPlannerPolicy p(tiny_models(8, 8, 6), actions, o, 1.0, ranking);
+  Rng rng(2);
+  const int a = p.decide(v, rng);
+  const auto& d = p.last();
+  ASSERT_EQ(d.gains.size(), 16u);
+  PlanGain gain(EigForm::kBernoulli);
+  for (size_t i = 0; i < 16; ++i) {
+    EXPECT_NEAR(d.gains[i], gain(b, actions, d.actions.data() + i * 6, 6), 1e-12);
+    EXPECT_DOUBLE_EQ(d.scores[i], d.gains[i]);
+  }
+  EXPECT_EQ(d.best, select_best(d.gains));
+  EXPECT_EQ(a, d.actions[size_t(d.best) * 6]);
+}

@@ -1,0 +1,99 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "policies/eig.h"
+#include "policies/plan_gain.h"
+#include "sim/cost.h"
+
+using namespace cdas;
+
+namespace {
+KalmanBelief observed_belief(int n, double sigma, std::uint64_t seed, int looks) {
+  KalmanBelief b(n, sigma);
+  Rng rng(seed);
+  for (int k = 0; k < looks; ++k) {
+    const int c = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+    b.observe(c, (c == 9 ? 1.0 : 0.0) + sigma * rng.normal());
+  }
+  return b;
+}
+}  // namespace
+
+TEST(PlanGain, OneActionIsTheEigScore) {
+  const ActionTable t(Grid{8, 8}, 3);
+  const CostModel cost;
+  for (EigForm form : {EigForm::kGaussian, EigForm::kBernoulli}) {
+    const KalmanBelief b = observed_belief(64, 0.35, 4, 30);
+    const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
+    EigPolicy eig(form);
+    PlanGain gain(form);
+    for (int a = 0; a < t.size(); a += 7) EXPECT_NEAR(gain(b, t, &a, 1), eig.score(v, a), 1e-12) << "action " << a;
+  }
+}
+
+TEST(PlanGain, RepeatedLooksMatchTheGaussianClosedForm) {
+  const ActionTable t(Grid{8, 8}, 3);
+  const KalmanBelief b = observed_belief(64, 0.2, 2, 40);
+  PlanGain gain(EigForm::kGaussian);
+  const int a = t.id_of(27, kPlusCol), other = t.id_of(0, kPlusRow);
+  const int plan[3] = {a, other, a};
+  std::vector<int> looks(64, 0);
+  for (int x : plan)
+    for (int c : t.cells(x)) ++looks[static_cast<size_t>(c)];
+  double expected = 0;
+  for (int c = 0; c < 64; ++c) expected += 0.5 * std::log(1.0 + looks[static_cast<size_t>(c)] * b.var()[c] / (0.2 * 0.2));
+  EXPECT_NEAR(gain(b, t, plan, 3), expected, 1e-12);
+}
+
+TEST(PlanGain, TwoBernoulliLooksMatchMonteCarlo) {
+  // The same action twice, each of its cells simulated look after look, against the closed form
+  // (one look at sigma / sqrt(2)).
+  const ActionTable t(Grid{1, 16}, 3);
+  const int a = t.id_of(4, kPlusCol);
+  auto H = [](double q) { return q <= 0 || q >= 1 ? 0.0 : -q * std::log(q) - (1 - q) * std::log(1 - q); };
+  for (double sigma : {0.2, 0.5}) {
+    KalmanBelief b(16, sigma);
+    b.observe(5, 0.6);
+    Rng rng(21);
+    const int M = 100000;
+    double mc = 0;
+    for (int c : t.cells(a)) {
+      const double lo = b.log_odds(c), p = b.probability(c);
+      double after = 0;
+      for (int m = 0; m < M; ++m) {
+        const double beta = rng.bernoulli(p) ? 1.0 : 0.0;
+        double z = lo;
+        for (int k = 0; k < 2; ++k) z += (beta + sigma * rng.normal() - 0.5) / (sigma * sigma);
+        after += H(1.0 / (1.0 + std::exp(-z)));
+      }
+      mc += H(p) - after / M;
+    }
+    const int plan[2] = {a, a};
+    PlanGain gain(EigForm::kBernoulli);
+    EXPECT_NEAR(gain(b, t, plan, 2), mc, 5e-3) << "sigma " << sigma;
+    EXPECT_GT(gain(b, t, plan, 2), gain(b, t, plan, 1));
+  }
+}
+
+TEST(PlanGain, IsMonotoneAndSubmodularInThePlan) {
+  const ActionTable t(Grid{8, 8}, 3);
+  for (EigForm form : {EigForm::kGaussian, EigForm::kBernoulli}) {
+    const KalmanBelief b = observed_belief(64, 0.35, 8, 25);
+    PlanGain gain(form);
+    Rng rng(5);
+    for (int trial = 0; trial < 20; ++trial) {
+      int plan[6];
+      for (int& x : plan) x = static_cast<int>(rng.below(static_cast<std::uint64_t>(t.size())));
+      double sum_single = 0, prefix = 0;
+      for (int h = 0; h < 6; ++h) {
+        sum_single += gain(b, t, plan + h, 1);
+        const double longer = gain(b, t, plan, h + 1);
+        EXPECT_GE(longer, prefix - 1e-12);  // one more look never loses information
+        prefix = longer;
+      }
+      EXPECT_LE(prefix, sum_single + 1e-12);  // a cell seen twice is worth less the second time
+    }
+  }
+}
