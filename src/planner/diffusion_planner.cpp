@@ -120,7 +120,8 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
     last_.gains.resize(static_cast<size_t>(N));
     for (int p = 0; p < N; ++p) {
       const size_t at = static_cast<size_t>(p);
-      last_.gains[at] = plan_gain_(view.belief, view.actions, last_.actions.data() + at * static_cast<size_t>(H), H);
+      last_.gains[at] = plan_gain_(view.belief, view.actions, last_.actions.data() + at * static_cast<size_t>(H), H,
+                                   ranking_.gain_discount);
       last_.scores[at] += ranking_.gain_weight * last_.gains[at];
     }
   }
@@ -211,6 +212,7 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
           ranking.return_weight = c.planner.return_weight;
           ranking.gain_weight = c.planner.gain_weight;
           ranking.gain_form = c.planner.gain_form == "gaussian" ? EigForm::kGaussian : EigForm::kBernoulli;
+          ranking.gain_discount = c.planner.gain_discount;
           ranking.vote_top = c.planner.vote_top;
           return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions, options, c.cost.cell_size_m, ranking);
         });

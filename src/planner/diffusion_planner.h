@@ -32,6 +32,7 @@ struct PlanRanking {
   double return_weight = 1.0;
   double gain_weight = 0.0;
   EigForm gain_form = EigForm::kBernoulli;
+  double gain_discount = 1.0;  // see PlanGain
   int vote_top = 0;
 };
 

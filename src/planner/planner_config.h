@@ -53,6 +53,7 @@ struct PlannerConfig {
   double return_weight = 1.0;
   double gain_weight = 0.0;
   std::string gain_form = "bernoulli";
+  double gain_discount = 1.0;  // the h-th action's marginal gain counts gain_discount^h (0: the first action's alone)
   PlannerPolicyOverrides das;
   PlannerPolicyOverrides cdas;
 
@@ -90,6 +91,7 @@ struct PlannerConfig {
     v.field("return_weight", return_weight, real_range(0.0, 1e9));
     v.field("gain_weight", gain_weight, real_range(0.0, 1e9));
     v.field("gain_form", gain_form, one_of({"bernoulli", "gaussian"}));
+    v.field("gain_discount", gain_discount, real_range(0.0, 1.0));
     v.section("das", das);
     v.section("cdas", cdas);
   }

@@ -20,7 +20,8 @@ double PlanGain::cell_gain(const KalmanBelief& belief, int cell, int looks) {
   return g;
 }
 
-double PlanGain::operator()(const KalmanBelief& belief, const ActionTable& table, const int* actions, int H) {
+double PlanGain::operator()(const KalmanBelief& belief, const ActionTable& table, const int* actions, int H,
+                            double discount) {
   const int n = belief.cells();
   // An action senses each of its cells once, so a plan looks at a cell at most H times.
   const int most = H;
@@ -30,15 +31,26 @@ double PlanGain::operator()(const KalmanBelief& belief, const ActionTable& table
     looks_.assign(static_cast<size_t>(n), 0);
   }
   touched_.clear();
-  for (int h = 0; h < H; ++h)
-    for (int c : table.cells(actions[h])) {
-      if (looks_[static_cast<size_t>(c)]++ == 0) touched_.push_back(c);
-    }
   double gain = 0;
-  for (int c : touched_) {
-    gain += cell_gain(belief, c, looks_[static_cast<size_t>(c)]);
-    looks_[static_cast<size_t>(c)] = 0;
+  if (discount == 1.0) {  // the whole plan's gain, one term per cell
+    for (int h = 0; h < H; ++h)
+      for (int c : table.cells(actions[h]))
+        if (looks_[static_cast<size_t>(c)]++ == 0) touched_.push_back(c);
+    for (int c : touched_) gain += cell_gain(belief, c, looks_[static_cast<size_t>(c)]);
+  } else {
+    double weight = 1.0;
+    for (int h = 0; h < H && weight > 0.0; ++h, weight *= discount) {
+      double marginal = 0;
+      for (int c : table.cells(actions[h])) {
+        int& k = looks_[static_cast<size_t>(c)];
+        if (k == 0) touched_.push_back(c);
+        marginal += cell_gain(belief, c, k + 1) - (k > 0 ? cell_gain(belief, c, k) : 0.0);
+        ++k;
+      }
+      gain += weight * marginal;
+    }
   }
+  for (int c : touched_) looks_[static_cast<size_t>(c)] = 0;
   return gain;
 }
 

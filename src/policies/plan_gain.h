@@ -5,7 +5,9 @@
 //   gaussian:  sum_i 1/2 log(1 + k_i var_i / sigma^2)
 //   bernoulli: sum_i EigPolicy::bernoulli_cell_gain(log_odds_i, sigma / sqrt(k_i))
 // For one action this is EigPolicy's score; for H actions it is the non-myopic score of the plan
-// (what the plan is expected to learn before the next H measurements), used to rank plans.
+// (what the plan is expected to learn before the next H measurements), used to rank plans. With a
+// discount gamma < 1 the h-th action's marginal gain (what it adds to the first h) counts gamma^h:
+// gamma = 0 scores the first action alone, gamma = 1 the whole plan.
 #pragma once
 
 #include <vector>
@@ -19,9 +21,10 @@ namespace cdas {
 class PlanGain {
  public:
   explicit PlanGain(EigForm form) : form_(form) {}
-  // The gain of actions[0..H) under `belief`. Per-cell gains are cached for one belief: call
-  // reset() before scoring against a new one.
-  double operator()(const KalmanBelief& belief, const ActionTable& table, const int* actions, int H);
+  // The gain of actions[0..H) under `belief`, its marginal gains discounted by `discount`.
+  // Per-cell gains are cached for one belief: call reset() before scoring against a new one.
+  double operator()(const KalmanBelief& belief, const ActionTable& table, const int* actions, int H,
+                    double discount = 1.0);
   void reset() { cached_.clear(); }
 
  private:

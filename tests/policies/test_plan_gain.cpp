@@ -97,3 +97,23 @@ TEST(PlanGain, IsMonotoneAndSubmodularInThePlan) {
     }
   }
 }
+
+TEST(PlanGain, DiscountWeighsEachActionsMarginalGain) {
+  const ActionTable t(Grid{8, 8}, 3);
+  for (EigForm form : {EigForm::kGaussian, EigForm::kBernoulli}) {
+    const KalmanBelief b = observed_belief(64, 0.35, 3, 25);
+    PlanGain gain(form);
+    Rng rng(9);
+    for (int trial = 0; trial < 10; ++trial) {
+      int plan[5];
+      for (int& x : plan) x = static_cast<int>(rng.below(static_cast<std::uint64_t>(t.size())));
+      plan[3] = plan[1];  // a repeated action adds less the second time
+      // The marginal gains telescope: undiscounted, they sum to the whole plan's gain.
+      EXPECT_NEAR(gain(b, t, plan, 5, 1.0 - 1e-12), gain(b, t, plan, 5), 1e-9);
+      EXPECT_NEAR(gain(b, t, plan, 5, 0.0), gain(b, t, plan, 1), 1e-12);
+      double expected = 0, w = 1;
+      for (int h = 0; h < 5; ++h, w *= 0.5) expected += w * (gain(b, t, plan, h + 1) - (h > 0 ? gain(b, t, plan, h) : 0.0));
+      EXPECT_NEAR(gain(b, t, plan, 5, 0.5), expected, 1e-12);
+    }
+  }
+}
