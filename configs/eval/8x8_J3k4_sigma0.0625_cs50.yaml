@@ -14,7 +14,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   distance: checkpoints/8x8_J3k4_sigma0.0625_distance
   samples: 100
   steps: 32  # not 8: not chosen on tuning trials here; D-AS at 8 steps read +0.83 ± 0.45 on the test trials (docs/bigger_areas.md)
-  alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials): alpha 3 / 10 gave 8.02 / 8.22 censored team measurements (EIG 8.08)
+  alpha: 3.0  # the J3 k4 sigma 1/16 choice at c_s = 0 (tuning trials, seed 1, 50: alpha 3 / 10 gave 8.02 / 8.22 censored team measurements, EIG 8.08)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
   cdas: {steps: 8}  # CD-AS alone: 8 steps within one paired SE of 32 on tuning trials (seed 1, 100: -0.08 ± 0.48 measurements, +0.3 ± 0.8 s)
