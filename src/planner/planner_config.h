@@ -50,6 +50,7 @@ struct PlannerConfig {
   // What the decoded plans are ranked by: return_weight * nu + gain_weight * (the plan's expected
   // information gain under the agent's belief, in nats, closed form; gain_form as eig.form) -
   // lambda * travel. 1 / 0 is Algorithm 1; 0 / 1 ranks by the belief alone (docs/results.md).
+  // Only the ranking changes: the plans are still sampled with nu's guidance at alpha.
   double return_weight = 1.0;
   double gain_weight = 0.0;
   std::string gain_form = "bernoulli";
