@@ -6,18 +6,18 @@
 #include "policies/eig.h"
 #include "policies/plan_gain.h"
 #include "sim/cost.h"
+#include "beliefs.h"
 
 using namespace cdas;
 
 namespace {
 KalmanBelief observed_belief(int n, double sigma, std::uint64_t seed, int looks) {
-  KalmanBelief b(n, sigma);
-  Rng rng(seed);
-  for (int k = 0; k < looks; ++k) {
-    const int c = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
-    b.observe(c, (c == 9 ? 1.0 : 0.0) + sigma * rng.normal());
-  }
-  return b;
+  return test_util::observed_belief(n, sigma, seed, looks, /*target=*/9);
+}
+
+template <int H>
+void random_plan(Rng& rng, const ActionTable& t, int (&plan)[H]) {
+  for (int& x : plan) x = static_cast<int>(rng.below(static_cast<std::uint64_t>(t.size())));
 }
 }  // namespace
 
@@ -85,7 +85,7 @@ TEST(PlanGain, IsMonotoneAndSubmodularInThePlan) {
     Rng rng(5);
     for (int trial = 0; trial < 20; ++trial) {
       int plan[6];
-      for (int& x : plan) x = static_cast<int>(rng.below(static_cast<std::uint64_t>(t.size())));
+      random_plan(rng, t, plan);
       double sum_single = 0, prefix = 0;
       for (int h = 0; h < 6; ++h) {
         sum_single += gain(b, t, plan + h, 1);
@@ -106,7 +106,7 @@ TEST(PlanGain, DiscountWeighsEachActionsMarginalGain) {
     Rng rng(9);
     for (int trial = 0; trial < 10; ++trial) {
       int plan[5];
-      for (int& x : plan) x = static_cast<int>(rng.below(static_cast<std::uint64_t>(t.size())));
+      random_plan(rng, t, plan);
       plan[3] = plan[1];  // a repeated action adds less the second time
       // The marginal gains telescope: undiscounted, they sum to the whole plan's gain.
       EXPECT_NEAR(gain(b, t, plan, 5, 1.0 - 1e-12), gain(b, t, plan, 5), 1e-9);

@@ -7,18 +7,13 @@
 #include "policies/eig.h"
 #include "policies/ts.h"
 #include "policies/builtin.h"
+#include "beliefs.h"
 
 using namespace cdas;
 
 namespace {
 KalmanBelief random_belief(int n, double sigma, std::uint64_t seed, int looks) {
-  KalmanBelief b(n, sigma);
-  Rng rng(seed);
-  for (int k = 0; k < looks; ++k) {
-    const int c = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
-    b.observe(c, (c == 7 ? 1.0 : 0.0) + sigma * rng.normal());
-  }
-  return b;
+  return test_util::observed_belief(n, sigma, seed, looks, /*target=*/7);
 }
 }  // namespace
 
