@@ -20,7 +20,7 @@ endfunction()
 
 cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_stats.cpp)
 cdas_layer_test(sim LIBS cdas_sim cdas_policies SOURCES sim/test_actions.cpp sim/test_belief.cpp sim/test_team.cpp)
-cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp policies/test_plan_gain.cpp)
+cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp policies/test_plan_gain.cpp policies/test_rollout.cpp)
 cdas_layer_test(eval LIBS cdas_eval SOURCES eval/test_evaluate.cpp)
 cdas_layer_test(datasets LIBS cdas_datasets SOURCES datasets/test_data.cpp datasets/test_select.cpp datasets/test_windows.cpp)
 

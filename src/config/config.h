@@ -25,6 +25,7 @@ struct Config final : TrainLayerConfig, PlannerLayerConfig, EvalLayerConfig {
     v.section("eig", eig);
     v.section("ts", ts);
     v.section("cast", cast);
+    v.section("rollout", rollout);
     v.section("data", data);
     v.section("label", label);
     v.section("windows", windows);

@@ -125,6 +125,23 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
       last_.scores[at] += ranking_.gain_weight * last_.gains[at];
     }
   }
+  last_.rollout_measurements.clear();
+  if (ranking_.rollout_weight != 0.0) {
+    if (!rollout_ || rollout_->options().horizon != ranking_.rollout.horizon)
+      rollout_ = std::make_unique<RecoveryRollout>(view.actions, view.belief.sigma(), ranking_.rollout);
+    rollout_->reset(view.belief, rng);
+    // The rollout depends on the first action alone: one per distinct first action.
+    std::map<int, double> by_first;
+    last_.rollout_measurements.resize(static_cast<size_t>(N));
+    for (int p = 0; p < N; ++p) {
+      const size_t at = static_cast<size_t>(p);
+      const int first = last_.actions[at * static_cast<size_t>(H)];
+      auto it = by_first.find(first);
+      if (it == by_first.end()) it = by_first.emplace(first, rollout_->expected_measurements(first)).first;
+      last_.rollout_measurements[at] = it->second;
+      last_.scores[at] -= ranking_.rollout_weight * it->second;
+    }
+  }
   last_.best = select_by_vote(last_.scores, last_.actions, H, ranking_.vote_top);
   return last_.actions[static_cast<size_t>(last_.best) * static_cast<size_t>(H)];
 }
@@ -214,6 +231,8 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
           ranking.gain_form = c.planner.gain_form == "gaussian" ? EigForm::kGaussian : EigForm::kBernoulli;
           ranking.gain_discount = c.planner.gain_discount;
           ranking.vote_top = c.planner.vote_top;
+          ranking.rollout_weight = c.planner.rollout_weight;
+          if (ranking.rollout_weight != 0.0) ranking.rollout = rollout_options(c);
           return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions, options, c.cost.cell_size_m, ranking);
         });
   }

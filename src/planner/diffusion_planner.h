@@ -10,6 +10,7 @@
 
 #include "planner/decode.h"
 #include "policies/plan_gain.h"
+#include "policies/rollout.h"
 #include "planner/guided_sampler.h"
 #include "sim/policy.h"
 #include "planner/planner_config.h"
@@ -25,14 +26,16 @@ struct PlannerModels {
 // Loads the planner's checkpoints and checks them against the config's grid and horizon.
 std::shared_ptr<const PlannerModels> load_planner_models(const PlannerLayerConfig& config, bool cost_aware);
 
-// How the decoded plans are ranked: score = return_weight * nu + gain_weight * gain - lambda *
-// travel, and which plan's first action is executed (vote_top, see select_by_vote). The
+// How the decoded plans are ranked: score = return_weight * nu + gain_weight * gain -
+// rollout_weight * (expected measurements to recovery, RecoveryRollout) - lambda * travel, and which plan's first action is executed (vote_top, see select_by_vote). The
 // defaults are Algorithm 1's.
 struct PlanRanking {
   double return_weight = 1.0;
   double gain_weight = 0.0;
   EigForm gain_form = EigForm::kBernoulli;
   double gain_discount = 1.0;  // see PlanGain
+  double rollout_weight = 0.0;
+  RolloutOptions rollout;
   int vote_top = 0;
 };
 
@@ -47,6 +50,7 @@ class DiffusionPlannerPolicy final : public Policy {
     std::vector<int> actions;  // [N * H]
     std::vector<double> travel_cells, scores;
     std::vector<double> gains;  // each plan's information gain (empty when gain_weight is 0)
+    std::vector<double> rollout_measurements;  // each plan's rollout value (empty when rollout_weight is 0)
     int best = -1;  // the plan whose first action is executed
   };
   const Decision& last() const { return last_; }
@@ -61,6 +65,7 @@ class DiffusionPlannerPolicy final : public Policy {
   double cell_size_m_;
   PlanRanking ranking_;
   PlanGain plan_gain_;
+  std::unique_ptr<RecoveryRollout> rollout_;  // built at the first decision, for the belief's sigma
   Decision last_;
   SamplerTiming timing_;
 };

@@ -55,6 +55,10 @@ struct PlannerConfig {
   double gain_weight = 0.0;
   std::string gain_form = "bernoulli";
   double gain_discount = 1.0;  // the h-th action's marginal gain counts gain_discount^h (0: the first action's alone)
+  // ... - rollout_weight * (the expected measurements to recovery when the plan's first action is
+  // taken and greedy EIG follows, over rollout.samples belief draws: policies/rollout.h). It values
+  // what later observations make possible, which neither nu nor the plan's gain does.
+  double rollout_weight = 0.0;
   PlannerPolicyOverrides das;
   PlannerPolicyOverrides cdas;
 
@@ -93,6 +97,7 @@ struct PlannerConfig {
     v.field("gain_weight", gain_weight, real_range(0.0, 1e9));
     v.field("gain_form", gain_form, one_of({"bernoulli", "gaussian"}));
     v.field("gain_discount", gain_discount, real_range(0.0, 1.0));
+    v.field("rollout_weight", rollout_weight, real_range(0.0, 1e9));
     v.section("das", das);
     v.section("cdas", cdas);
   }

@@ -5,11 +5,12 @@
 
 namespace cdas {
 
-// random, eig, eig_bernoulli, ts, cast.
+// random, eig, eig_bernoulli, ts, cast, eig_rollout.
 void register_search_policies(PolicyRegistry& registry);
 
 void register_random_policy(PolicyRegistry& registry);
 void register_eig_policy(PolicyRegistry& registry);
 void register_ts_policy(PolicyRegistry& registry);
 void register_cast_policy(PolicyRegistry& registry);
+void register_rollout_policy(PolicyRegistry& registry);
 }  // namespace cdas

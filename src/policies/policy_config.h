@@ -1,4 +1,4 @@
-// The search policies' config sections (eig.*, ts.*, cast.*).
+// The search policies' config sections (eig.*, ts.*, cast.*, rollout.*).
 #pragma once
 
 #include <string>
@@ -46,6 +46,22 @@ struct CastConfig {
   }
 };
 
+struct RolloutConfig {
+  int samples = 64;     // belief draws per decision, shared by every candidate (see policies/rollout.h)
+  int horizon = 20;     // simulated measurements per rollout; a draw not recovered by then counts horizon + 1
+  int candidates = 16;  // eig_rollout: the actions of highest EIG that are rolled out
+  // belief: cell i holds a target with probability p_i, independently; targets: exactly targets.k
+  // targets, drawn in proportion to their odds (uses the number of targets, which EIG does not).
+  std::string draws = "belief";
+  template <class V>
+  void visit(V& v) {
+    v.field("samples", samples, int_range(1, 100000));
+    v.field("horizon", horizon, int_range(1, 1000));
+    v.field("candidates", candidates, int_range(1, 1000000));
+    v.field("draws", draws, one_of({"belief", "targets"}));
+  }
+};
+
 struct PolicyLayerConfig : virtual SimLayerConfig {
   PolicyLayerConfig() = default;
   PolicyLayerConfig(const PolicyLayerConfig&) = default;  // copied, never moved (see CoreLayerConfig)
@@ -53,6 +69,7 @@ struct PolicyLayerConfig : virtual SimLayerConfig {
   EigConfig eig;
   TsConfig ts;
   CastConfig cast;
+  RolloutConfig rollout;
 };
 
 }  // namespace cdas

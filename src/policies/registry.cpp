@@ -7,6 +7,7 @@ void register_search_policies(PolicyRegistry& registry) {
   register_eig_policy(registry);
   register_ts_policy(registry);
   register_cast_policy(registry);
+  register_rollout_policy(registry);
 }
 
 }  // namespace cdas

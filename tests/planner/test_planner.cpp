@@ -283,3 +283,33 @@ TEST(Planner, GainRankingExecutesThePlanThatLearnsTheMost) {
   EXPECT_EQ(d.best, select_best(d.gains));
   EXPECT_EQ(a, d.actions[size_t(d.best) * 6]);
 }
+
+TEST(Planner, RolloutRankingExecutesThePlanWhoseFirstActionRecoversSoonest) {
+  // planner.return_weight 0, rollout_weight 1: every score is minus the expected measurements to
+  // recovery of the plan's first action (greedy EIG after it), the same for plans that share it.
+  const ActionTable actions(Grid{8, 8}, 3);
+  KalmanBelief b(64, 0.35);
+  for (int c = 0; c < 32; ++c) b.observe(c, 0.0);
+  const CostModel cost;
+  const AgentView v{actions, b, cost, 0, 1, 3, 0.0, 0};
+  SamplerOptions o;
+  o.samples = 16;
+  o.steps = 4;
+  PlanRanking ranking;
+  ranking.return_weight = 0.0;
+  ranking.rollout_weight = 1.0;
+  ranking.rollout.samples = 8;
+  DiffusionPlannerPolicy p(tiny_models(8, 8, 6), actions, o, 1.0, ranking);
+  Rng rng(2);
+  const int a = p.decide(v, rng);
+  const auto& d = p.last();
+  ASSERT_EQ(d.rollout_measurements.size(), 16u);
+  for (size_t i = 0; i < 16; ++i) {
+    EXPECT_DOUBLE_EQ(d.scores[i], -d.rollout_measurements[i]);
+    for (size_t j = 0; j < 16; ++j) {
+      if (d.actions[i * 6] == d.actions[j * 6]) EXPECT_EQ(d.rollout_measurements[i], d.rollout_measurements[j]);
+    }
+  }
+  EXPECT_EQ(d.best, select_best(d.scores));
+  EXPECT_EQ(a, d.actions[size_t(d.best) * 6]);
+}

@@ -156,6 +156,6 @@ TEST(Registry, KnowsTheSearchPolicies) {
     r.create("nope", PolicyContext{c, t});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("known policies: cast, eig, eig_bernoulli, random, ts"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("known policies: cast, eig, eig_bernoulli, eig_rollout, random, ts"), std::string::npos) << e.what();
   }
 }

@@ -1,0 +1,117 @@
+// Rollouts of the observation-aware EIG under the agent's own belief: what a first action is worth
+// once the observations it leads to are taken into account. Greedy EIG scores an action by what it
+// learns now; a rollout scores it by how soon the search recovers the targets when the action is
+// taken now and greedy EIG (bernoulli) follows, with every later observation simulated.
+//
+// Per decision, `samples` truths are drawn from the belief (see RolloutOptions::targets), each with
+// its own observation noise. Every
+// candidate is rolled out against the same draws and the same noise (common random numbers: the
+// k-th look at cell i of draw m sees the same noise whatever the candidate), so the difference
+// between two candidates is not blurred by the draws. A draw is recovered when every cell's
+// log-odds has the sign of its drawn truth (recovery.rule: probability); one not recovered within
+// `horizon` measurements counts horizon + 1.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/rng.h"
+#include "sim/actions.h"
+#include "sim/belief.h"
+#include "sim/policy.h"
+
+namespace cdas {
+
+struct RolloutOptions {
+  int samples = 64;  // belief draws per decision, shared by every candidate
+  int horizon = 20;  // simulated measurements per rollout, the candidate's included
+  // 0: each cell holds a target with probability p_i, independently (the belief's own model).
+  // k > 0: exactly k targets, drawn one at a time without replacement in proportion to their odds
+  // (exact for k = 1: the posterior of one target placed uniformly).
+  int targets = 0;
+};
+
+// EigPolicy::bernoulli_cell_gain for one sigma, tabulated in the log-odds on [-40, 40] (step 0.02,
+// linear interpolation; outside, the end values, which are below 1e-15 nats).
+class BernoulliGainTable {
+ public:
+  explicit BernoulliGainTable(double sigma);
+  // One table per sigma for the whole process (building one costs 4,001 quadratures).
+  static std::shared_ptr<const BernoulliGainTable> shared(double sigma);
+  double operator()(double log_odds) const {
+    const double x = (log_odds + kRange) / kStep;
+    if (!(x > 0.0)) return gain_.front();
+    if (x >= static_cast<double>(gain_.size() - 1)) return gain_.back();
+    const size_t i = static_cast<size_t>(x);
+    const double f = x - static_cast<double>(i);
+    return gain_[i] + f * (gain_[i + 1] - gain_[i]);
+  }
+  double sigma() const { return sigma_; }
+
+ private:
+  static constexpr double kRange = 40.0;
+  static constexpr double kStep = 0.02;
+  double sigma_;
+  std::vector<double> gain_;
+};
+
+class RecoveryRollout {
+ public:
+  RecoveryRollout(const ActionTable& actions, double sigma, RolloutOptions options);
+
+  // New draws and noise for a decision under `belief` (its cells must match the action table's grid).
+  void reset(const KalmanBelief& belief, Rng& rng);
+  // Mean over the draws of the measurements to recovery when `first` is taken now and greedy EIG
+  // (bernoulli, ties to the lowest action id) after it; 0 for a draw the belief already recovers.
+  double expected_measurements(int first);
+  // The tabulated per-cell gain of one more look under the belief of the last reset.
+  const std::vector<double>& gains() const { return gain0_; }
+  const RolloutOptions& options() const { return options_; }
+
+ private:
+  int rollout(int first, int draw);
+  const ActionTable& actions_;
+  double sigma_;
+  RolloutOptions options_;
+  std::shared_ptr<const BernoulliGainTable> table_;
+  int n_;
+  std::vector<double> log_odds0_, gain0_;  // the belief of the last reset
+  std::vector<std::uint8_t> truth_;        // [draw * n + cell]
+  std::vector<int> mismatch0_;             // per draw: cells whose sign disagrees with the draw
+  std::vector<double> odds_;               // targets > 0: each cell's odds, scaled by the largest
+  std::vector<double> noise_;              // [(draw * n + cell) * horizon + look]
+  std::vector<double> log_odds_, gain_;    // one rollout's working copy
+  std::vector<int> looks_;
+};
+
+// eig_rollout: the rollout improvement of the observation-aware EIG. The `candidates` actions of
+// highest EIG are each rolled out; the one with the fewest expected measurements is taken (ties to
+// the higher EIG).
+class EigRolloutPolicy final : public Policy {
+ public:
+  EigRolloutPolicy(const ActionTable& actions, double sigma, RolloutOptions options, int candidates);
+  int decide(const AgentView& view, Rng& rng) override;
+
+  struct Decision {
+    std::vector<int> candidates;   // by EIG, highest first
+    std::vector<double> expected;  // each candidate's expected measurements to recovery
+    int best = -1;                 // index into candidates
+  };
+  const Decision& last() const { return last_; }
+
+ private:
+  RecoveryRollout rollout_;
+  int candidates_;
+  std::vector<double> score_;
+  std::vector<int> order_;
+  Decision last_;
+};
+
+struct PolicyLayerConfig;
+// rollout.samples and rollout.horizon; throws ConfigError unless recovery.rule is probability.
+RolloutOptions rollout_options(const PolicyLayerConfig& config);
+
+void register_rollout_policy(PolicyRegistry& registry);
+
+}  // namespace cdas

@@ -1,0 +1,170 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/config_fields.h"
+#include "policies/eig.h"
+#include "policies/policy_config.h"
+#include "policies/rollout.h"
+#include "sim/cost.h"
+#include "beliefs.h"
+
+using namespace cdas;
+
+TEST(BernoulliGainTable, MatchesTheQuadrature) {
+  for (double sigma : {0.0625, 0.35}) {
+    const BernoulliGainTable table(sigma);
+    Rng rng(5);
+    for (int k = 0; k < 200; ++k) {
+      const double z = -30.0 + 60.0 * rng.uniform();
+      EXPECT_NEAR(table(z), EigPolicy::bernoulli_cell_gain(z, sigma), 2e-5) << "sigma " << sigma << " log-odds " << z;
+    }
+    EXPECT_LT(table(-1e6), 1e-12);  // far outside: the end values, nothing to learn
+    EXPECT_LT(table(1e6), 1e-12);
+  }
+}
+
+TEST(RecoveryRollout, OneNearlyNoiselessMeasurementMatchesTheClosedForm) {
+  // sigma 0.02 decides every sensed cell at the first look, and every unseen cell keeps its prior
+  // (estimated empty). With horizon 1, a draw counts 0 when it has no target, 1 when all its
+  // targets lie in the action's view, and 2 otherwise. Cells hold targets independently with
+  // probability q = 1/n, so with v cells in view:
+  //   E = (1 - q)^(n - v) - (1 - q)^n + 2 (1 - (1 - q)^(n - v)).
+  const ActionTable t(Grid{8, 8}, 3);
+  const KalmanBelief prior(64, 0.02);
+  RolloutOptions o;
+  o.samples = 40000;
+  o.horizon = 1;
+  RecoveryRollout r(t, 0.02, o);
+  Rng rng(11);
+  r.reset(prior, rng);
+  for (int a : {t.id_of(27, kPlusCol), t.id_of(0, kPlusRow)}) {
+    const int v = t.cells(a).size;
+    const double q = 1.0 / 64, none_outside = std::pow(1 - q, 64 - v), none = std::pow(1 - q, 64);
+    const double expected = (none_outside - none) + 2.0 * (1.0 - none_outside);
+    // A draw's value is in {0, 1, 2}: the standard deviation is below 1.
+    EXPECT_NEAR(r.expected_measurements(a), expected, 4.0 / std::sqrt(o.samples)) << "action " << a << ", " << v << " cells";
+  }
+}
+
+TEST(RecoveryRollout, DrawsOfExactlyOneTargetMatchTheClosedForm) {
+  // rollout.draws: targets with k = 1: at the prior every draw holds one target, uniformly placed,
+  // so with horizon 1 and a deciding look: E = 1 * v/n + 2 * (1 - v/n).
+  const ActionTable t(Grid{8, 8}, 3);
+  const KalmanBelief prior(64, 0.02);
+  RolloutOptions o;
+  o.samples = 40000;
+  o.horizon = 1;
+  o.targets = 1;
+  RecoveryRollout r(t, 0.02, o);
+  Rng rng(12);
+  r.reset(prior, rng);
+  for (int a : {t.id_of(27, kPlusCol), t.id_of(0, kPlusRow)}) {
+    const double in_view = t.cells(a).size / 64.0;
+    EXPECT_NEAR(r.expected_measurements(a), in_view + 2.0 * (1.0 - in_view), 4.0 / std::sqrt(o.samples)) << "action " << a;
+  }
+}
+
+TEST(RecoveryRollout, DrawsOfKTargetsFollowTheOdds) {
+  // Two cells seen as targets (log-odds far above the rest): every draw of k = 2 holds those two,
+  // so a belief that already marks them, and nothing else, is recovered in every draw.
+  const ActionTable t(Grid{4, 4}, 2);
+  KalmanBelief b(16, 0.02);
+  b.observe(3, 1.0);
+  b.observe(12, 1.0);
+  RolloutOptions o;
+  o.targets = 2;
+  RecoveryRollout r(t, 0.02, o);
+  Rng rng(4);
+  r.reset(b, rng);
+  EXPECT_EQ(r.expected_measurements(0), 0.0);
+}
+
+TEST(RecoveryRollout, ABeliefThatIsAlreadyRecoveredCostsNothing) {
+  // Every cell seen once at sigma 0.02 and found empty: every draw is empty and the belief agrees.
+  const ActionTable t(Grid{4, 4}, 2);
+  KalmanBelief b(16, 0.02);
+  for (int c = 0; c < 16; ++c) b.observe(c, 0.0);
+  RecoveryRollout r(t, 0.02, RolloutOptions{});
+  Rng rng(1);
+  r.reset(b, rng);
+  for (int a = 0; a < t.size(); ++a) EXPECT_EQ(r.expected_measurements(a), 0.0) << "action " << a;
+}
+
+TEST(RecoveryRollout, CandidatesShareTheDrawsAndTheSameSeedGivesTheSameValues) {
+  const ActionTable t(Grid{8, 8}, 3);
+  const KalmanBelief b = test_util::observed_belief(64, 0.35, 3, 12, /*target=*/20);
+  RolloutOptions o;
+  o.samples = 32;
+  RecoveryRollout r1(t, 0.35, o), r2(t, 0.35, o);
+  Rng a(9), c(9);
+  r1.reset(b, a);
+  r2.reset(b, c);
+  for (int x = 0; x < t.size(); x += 17) {
+    const double v = r1.expected_measurements(x);
+    EXPECT_EQ(v, r1.expected_measurements(x)) << "a second call re-uses the same draws";
+    EXPECT_EQ(v, r2.expected_measurements(x));
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, o.horizon + 1.0);
+  }
+}
+
+TEST(EigRolloutPolicy, OneCandidateIsGreedyEig) {
+  const ActionTable t(Grid{8, 8}, 3);
+  const CostModel cost;
+  const KalmanBelief b = test_util::observed_belief(64, 0.35, 4, 20, /*target=*/33);
+  const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
+  EigRolloutPolicy greedy(t, 0.35, RolloutOptions{}, 1);
+  Rng rng(3);
+  const int chosen = greedy.decide(v, rng);
+  EigPolicy eig(EigForm::kBernoulli);
+  int best = 0;
+  for (int a = 1; a < t.size(); ++a)
+    if (eig.score(v, a) > eig.score(v, best) + 1e-9) best = a;
+  EXPECT_NEAR(eig.score(v, chosen), eig.score(v, best), 1e-4);  // the table's interpolation error
+}
+
+TEST(EigRolloutPolicy, TakesTheCandidateWithTheFewestExpectedMeasurements) {
+  const ActionTable t(Grid{8, 8}, 3);
+  const CostModel cost;
+  const KalmanBelief b = test_util::observed_belief(64, 0.35, 6, 10, /*target=*/50);
+  const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
+  RolloutOptions o;
+  o.samples = 16;
+  EigRolloutPolicy p(t, 0.35, o, 12);
+  Rng rng(8);
+  const int chosen = p.decide(v, rng);
+  const auto& d = p.last();
+  ASSERT_EQ(d.candidates.size(), 12u);
+  ASSERT_EQ(d.expected.size(), 12u);
+  EXPECT_EQ(chosen, d.candidates[static_cast<size_t>(d.best)]);
+  for (double e : d.expected) EXPECT_LE(d.expected[static_cast<size_t>(d.best)], e);
+  // Candidates come by EIG, highest first.
+  EigPolicy eig(EigForm::kBernoulli);
+  for (size_t i = 1; i < d.candidates.size(); ++i)
+    EXPECT_GE(eig.score(v, d.candidates[i - 1]) + 1e-4, eig.score(v, d.candidates[i]));
+}
+
+TEST(RolloutOptions, TargetsDrawsTakeTheConfiguredNumberOfTargets) {
+  PolicyLayerConfig c;
+  c.targets.k = 4;
+  EXPECT_EQ(rollout_options(c).targets, 0);
+  c.rollout.draws = "targets";
+  EXPECT_EQ(rollout_options(c).targets, 4);
+}
+
+TEST(RolloutOptions, RefuseTheRelativeRecoveryRule) {
+  PolicyLayerConfig c;
+  c.source = "run.yaml";
+  c.recovery.rule = "relative";
+  try {
+    rollout_options(c);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("run.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("recovery.rule"), std::string::npos) << what;
+    EXPECT_NE(what.find("probability"), std::string::npos) << what;
+  }
+}
