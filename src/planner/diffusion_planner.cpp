@@ -226,10 +226,10 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
           SamplerOptions options = sampler_options(c, cost_aware, models->trajectory);
           options.max_batch = decision_max_batch(c, *models, cost_aware ? "cdas" : "das");
           PlanRanking ranking;
-          ranking.return_weight = c.planner.return_weight;
-          ranking.gain_weight = c.planner.gain_weight;
+          ranking.return_weight = c.planner.return_weight_for(cost_aware);
+          ranking.gain_weight = c.planner.gain_weight_for(cost_aware);
           ranking.gain_form = c.planner.gain_form == "gaussian" ? EigForm::kGaussian : EigForm::kBernoulli;
-          ranking.gain_discount = c.planner.gain_discount;
+          ranking.gain_discount = c.planner.gain_discount_for(cost_aware);
           ranking.vote_top = c.planner.vote_top;
           ranking.rollout_weight = c.planner.rollout_weight;
           if (ranking.rollout_weight != 0.0) ranking.rollout = rollout_options(c);

@@ -15,11 +15,23 @@ namespace cdas {
 struct PlannerPolicyOverrides {
   int steps = 0;
   double alpha = -1.0;
+  // The ranking weights of this planner; -1 takes the shared planner.* value.
+  double return_weight = -1.0;
+  double gain_weight = -1.0;
+  double gain_discount = -1.0;
   template <class V>
   void visit(V& v) {
     v.field("steps", steps, int_range(0, 10000));
-    v.field("alpha", alpha, Constraint<double>{[](const double& a) { return a == -1.0 || (a >= 0.0 && a <= 1e9); },
-                                               "-1 (planner.alpha) or a number in [0, 1e9]"});
+    v.field("alpha", alpha, or_shared("planner.alpha", 1e9));
+    v.field("return_weight", return_weight, or_shared("planner.return_weight", 1e9));
+    v.field("gain_weight", gain_weight, or_shared("planner.gain_weight", 1e9));
+    v.field("gain_discount", gain_discount, or_shared("planner.gain_discount", 1.0));
+  }
+
+ private:
+  static Constraint<double> or_shared(const std::string& key, double most) {
+    return Constraint<double>{[most](const double& a) { return a == -1.0 || (a >= 0.0 && a <= most); },
+                              "-1 (" + key + ") or a number in [0, " + (most == 1.0 ? std::string("1") : std::string("1e9")) + "]"};
   }
 };
 
@@ -70,6 +82,18 @@ struct PlannerConfig {
   double alpha_for(bool cost_aware) const {
     const double own = (cost_aware ? cdas : das).alpha;
     return own >= 0.0 ? own : alpha;
+  }
+  double return_weight_for(bool cost_aware) const {
+    const double own = (cost_aware ? cdas : das).return_weight;
+    return own >= 0.0 ? own : return_weight;
+  }
+  double gain_weight_for(bool cost_aware) const {
+    const double own = (cost_aware ? cdas : das).gain_weight;
+    return own >= 0.0 ? own : gain_weight;
+  }
+  double gain_discount_for(bool cost_aware) const {
+    const double own = (cost_aware ? cdas : das).gain_discount;
+    return own >= 0.0 ? own : gain_discount;
   }
   std::string steps_key(bool cost_aware) const {
     return (cost_aware ? cdas : das).steps > 0 ? std::string("planner.") + (cost_aware ? "cdas" : "das") + ".steps"

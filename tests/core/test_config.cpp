@@ -33,6 +33,17 @@ TEST(Config, DefaultsAndValues) {
   EXPECT_EQ(c.eval.policies[0], "eig");
 }
 
+TEST(Config, EachPlannerCanRankItsPlansItsOwnWay) {
+  // planner.das.* / planner.cdas.* ranking weights: -1 (the default) takes the shared key.
+  const Config c = parse_config("planner: {gain_weight: 0.5, gain_discount: 0.9, das: {return_weight: 0, gain_weight: 1}}", "t");
+  EXPECT_EQ(c.planner.return_weight_for(false), 0.0);
+  EXPECT_EQ(c.planner.return_weight_for(true), 1.0);
+  EXPECT_EQ(c.planner.gain_weight_for(false), 1.0);
+  EXPECT_EQ(c.planner.gain_weight_for(true), 0.5);
+  EXPECT_EQ(c.planner.gain_discount_for(false), 0.9);
+  EXPECT_EQ(c.planner.gain_discount_for(true), 0.9);
+}
+
 TEST(Config, UnknownKeyNamesKeyAndKnownKeys) {
   const std::string e = error_of("grid: {rows: 8, colz: 8}\n");
   EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;

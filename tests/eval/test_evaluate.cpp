@@ -201,7 +201,9 @@ TEST(Cli, ConfigKeyPrintsOneResolvedValue) {
             std::string::npos) << read_file((dir / "out").string());
   // A section prints its keys, one per line.
   ASSERT_EQ(run_cli("config --set planner.cdas.steps=8 --key planner.cdas", dir / "out"), 0);
-  EXPECT_EQ(read_file((dir / "out").string()), "planner.cdas.steps = 8\nplanner.cdas.alpha = -1.0\n");
+  EXPECT_EQ(read_file((dir / "out").string()),
+            "planner.cdas.steps = 8\nplanner.cdas.alpha = -1.0\nplanner.cdas.return_weight = -1.0\n"
+            "planner.cdas.gain_weight = -1.0\nplanner.cdas.gain_discount = -1.0\n");
   fs::remove_all(dir);
 }
 
@@ -230,6 +232,9 @@ TEST(Cli, EachPlannerTakesItsOwnStepsWhereTheConfigGivesThem) {
   // -1 keeps planner.alpha; any other negative value is refused.
   EXPECT_EQ(run_cli("config --set planner.das.alpha=-2", dir / "log"), 2);
   EXPECT_NE(read_file((dir / "log").string()).find("-1 (planner.alpha) or a number in [0, 1e9]"), std::string::npos)
+      << read_file((dir / "log").string());
+  EXPECT_EQ(run_cli("config --set planner.das.gain_discount=2", dir / "log"), 2);
+  EXPECT_NE(read_file((dir / "log").string()).find("-1 (planner.gain_discount) or a number in [0, 1]"), std::string::npos)
       << read_file((dir / "log").string());
   fs::remove_all(dir);
 }
