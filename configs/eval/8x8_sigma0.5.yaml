@@ -8,6 +8,7 @@ team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
 recovery: {rule: probability}
 cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
+rollout: {draws: targets, samples: 256, horizon: 40, candidates: 16}  # eig_rollout: chosen on tuning trials (seed 1) of 8x8 sigma 0.35 (docs/results.md)
 planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs/train/8x8_sigma0.5_*.yaml)
   trajectory: checkpoints/8x8_sigma0.5_trajectory
   return: checkpoints/8x8_sigma0.5_return
@@ -20,7 +21,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
-  policies: [das, cdas, eig, eig_bernoulli, ts, cast, random]
+  policies: [das, cdas, eig, eig_bernoulli, eig_rollout, ts, cast, random]
   reference: eig
   stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/8x8_sigma0.5
