@@ -16,6 +16,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   steps: 8  # 32 steps would take about 40 min per planner for 50 trials here; few-step study: docs/bigger_areas.md
   alpha: 3.0  # the 8x8 J = 3, k = 4 choice (tuning trials, seed 1); not re-tuned on 16x16
   lambda: 0.1  # cdas only: return traded per metre of travel
+  das: {return_weight: 0, gain_weight: 1}  # D-AS ranks its plans by their information gain, chosen on tuning trials (seed 1, 20 trials: 39.30 against EIG 37.55 (+1.75 +- 6.03)); CD-AS keeps nu - lambda * travel
   guidance: posterior
 eval:
   trials: 50  # test trials (seed 0); choices were made on seed 1
