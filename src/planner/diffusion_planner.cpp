@@ -127,8 +127,7 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   }
   last_.rollout_measurements.clear();
   if (ranking_.rollout_weight != 0.0) {
-    if (!rollout_ || rollout_->options().horizon != ranking_.rollout.horizon)
-      rollout_ = std::make_unique<RecoveryRollout>(view.actions, view.belief.sigma(), ranking_.rollout);
+    if (!rollout_) rollout_ = std::make_unique<RecoveryRollout>(view.actions, view.belief.sigma(), ranking_.rollout);
     rollout_->reset(view.belief, rng);
     // The rollout depends on the first action alone: one per distinct first action.
     std::map<int, double> by_first;
