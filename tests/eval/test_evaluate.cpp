@@ -84,6 +84,12 @@ TEST(Cli, ConfigErrorsExitWithTwoAndNameTheKey) {
   const std::string log4r = read_file((dir / "log4r").string());
   EXPECT_NE(log4r.find("key 'eval.reference': unknown policy 'nope'; known: "), std::string::npos) << log4r;
   EXPECT_NE(log4r.find("eig_bernoulli"), std::string::npos) << log4r;
+  // The rollouts simulate the probability rule: eig_rollout under the relative rule is refused.
+  EXPECT_EQ(run_cli("evaluate --set recovery.rule=relative --set eval.policies=[eig_rollout] --set eval.out_dir=" +
+                        (dir / "rollout").string(), dir / "log4x"), 2);
+  EXPECT_NE(read_file((dir / "log4x").string()).find("key 'recovery.rule': the rollouts simulate the probability rule"),
+            std::string::npos) << read_file((dir / "log4x").string());
+  EXPECT_FALSE(fs::exists(dir / "rollout" / "results.json"));
   // Every kind of bad input exits 2: an unknown flag, a damaged file, shards that do not belong.
   EXPECT_EQ(run_cli("evaluate --no-such-flag", dir / "log5"), 2);
   EXPECT_EQ(run_cli("bench --reps 0", dir / "log6"), 2);
