@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The bigger-areas results of docs/bigger_areas.md: the 16x16 J = 3, k = 4, sigma = 1/16 data, its
-# models (rho; nu and d with local attention, model.gat.radius 3), its test runs (seed 0, 50
+# The bigger-areas results of docs/bigger_areas.md: the 16x16 J = 3, k = 4 data (sigma 1/16 and 0.2), their
+# models (rho; nu and d with local attention, model.gat.radius 3), their test runs (seed 0, 50
 # trials), the local-attention validation losses on 8x8, and the scaling table of cdas bench.
 # Times on the 2-core development machine, another job sharing the cores (about 4 h in all, most of it
 # the 16x16 test runs):
@@ -19,10 +19,21 @@ for s in 16x16_J3k4_sigma0.0625 16x16_J3k4_sigma0.2; do
   done
   timed "evaluate $s" "$CDAS" evaluate -q --config configs/eval/$s.yaml
 done
-# The guidance scale on 16x16 tuning trials (seed 1, 20 trials).
+# The guidance scale on 16x16 tuning trials (seed 1, 20 trials), D-AS ranking by nu (Algorithm 1).
 for a in 3 0; do
   timed "16x16 alpha $a" "$CDAS" evaluate -q --config configs/eval/16x16_J3k4_sigma0.0625.yaml --set seed=1 \
-    --set eval.trials=20 --set planner.alpha=$a --set 'eval.policies=[eig, eig_bernoulli, das]' --set eval.out_dir=runs/alpha16/a$a
+    --set eval.trials=20 --set planner.alpha=$a --set planner.das.return_weight=1 --set planner.das.gain_weight=0 \
+    --set 'eval.policies=[eig, eig_bernoulli, das]' --set eval.out_dir=runs/alpha16/a$a
+done
+# What D-AS ranks its plans by on 16x16 tuning trials (seed 1, 20): nu (Algorithm 1) against the
+# plan's information gain, which the configs ship (about 25 min a run at sigma 0.2 on 2 cores).
+for s in 16x16_J3k4_sigma0.0625 16x16_J3k4_sigma0.2; do
+  for rank in "1 0" "0 1"; do
+    read -r rw gw <<< "$rank"
+    timed "16x16 ranking $s return $rw gain $gw" "$CDAS" evaluate -q --config configs/eval/$s.yaml --set seed=1 \
+      --set eval.trials=20 --set planner.das.return_weight=$rw --set planner.das.gain_weight=$gw \
+      --set 'eval.policies=[eig, eig_bernoulli, das]' --set eval.out_dir=runs/rank16/${s}_return${rw}_gain$gw
+  done
 done
 
 # Few sampling steps: tuning trials (seed 1) and test trials (seed 0), 100 each, paired by cdas compare.
