@@ -10,7 +10,8 @@
 #   models per setting: rho 8000 steps 610-710 s alone, about 1400 s with another job; nu, d 1 min
 #   tuning (D-AS and EIG, two alphas): 50 trials 5-30 min (8x8), 200 trials about 15 min (1x16)
 #   test runs (every policy): 8x8 100 trials 20-90 min a setting, most of it D-AS, CD-AS and
-#         CAST; 1x16 200 trials about 20 min
+#         CAST; 1x16 200 trials about 20 min; eig_rollout (the sigma >= 0.35 configs) 30-240 ms a
+#         decision, under 5 min a setting
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
