@@ -22,16 +22,16 @@ struct PlannerPolicyOverrides {
   template <class V>
   void visit(V& v) {
     v.field("steps", steps, int_range(0, 10000));
-    v.field("alpha", alpha, or_shared("planner.alpha", 1e9));
-    v.field("return_weight", return_weight, or_shared("planner.return_weight", 1e9));
-    v.field("gain_weight", gain_weight, or_shared("planner.gain_weight", 1e9));
-    v.field("gain_discount", gain_discount, or_shared("planner.gain_discount", 1.0));
+    v.field("alpha", alpha, or_shared("planner.alpha", 1e9, "1e9"));
+    v.field("return_weight", return_weight, or_shared("planner.return_weight", 1e9, "1e9"));
+    v.field("gain_weight", gain_weight, or_shared("planner.gain_weight", 1e9, "1e9"));
+    v.field("gain_discount", gain_discount, or_shared("planner.gain_discount", 1.0, "1"));
   }
 
  private:
-  static Constraint<double> or_shared(const std::string& key, double most) {
+  static Constraint<double> or_shared(const std::string& key, double most, const std::string& most_text) {
     return Constraint<double>{[most](const double& a) { return a == -1.0 || (a >= 0.0 && a <= most); },
-                              "-1 (" + key + ") or a number in [0, " + (most == 1.0 ? std::string("1") : std::string("1e9")) + "]"};
+                              "-1 (" + key + ") or a number in [0, " + most_text + "]"};
   }
 };
 
@@ -79,21 +79,20 @@ struct PlannerConfig {
     const int own = (cost_aware ? cdas : das).steps;
     return own > 0 ? own : steps;
   }
-  double alpha_for(bool cost_aware) const {
-    const double own = (cost_aware ? cdas : das).alpha;
-    return own >= 0.0 ? own : alpha;
+  // A planner's own value of an override (-1 = unset) or else the shared key's.
+  double own_or_shared(double PlannerPolicyOverrides::*key, double shared, bool cost_aware) const {
+    const double own = (cost_aware ? cdas : das).*key;
+    return own >= 0.0 ? own : shared;
   }
+  double alpha_for(bool cost_aware) const { return own_or_shared(&PlannerPolicyOverrides::alpha, alpha, cost_aware); }
   double return_weight_for(bool cost_aware) const {
-    const double own = (cost_aware ? cdas : das).return_weight;
-    return own >= 0.0 ? own : return_weight;
+    return own_or_shared(&PlannerPolicyOverrides::return_weight, return_weight, cost_aware);
   }
   double gain_weight_for(bool cost_aware) const {
-    const double own = (cost_aware ? cdas : das).gain_weight;
-    return own >= 0.0 ? own : gain_weight;
+    return own_or_shared(&PlannerPolicyOverrides::gain_weight, gain_weight, cost_aware);
   }
   double gain_discount_for(bool cost_aware) const {
-    const double own = (cost_aware ? cdas : das).gain_discount;
-    return own >= 0.0 ? own : gain_discount;
+    return own_or_shared(&PlannerPolicyOverrides::gain_discount, gain_discount, cost_aware);
   }
   std::string steps_key(bool cost_aware) const {
     return (cost_aware ? cdas : das).steps > 0 ? std::string("planner.") + (cost_aware ? "cdas" : "das") + ".steps"

@@ -256,28 +256,42 @@ TEST(Planner, ChunkedDecisionsPickTheSamePlan) {
   EXPECT_EQ(picked[1], picked[3]);
 }
 
+namespace {
+// One decision of the tiny 8x8 planner (16 plans of 6 actions) on a belief whose top half has been
+// seen once (less to learn there), ranked by `ranking`.
+struct RankedDecision {
+  ActionTable actions{Grid{8, 8}, 3};
+  KalmanBelief belief{64, 0.35};
+  int action = -1;
+  DiffusionPlannerPolicy::Decision decision;
+  explicit RankedDecision(const PlanRanking& ranking) {
+    for (int c = 0; c < 32; ++c) belief.observe(c, 0.0);
+    const CostModel cost;
+    const AgentView v{actions, belief, cost, 0, 1, 3, 0.0, 0};
+    SamplerOptions o;
+    o.samples = 16;
+    o.steps = 4;
+    DiffusionPlannerPolicy p(tiny_models(8, 8, 6), actions, o, 1.0, ranking);
+    Rng rng(2);
+    action = p.decide(v, rng);
+    decision = p.last();
+  }
+};
+}  // namespace
+
 TEST(Planner, GainRankingExecutesThePlanThatLearnsTheMost) {
   // planner.return_weight 0, gain_weight 1: every score is the plan's closed-form gain under the
   // belief, and the executed plan is the one with the largest.
-  const ActionTable actions(Grid{8, 8}, 3);
-  KalmanBelief b(64, 0.35);
-  for (int c = 0; c < 32; ++c) b.observe(c, 0.0);  // the top half has been seen once: less to learn there
-  const CostModel cost;
-  const AgentView v{actions, b, cost, 0, 1, 3, 0.0, 0};
-  SamplerOptions o;
-  o.samples = 16;
-  o.steps = 4;
   PlanRanking ranking;
   ranking.return_weight = 0.0;
   ranking.gain_weight = 1.0;
-  DiffusionPlannerPolicy p(tiny_models(8, 8, 6), actions, o, 1.0, ranking);
-  Rng rng(2);
-  const int a = p.decide(v, rng);
-  const auto& d = p.last();
+  const RankedDecision r(ranking);
+  const auto& d = r.decision;
+  const int a = r.action;
   ASSERT_EQ(d.gains.size(), 16u);
   PlanGain gain(EigForm::kBernoulli);
   for (size_t i = 0; i < 16; ++i) {
-    EXPECT_NEAR(d.gains[i], gain(b, actions, d.actions.data() + i * 6, 6), 1e-12);
+    EXPECT_NEAR(d.gains[i], gain(r.belief, r.actions, d.actions.data() + i * 6, 6), 1e-12);
     EXPECT_DOUBLE_EQ(d.scores[i], d.gains[i]);
   }
   EXPECT_EQ(d.best, select_best(d.gains));
@@ -287,27 +301,20 @@ TEST(Planner, GainRankingExecutesThePlanThatLearnsTheMost) {
 TEST(Planner, RolloutRankingExecutesThePlanWhoseFirstActionRecoversSoonest) {
   // planner.return_weight 0, rollout_weight 1: every score is minus the expected measurements to
   // recovery of the plan's first action (greedy EIG after it), the same for plans that share it.
-  const ActionTable actions(Grid{8, 8}, 3);
-  KalmanBelief b(64, 0.35);
-  for (int c = 0; c < 32; ++c) b.observe(c, 0.0);
-  const CostModel cost;
-  const AgentView v{actions, b, cost, 0, 1, 3, 0.0, 0};
-  SamplerOptions o;
-  o.samples = 16;
-  o.steps = 4;
   PlanRanking ranking;
   ranking.return_weight = 0.0;
   ranking.rollout_weight = 1.0;
   ranking.rollout.samples = 8;
-  DiffusionPlannerPolicy p(tiny_models(8, 8, 6), actions, o, 1.0, ranking);
-  Rng rng(2);
-  const int a = p.decide(v, rng);
-  const auto& d = p.last();
+  const RankedDecision r(ranking);
+  const auto& d = r.decision;
+  const int a = r.action;
   ASSERT_EQ(d.rollout_measurements.size(), 16u);
   for (size_t i = 0; i < 16; ++i) {
     EXPECT_DOUBLE_EQ(d.scores[i], -d.rollout_measurements[i]);
     for (size_t j = 0; j < 16; ++j) {
-      if (d.actions[i * 6] == d.actions[j * 6]) EXPECT_EQ(d.rollout_measurements[i], d.rollout_measurements[j]);
+      if (d.actions[i * 6] == d.actions[j * 6]) {
+        EXPECT_EQ(d.rollout_measurements[i], d.rollout_measurements[j]);
+      }
     }
   }
   EXPECT_EQ(d.best, select_best(d.scores));

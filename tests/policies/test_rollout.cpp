@@ -25,45 +25,47 @@ TEST(BernoulliGainTable, MatchesTheQuadrature) {
   }
 }
 
+namespace {
+// Horizon 1 at sigma 0.02 (the look decides every sensed cell) from the 8x8 prior, over 40,000
+// draws (rollout.draws: `targets` targets, 0 = independent cells): the value of an interior and a
+// corner action against `expected(cells in view)`. A draw's value is in {0, 1, 2}, so its standard
+// deviation is below 1 and 4 / sqrt(draws) is four standard errors.
+template <class Expected>
+void check_one_deciding_look(int targets, std::uint64_t seed, Expected expected) {
+  const ActionTable t(Grid{8, 8}, 3);
+  RolloutOptions o;
+  o.samples = 40000;
+  o.horizon = 1;
+  o.targets = targets;
+  RecoveryRollout r(t, 0.02, o);
+  Rng rng(seed);
+  r.reset(KalmanBelief(64, 0.02), rng);
+  for (int a : {t.id_of(27, kPlusCol), t.id_of(0, kPlusRow)}) {
+    const int v = t.cells(a).size;
+    EXPECT_NEAR(r.expected_measurements(a), expected(v), 4.0 / std::sqrt(o.samples)) << "action " << a << ", " << v << " cells";
+  }
+}
+}  // namespace
+
 TEST(RecoveryRollout, OneNearlyNoiselessMeasurementMatchesTheClosedForm) {
   // sigma 0.02 decides every sensed cell at the first look, and every unseen cell keeps its prior
   // (estimated empty). With horizon 1, a draw counts 0 when it has no target, 1 when all its
   // targets lie in the action's view, and 2 otherwise. Cells hold targets independently with
   // probability q = 1/n, so with v cells in view:
   //   E = (1 - q)^(n - v) - (1 - q)^n + 2 (1 - (1 - q)^(n - v)).
-  const ActionTable t(Grid{8, 8}, 3);
-  const KalmanBelief prior(64, 0.02);
-  RolloutOptions o;
-  o.samples = 40000;
-  o.horizon = 1;
-  RecoveryRollout r(t, 0.02, o);
-  Rng rng(11);
-  r.reset(prior, rng);
-  for (int a : {t.id_of(27, kPlusCol), t.id_of(0, kPlusRow)}) {
-    const int v = t.cells(a).size;
+  check_one_deciding_look(/*targets=*/0, /*seed=*/11, [](int v) {
     const double q = 1.0 / 64, none_outside = std::pow(1 - q, 64 - v), none = std::pow(1 - q, 64);
-    const double expected = (none_outside - none) + 2.0 * (1.0 - none_outside);
-    // A draw's value is in {0, 1, 2}: the standard deviation is below 1.
-    EXPECT_NEAR(r.expected_measurements(a), expected, 4.0 / std::sqrt(o.samples)) << "action " << a << ", " << v << " cells";
-  }
+    return (none_outside - none) + 2.0 * (1.0 - none_outside);
+  });
 }
 
 TEST(RecoveryRollout, DrawsOfExactlyOneTargetMatchTheClosedForm) {
   // rollout.draws: targets with k = 1: at the prior every draw holds one target, uniformly placed,
   // so with horizon 1 and a deciding look: E = 1 * v/n + 2 * (1 - v/n).
-  const ActionTable t(Grid{8, 8}, 3);
-  const KalmanBelief prior(64, 0.02);
-  RolloutOptions o;
-  o.samples = 40000;
-  o.horizon = 1;
-  o.targets = 1;
-  RecoveryRollout r(t, 0.02, o);
-  Rng rng(12);
-  r.reset(prior, rng);
-  for (int a : {t.id_of(27, kPlusCol), t.id_of(0, kPlusRow)}) {
-    const double in_view = t.cells(a).size / 64.0;
-    EXPECT_NEAR(r.expected_measurements(a), in_view + 2.0 * (1.0 - in_view), 4.0 / std::sqrt(o.samples)) << "action " << a;
-  }
+  check_one_deciding_look(/*targets=*/1, /*seed=*/12, [](int v) {
+    const double in_view = v / 64.0;
+    return in_view + 2.0 * (1.0 - in_view);
+  });
 }
 
 TEST(RecoveryRollout, DrawsOfKTargetsFollowTheOdds) {
