@@ -53,12 +53,16 @@ struct RolloutConfig {
   // belief: cell i holds a target with probability p_i, independently; targets: exactly targets.k
   // targets, drawn in proportion to their odds (uses the number of targets, which EIG does not).
   std::string draws = "belief";
+  // eig_rollout: a candidate replaces greedy EIG's action only where its paired advantage over the
+  // same draws exceeds margin standard errors (0: the smallest expected value wins).
+  double margin = 0.0;
   template <class V>
   void visit(V& v) {
     v.field("samples", samples, int_range(1, 100000));
     v.field("horizon", horizon, int_range(1, 1000));
     v.field("candidates", candidates, int_range(1, 1000000));
     v.field("draws", draws, one_of({"belief", "targets"}));
+    v.field("margin", margin, real_range(0.0, 100.0));
   }
 };
 

@@ -128,9 +128,20 @@ double RecoveryRollout::expected_measurements(int first) {
   return static_cast<double>(total) / options_.samples;
 }
 
-EigRolloutPolicy::EigRolloutPolicy(const ActionTable& actions, double sigma, RolloutOptions options, int candidates)
-    : rollout_(actions, sigma, options), candidates_(candidates) {
+double RecoveryRollout::expected_measurements(int first, std::vector<int>& per_draw) {
+  if (truth_.empty()) throw std::logic_error("RecoveryRollout: reset() before expected_measurements()");
+  if (first < 0 || first >= actions_.size()) throw std::out_of_range("RecoveryRollout: no action " + std::to_string(first));
+  per_draw.resize(static_cast<size_t>(options_.samples));
+  long total = 0;
+  for (int m = 0; m < options_.samples; ++m) total += per_draw[static_cast<size_t>(m)] = rollout(first, m);
+  return static_cast<double>(total) / options_.samples;
+}
+
+EigRolloutPolicy::EigRolloutPolicy(const ActionTable& actions, double sigma, RolloutOptions options, int candidates,
+                                   double margin)
+    : rollout_(actions, sigma, options), candidates_(candidates), margin_(margin) {
   if (candidates < 1) throw std::invalid_argument("EigRolloutPolicy: candidates must be at least 1");
+  if (!(margin >= 0.0)) throw std::invalid_argument("EigRolloutPolicy: margin must be non-negative");
 }
 
 int EigRolloutPolicy::decide(const AgentView& view, Rng& rng) {
@@ -152,10 +163,21 @@ int EigRolloutPolicy::decide(const AgentView& view, Rng& rng) {
   });
   last_.candidates.assign(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(C));
   last_.expected.resize(C);
+  last_.paired_se.assign(C, 0.0);
   last_.best = 0;
-  for (size_t i = 0; i < C; ++i) {
-    last_.expected[i] = rollout_.expected_measurements(last_.candidates[i]);
-    if (last_.expected[i] < last_.expected[static_cast<size_t>(last_.best)]) last_.best = static_cast<int>(i);
+  last_.expected[0] = rollout_.expected_measurements(last_.candidates[0], greedy_draws_);
+  const double M = static_cast<double>(greedy_draws_.size());
+  for (size_t i = 1; i < C; ++i) {
+    last_.expected[i] = rollout_.expected_measurements(last_.candidates[i], draws_);
+    const double mean = last_.expected[i] - last_.expected[0];
+    double ss = 0;
+    for (size_t m = 0; m < draws_.size(); ++m) {
+      const double d = static_cast<double>(draws_[m] - greedy_draws_[m]) - mean;
+      ss += d * d;
+    }
+    last_.paired_se[i] = M > 1 ? std::sqrt(ss / (M - 1) / M) : 0.0;
+    if (mean < -margin_ * last_.paired_se[i] && last_.expected[i] < last_.expected[static_cast<size_t>(last_.best)])
+      last_.best = static_cast<int>(i);
   }
   return last_.candidates[static_cast<size_t>(last_.best)];
 }
@@ -178,7 +200,7 @@ void register_rollout_policy(PolicyRegistry& registry) {
                [](const PolicyContext& ctx) {
                  const auto& c = ctx.config_as<PolicyLayerConfig>();
                  return std::make_unique<EigRolloutPolicy>(ctx.actions, c.sensing.sigma, rollout_options(c),
-                                                           c.rollout.candidates);
+                                                           c.rollout.candidates, c.rollout.margin);
                });
 }
 

@@ -65,6 +65,8 @@ class RecoveryRollout {
   // Mean over the draws of the measurements to recovery when `first` is taken now and greedy EIG
   // (bernoulli, ties to the lowest action id) after it; 0 for a draw the belief already recovers.
   double expected_measurements(int first);
+  // The same, with each draw's measurements to recovery in `per_draw` (one entry per sample).
+  double expected_measurements(int first, std::vector<int>& per_draw);
   // The tabulated per-cell gain of one more look under the belief of the last reset.
   const std::vector<double>& gains() const { return gain0_; }
   const RolloutOptions& options() const { return options_; }
@@ -87,15 +89,19 @@ class RecoveryRollout {
 
 // eig_rollout: the rollout improvement of the observation-aware EIG. The `candidates` actions of
 // highest EIG are each rolled out; the one with the fewest expected measurements is taken (ties to
-// the higher EIG).
+// the higher EIG). With margin z > 0 a candidate displaces greedy EIG's own action only where its
+// paired advantage over the same draws exceeds z standard errors: the argmin of 16 noisy estimates
+// otherwise follows the noise where the candidates are truly level.
 class EigRolloutPolicy final : public Policy {
  public:
-  EigRolloutPolicy(const ActionTable& actions, double sigma, RolloutOptions options, int candidates);
+  EigRolloutPolicy(const ActionTable& actions, double sigma, RolloutOptions options, int candidates,
+                   double margin = 0.0);
   int decide(const AgentView& view, Rng& rng) override;
 
   struct Decision {
     std::vector<int> candidates;   // by EIG, highest first
     std::vector<double> expected;  // each candidate's expected measurements to recovery
+    std::vector<double> paired_se; // SE of its paired difference from candidates[0] (0 for the first)
     int best = -1;                 // index into candidates
   };
   const Decision& last() const { return last_; }
@@ -103,6 +109,8 @@ class EigRolloutPolicy final : public Policy {
  private:
   RecoveryRollout rollout_;
   int candidates_;
+  double margin_;
+  std::vector<int> greedy_draws_, draws_;
   std::vector<double> score_;
   std::vector<int> order_;
   Decision last_;

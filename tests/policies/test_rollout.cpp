@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/config_fields.h"
 #include "policies/eig.h"
@@ -146,6 +147,44 @@ TEST(EigRolloutPolicy, TakesTheCandidateWithTheFewestExpectedMeasurements) {
   EigPolicy eig(EigForm::kBernoulli);
   for (size_t i = 1; i < d.candidates.size(); ++i)
     EXPECT_GE(eig.score(v, d.candidates[i - 1]) + 1e-4, eig.score(v, d.candidates[i]));
+}
+
+TEST(EigRolloutPolicy, AMarginKeepsGreedyEigUnlessTheAdvantageIsResolved) {
+  const ActionTable t(Grid{8, 8}, 3);
+  const CostModel cost;
+  const KalmanBelief b = test_util::observed_belief(64, 0.35, 6, 10, /*target=*/50);
+  const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
+  RolloutOptions o;
+  o.samples = 32;
+  o.targets = 1;
+  const double z = 1.0;
+  EigRolloutPolicy p(t, 0.35, o, 12, z);
+  Rng rng(8);
+  const int chosen = p.decide(v, rng);
+  const auto& d = p.last();
+  ASSERT_EQ(d.paired_se.size(), 12u);
+  EXPECT_EQ(chosen, d.candidates[static_cast<size_t>(d.best)]);
+  // The paired SE, recomputed from each draw's value under the same draws.
+  RecoveryRollout r(t, 0.35, o);
+  Rng same(8);
+  r.reset(b, same);
+  std::vector<int> greedy, other;
+  EXPECT_DOUBLE_EQ(r.expected_measurements(d.candidates[0], greedy), d.expected[0]);
+  size_t expected_best = 0;
+  for (size_t i = 1; i < d.candidates.size(); ++i) {
+    EXPECT_DOUBLE_EQ(r.expected_measurements(d.candidates[i], other), d.expected[i]);
+    const double mean = d.expected[i] - d.expected[0];
+    double ss = 0;
+    for (size_t m = 0; m < other.size(); ++m) ss += std::pow(other[m] - greedy[m] - mean, 2);
+    EXPECT_NEAR(d.paired_se[i], std::sqrt(ss / 31.0 / 32.0), 1e-12);
+    if (mean < -z * d.paired_se[i] && d.expected[i] < d.expected[expected_best]) expected_best = i;
+  }
+  EXPECT_EQ(static_cast<size_t>(d.best), expected_best);
+  // A margin no advantage reaches is greedy EIG.
+  EigRolloutPolicy never(t, 0.35, o, 12, 100.0);
+  Rng again(8);
+  EXPECT_EQ(never.decide(v, again), d.candidates[0]);
+  EXPECT_THROW(EigRolloutPolicy(t, 0.35, o, 12, -1.0), std::invalid_argument);
 }
 
 TEST(RolloutOptions, TargetsDrawsTakeTheConfiguredNumberOfTargets) {
