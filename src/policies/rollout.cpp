@@ -154,12 +154,18 @@ int EigRolloutPolicy::decide(const AgentView& view, Rng& rng) {
     for (int c : view.actions.cells(a)) s += gain[static_cast<size_t>(c)];
     score_[static_cast<size_t>(a)] = s;
   }
+  // Equal EIG is broken at random, as eig_bernoulli does: teammates with one belief (the prior,
+  // a lossless channel) would otherwise all take the lowest-id action and look at the same cells.
+  tie_key_.resize(static_cast<size_t>(A));
+  for (auto& k : tie_key_) k = rng.next_u64();
   order_.resize(static_cast<size_t>(A));
   std::iota(order_.begin(), order_.end(), 0);
   const size_t C = std::min(static_cast<size_t>(candidates_), order_.size());
   std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(C), order_.end(), [&](int a, int b) {
     const double sa = score_[static_cast<size_t>(a)], sb = score_[static_cast<size_t>(b)];
-    return sa != sb ? sa > sb : a < b;
+    if (sa != sb) return sa > sb;
+    const auto ka = tie_key_[static_cast<size_t>(a)], kb = tie_key_[static_cast<size_t>(b)];
+    return ka != kb ? ka < kb : a < b;
   });
   last_.candidates.assign(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(C));
   last_.expected.resize(C);

@@ -88,8 +88,8 @@ class RecoveryRollout {
 };
 
 // eig_rollout: the rollout improvement of the observation-aware EIG. The `candidates` actions of
-// highest EIG are each rolled out; the one with the fewest expected measurements is taken (ties to
-// the higher EIG). With margin z > 0 a candidate displaces greedy EIG's own action only where its
+// highest EIG (equal EIG in random order, from the agent's stream) are each rolled out; the one
+// with the fewest expected measurements is taken (ties to the higher EIG). With margin z > 0 a candidate displaces greedy EIG's own action only where its
 // paired advantage over the same draws exceeds z standard errors: the argmin of 16 noisy estimates
 // otherwise follows the noise where the candidates are truly level.
 class EigRolloutPolicy final : public Policy {
@@ -112,6 +112,7 @@ class EigRolloutPolicy final : public Policy {
   double margin_;
   std::vector<int> greedy_draws_, draws_;
   std::vector<double> score_;
+  std::vector<std::uint64_t> tie_key_;
   std::vector<int> order_;
   Decision last_;
 };

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -185,6 +187,29 @@ TEST(EigRolloutPolicy, AMarginKeepsGreedyEigUnlessTheAdvantageIsResolved) {
   Rng again(8);
   EXPECT_EQ(never.decide(v, again), d.candidates[0]);
   EXPECT_THROW(EigRolloutPolicy(t, 0.35, o, 12, -1.0), std::invalid_argument);
+}
+
+TEST(EigRolloutPolicy, BreaksTiesInEigAtRandomSoTeammatesAtThePriorSpreadOut) {
+  const ActionTable t(Grid{8, 8}, 3);
+  const CostModel cost;
+  const KalmanBelief prior(64, 0.0625);
+  const AgentView v{t, prior, cost, 0, 3, 0, 0.0, 0};
+  RolloutOptions o;
+  o.samples = 8;
+  o.targets = 1;
+  EigPolicy eig(EigForm::kBernoulli);
+  double top = 0;
+  for (int a = 0; a < t.size(); ++a) top = std::max(top, eig.score(v, a));
+  std::set<int> chosen;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    EigRolloutPolicy greedy(t, 0.0625, o, 4, /*margin=*/100.0);  // always its first candidate
+    Rng rng(seed);
+    const int a = greedy.decide(v, rng);
+    EXPECT_NEAR(eig.score(v, a), top, 1e-4);
+    chosen.insert(a);
+  }
+  // Many actions see 12 cells at the prior; a fixed tie-break would give one action for every seed.
+  EXPECT_GE(chosen.size(), 4u);
 }
 
 TEST(RolloutOptions, TargetsDrawsTakeTheConfiguredNumberOfTargets) {
