@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Regenerates the test-trial cells of docs/results.md § D-AS by ranker and the eig_rollout table of
+# § Ties among the candidates: D-AS with its plans ranked by their information gain or by the
+# rollout value of their first action (beyond the paper), with EIG and eig_bernoulli on the same
+# trials, then the paired differences (cdas compare). The shipped checkpoints are used as they are.
+# Usage: scripts/reproduce_rankers.sh [run ...]   (default: every run below; names as in the list)
+#        TRIALS=n overrides every run's trial count (a smoke run); OUT=dir (default runs/rankers).
+# Times on the 2-core development machine, two threads: eig_rollout 1-8 min a setting (200 trials);
+# D-AS 8x8 one agent 2-10 min, J3 k4 12-30 min (100 trials), 16x16 25-35 min (50 trials).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+CDAS=${CDAS:-build/bin/cdas}
+OUT=${OUT:-runs/rankers}
+GAIN='--set planner.return_weight=0 --set planner.gain_weight=1'
+ROLLOUT='--set planner.return_weight=0 --set planner.rollout_weight=1 --set rollout.draws=targets --set rollout.samples=256 --set rollout.horizon=40'
+EIGS='--set eval.policies=[eig,eig_bernoulli,eig_rollout] --set eval.trials=200'
+# name | config | extra keys (the seed-0 test trials unless a seed is set)
+runs=(
+  "gain_8x8_s0625|8x8_sigma0.0625|$GAIN --set eval.policies=[das,eig,eig_bernoulli]"
+  "rollout_8x8_s0625|8x8_sigma0.0625|$ROLLOUT --set eval.policies=[das,eig,eig_bernoulli]"
+  "gain_8x8_s035|8x8_sigma0.35|$GAIN --set planner.gain_discount=0.5 --set eval.policies=[das,eig,eig_bernoulli]"
+  "gain_J3k4_s0625|8x8_J3k4_sigma0.0625|$GAIN --set eval.policies=[das,eig,eig_bernoulli]"
+  "rollout_J3k4_s0625|8x8_J3k4_sigma0.0625|$ROLLOUT --set eval.policies=[das,eig,eig_bernoulli]"
+  "gain_lossy|8x8_J3k4_sigma0.0625_lossy|$GAIN --set eval.policies=[das,eig,eig_bernoulli]"
+  "gain_J3k4_s035|8x8_J3k4_sigma0.35|$GAIN --set planner.gain_discount=0.5 --set eval.policies=[das,eig,eig_bernoulli]"
+  "rollout_J3k4_s035|8x8_J3k4_sigma0.35|$ROLLOUT --set eval.policies=[das,eig,eig_bernoulli]"
+  "rollout_J3k4_s035_seed2|8x8_J3k4_sigma0.35|$ROLLOUT --set seed=2 --set eval.policies=[das,eig,eig_bernoulli,eig_rollout]"
+  "gain_J3k4_s035_seed2|8x8_J3k4_sigma0.35|$GAIN --set planner.gain_discount=0.5 --set seed=2 --set eval.policies=[das,eig_bernoulli]"
+  "rollout_J3k4_s05|8x8_J3k4_sigma0.5|$ROLLOUT --set eval.policies=[das,eig,eig_bernoulli]"
+  "eig_rollout_8x8_s0625|8x8_sigma0.0625|$EIGS $ROLLOUT"
+  "eig_rollout_8x8_s02|8x8_sigma0.2|$EIGS $ROLLOUT"
+  "eig_rollout_8x8_s035|8x8_sigma0.35|$EIGS"
+  "eig_rollout_8x8_s05|8x8_sigma0.5|$EIGS"
+  "eig_rollout_J3k4_s0625|8x8_J3k4_sigma0.0625|$EIGS $ROLLOUT"
+  "eig_rollout_lossy|8x8_J3k4_sigma0.0625_lossy|$EIGS $ROLLOUT"
+  "eig_rollout_J3k4_s035|8x8_J3k4_sigma0.35|$EIGS"
+  "eig_rollout_J3k4_s05|8x8_J3k4_sigma0.5|$EIGS"
+)
+wanted=("$@")
+timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[rankers] $label: $((SECONDS - t0)) s"; }
+for r in "${runs[@]}"; do
+  IFS='|' read -r name cfg keys <<< "$r"
+  if [ ${#wanted[@]} -gt 0 ] && [[ ! " ${wanted[*]} " =~ " $name " ]]; then continue; fi
+  # shellcheck disable=SC2086  # the keys are words on purpose
+  timed "$name" "$CDAS" evaluate -q --config "configs/eval/$cfg.yaml" $keys ${TRIALS:+--set eval.trials=$TRIALS} \
+    --set eval.plots=false --set eval.out_dir="$OUT/$name"
+  base=eig_bernoulli; other=das
+  [ "${name#eig_rollout}" != "$name" ] && other=eig_rollout
+  "$CDAS" compare "$OUT/$name:$base" "$OUT/$name:$other" | tail -1
+done
