@@ -230,7 +230,7 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
           ranking.gain_form = c.planner.gain_form == "gaussian" ? EigForm::kGaussian : EigForm::kBernoulli;
           ranking.gain_discount = c.planner.gain_discount_for(cost_aware);
           ranking.vote_top = c.planner.vote_top;
-          ranking.rollout_weight = c.planner.rollout_weight;
+          ranking.rollout_weight = c.planner.rollout_weight_for(cost_aware);
           if (ranking.rollout_weight != 0.0) ranking.rollout = rollout_options(c);
           return std::make_unique<DiffusionPlannerPolicy>(models, ctx.actions, options, c.cost.cell_size_m, ranking);
         });

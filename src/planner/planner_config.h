@@ -19,6 +19,7 @@ struct PlannerPolicyOverrides {
   double return_weight = -1.0;
   double gain_weight = -1.0;
   double gain_discount = -1.0;
+  double rollout_weight = -1.0;
   template <class V>
   void visit(V& v) {
     v.field("steps", steps, int_range(0, 10000));
@@ -26,6 +27,7 @@ struct PlannerPolicyOverrides {
     v.field("return_weight", return_weight, or_shared("planner.return_weight", 1e9, "1e9"));
     v.field("gain_weight", gain_weight, or_shared("planner.gain_weight", 1e9, "1e9"));
     v.field("gain_discount", gain_discount, or_shared("planner.gain_discount", 1.0, "1"));
+    v.field("rollout_weight", rollout_weight, or_shared("planner.rollout_weight", 1e9, "1e9"));
   }
 
  private:
@@ -93,6 +95,9 @@ struct PlannerConfig {
   }
   double gain_discount_for(bool cost_aware) const {
     return own_or_shared(&PlannerPolicyOverrides::gain_discount, gain_discount, cost_aware);
+  }
+  double rollout_weight_for(bool cost_aware) const {
+    return own_or_shared(&PlannerPolicyOverrides::rollout_weight, rollout_weight, cost_aware);
   }
   std::string steps_key(bool cost_aware) const {
     return (cost_aware ? cdas : das).steps > 0 ? std::string("planner.") + (cost_aware ? "cdas" : "das") + ".steps"

@@ -35,13 +35,18 @@ TEST(Config, DefaultsAndValues) {
 
 TEST(Config, EachPlannerCanRankItsPlansItsOwnWay) {
   // planner.das.* / planner.cdas.* ranking weights: -1 (the default) takes the shared key.
-  const Config c = parse_config("planner: {gain_weight: 0.5, gain_discount: 0.9, das: {return_weight: 0, gain_weight: 1}}", "t");
+  const Config c = parse_config(
+      "planner: {gain_weight: 0.5, gain_discount: 0.9, rollout_weight: 2, das: {return_weight: 0, gain_weight: 1}, "
+      "cdas: {rollout_weight: 0}}",
+      "t");
   EXPECT_EQ(c.planner.return_weight_for(false), 0.0);
   EXPECT_EQ(c.planner.return_weight_for(true), 1.0);
   EXPECT_EQ(c.planner.gain_weight_for(false), 1.0);
   EXPECT_EQ(c.planner.gain_weight_for(true), 0.5);
   EXPECT_EQ(c.planner.gain_discount_for(false), 0.9);
   EXPECT_EQ(c.planner.gain_discount_for(true), 0.9);
+  EXPECT_EQ(c.planner.rollout_weight_for(false), 2.0);
+  EXPECT_EQ(c.planner.rollout_weight_for(true), 0.0);
 }
 
 TEST(Config, UnknownKeyNamesKeyAndKnownKeys) {

@@ -209,7 +209,7 @@ TEST(Cli, ConfigKeyPrintsOneResolvedValue) {
   ASSERT_EQ(run_cli("config --set planner.cdas.steps=8 --key planner.cdas", dir / "out"), 0);
   EXPECT_EQ(read_file((dir / "out").string()),
             "planner.cdas.steps = 8\nplanner.cdas.alpha = -1.0\nplanner.cdas.return_weight = -1.0\n"
-            "planner.cdas.gain_weight = -1.0\nplanner.cdas.gain_discount = -1.0\n");
+            "planner.cdas.gain_weight = -1.0\nplanner.cdas.gain_discount = -1.0\nplanner.cdas.rollout_weight = -1.0\n");
   fs::remove_all(dir);
 }
 
