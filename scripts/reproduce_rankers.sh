@@ -27,6 +27,7 @@ runs=(
   "rollout_J3k4_s035_seed2|8x8_J3k4_sigma0.35|$ROLLOUT --set seed=2 --set eval.policies=[das,eig,eig_bernoulli,eig_rollout]"
   "gain_J3k4_s035_seed2|8x8_J3k4_sigma0.35|$GAIN --set planner.gain_discount=0.5 --set seed=2 --set eval.policies=[das,eig_bernoulli]"
   "rollout_J3k4_s05|8x8_J3k4_sigma0.5|$ROLLOUT --set eval.policies=[das,eig,eig_bernoulli]"
+  "rollout_J3k4_s05_seed2|8x8_J3k4_sigma0.5|$ROLLOUT --set seed=2 --set eval.policies=[das,eig_bernoulli]"
   "eig_rollout_8x8_s0625|8x8_sigma0.0625|$EIGS $ROLLOUT"
   "eig_rollout_8x8_s02|8x8_sigma0.2|$EIGS $ROLLOUT"
   "eig_rollout_8x8_s035|8x8_sigma0.35|$EIGS"
