@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/config_fields.h"
+#include "core/stats.h"
 #include "policies/builtin.h"
 #include "policies/eig.h"
 #include "policies/policy_config.h"
@@ -120,13 +121,7 @@ int RecoveryRollout::rollout(int first, int draw) {
   return options_.horizon + 1;
 }
 
-double RecoveryRollout::expected_measurements(int first) {
-  if (truth_.empty()) throw std::logic_error("RecoveryRollout: reset() before expected_measurements()");
-  if (first < 0 || first >= actions_.size()) throw std::out_of_range("RecoveryRollout: no action " + std::to_string(first));
-  long total = 0;
-  for (int m = 0; m < options_.samples; ++m) total += rollout(first, m);
-  return static_cast<double>(total) / options_.samples;
-}
+double RecoveryRollout::expected_measurements(int first) { return expected_measurements(first, scratch_); }
 
 double RecoveryRollout::expected_measurements(int first, std::vector<int>& per_draw) {
   if (truth_.empty()) throw std::logic_error("RecoveryRollout: reset() before expected_measurements()");
@@ -172,17 +167,13 @@ int EigRolloutPolicy::decide(const AgentView& view, Rng& rng) {
   last_.paired_se.assign(C, 0.0);
   last_.best = 0;
   last_.expected[0] = rollout_.expected_measurements(last_.candidates[0], greedy_draws_);
-  const double M = static_cast<double>(greedy_draws_.size());
   for (size_t i = 1; i < C; ++i) {
     last_.expected[i] = rollout_.expected_measurements(last_.candidates[i], draws_);
-    const double mean = last_.expected[i] - last_.expected[0];
-    double ss = 0;
-    for (size_t m = 0; m < draws_.size(); ++m) {
-      const double d = static_cast<double>(draws_[m] - greedy_draws_[m]) - mean;
-      ss += d * d;
-    }
-    last_.paired_se[i] = M > 1 ? std::sqrt(ss / (M - 1) / M) : 0.0;
-    if (mean < -margin_ * last_.paired_se[i] && last_.expected[i] < last_.expected[static_cast<size_t>(last_.best)])
+    paired_.resize(draws_.size());
+    for (size_t m = 0; m < draws_.size(); ++m) paired_[m] = static_cast<double>(draws_[m] - greedy_draws_[m]);
+    const SampleStats d = summarize(paired_);
+    last_.paired_se[i] = d.se();
+    if (d.mean < -margin_ * last_.paired_se[i] && last_.expected[i] < last_.expected[static_cast<size_t>(last_.best)])
       last_.best = static_cast<int>(i);
   }
   return last_.candidates[static_cast<size_t>(last_.best)];

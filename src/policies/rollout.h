@@ -85,13 +85,15 @@ class RecoveryRollout {
   std::vector<double> noise_;              // [(draw * n + cell) * horizon + look]
   std::vector<double> log_odds_, gain_;    // one rollout's working copy
   std::vector<int> looks_;
+  std::vector<int> scratch_;  // per-draw values the one-argument expected_measurements discards
 };
 
 // eig_rollout: the rollout improvement of the observation-aware EIG. The `candidates` actions of
 // highest EIG (equal EIG in random order, from the agent's stream) are each rolled out; the one
-// with the fewest expected measurements is taken (ties to the higher EIG). With margin z > 0 a candidate displaces greedy EIG's own action only where its
-// paired advantage over the same draws exceeds z standard errors: the argmin of 16 noisy estimates
-// otherwise follows the noise where the candidates are truly level.
+// with the fewest expected measurements is taken (ties to the higher EIG). With margin z > 0 a
+// candidate displaces greedy EIG's own action only where its paired advantage over the same draws
+// exceeds z standard errors: the argmin of 16 noisy estimates otherwise follows the noise where
+// the candidates are truly level.
 class EigRolloutPolicy final : public Policy {
  public:
   EigRolloutPolicy(const ActionTable& actions, double sigma, RolloutOptions options, int candidates,
@@ -111,6 +113,7 @@ class EigRolloutPolicy final : public Policy {
   int candidates_;
   double margin_;
   std::vector<int> greedy_draws_, draws_;
+  std::vector<double> paired_;  // one candidate's per-draw difference from candidates[0]
   std::vector<double> score_;
   std::vector<std::uint64_t> tie_key_;
   std::vector<int> order_;

@@ -130,11 +130,18 @@ TEST(EigRolloutPolicy, OneCandidateIsGreedyEig) {
   EXPECT_NEAR(eig.score(v, chosen), eig.score(v, best), 1e-4);  // the table's interpolation error
 }
 
-TEST(EigRolloutPolicy, TakesTheCandidateWithTheFewestExpectedMeasurements) {
-  const ActionTable t(Grid{8, 8}, 3);
+// An 8x8 view after ten noisy looks (sigma 0.35), one target at cell 50.
+struct ObservedView {
+  const ActionTable t{Grid{8, 8}, 3};
   const CostModel cost;
   const KalmanBelief b = test_util::observed_belief(64, 0.35, 6, 10, /*target=*/50);
   const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
+};
+
+TEST(EigRolloutPolicy, TakesTheCandidateWithTheFewestExpectedMeasurements) {
+  const ObservedView s;
+  const ActionTable& t = s.t;
+  const AgentView& v = s.v;
   RolloutOptions o;
   o.samples = 16;
   EigRolloutPolicy p(t, 0.35, o, 12);
@@ -152,10 +159,10 @@ TEST(EigRolloutPolicy, TakesTheCandidateWithTheFewestExpectedMeasurements) {
 }
 
 TEST(EigRolloutPolicy, AMarginKeepsGreedyEigUnlessTheAdvantageIsResolved) {
-  const ActionTable t(Grid{8, 8}, 3);
-  const CostModel cost;
-  const KalmanBelief b = test_util::observed_belief(64, 0.35, 6, 10, /*target=*/50);
-  const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
+  const ObservedView s;
+  const ActionTable& t = s.t;
+  const KalmanBelief& b = s.b;
+  const AgentView& v = s.v;
   RolloutOptions o;
   o.samples = 32;
   o.targets = 1;
