@@ -347,7 +347,7 @@ std::vector<nlohmann::ordered_json> planner_split(const DiffusionPlannerPolicy& 
   std::vector<nlohmann::ordered_json> parts;
   for (const auto& [part, secs, flops] : {std::tuple<std::string, double, double>{"trajectory forward", traj_s, traj},
                                          {"guidance gradient", guide_s, guide},
-                                         {"decode + select + noise", other_s, select}}) {
+                                         {"decode + rank + noise", other_s, select}}) {
     auto r = make_row("decision: " + part, in.policy, in.grid, u.setting, in.threads);
     r["weights"] = row["weights"];
     r["reps"] = decisions;
@@ -367,7 +367,8 @@ std::vector<nlohmann::ordered_json> time_instance(const BenchInstance& in, Bench
   auto policy = registry.create(in.policy, PolicyContext{u.config, world.actions});  // the planner's sets one LibTorch thread
   const auto* planner = dynamic_cast<const DiffusionPlannerPolicy*>(policy.get());
   if (planner)
-    u.setting = fmt::format("N={} steps={} H={}", in.samples, planner->sampler().schedule().size(), planner->sampler().horizon());
+    u.setting = fmt::format("N={} steps={} H={} rank={}", in.samples, planner->sampler().schedule().size(),
+                            planner->sampler().horizon(), describe_ranking(planner->ranking()));
   Rng rng(static_cast<std::uint64_t>(world.config.seed) + 1);
   spdlog::info("bench: {} on {} {} ({} threads)", in.policy, in.grid, u.setting, in.threads);
   const SamplerTiming before = planner ? planner->timing() : SamplerTiming{};

@@ -1,6 +1,7 @@
 #include "planner/diffusion_planner.h"
 
 #include <ATen/CPUGeneratorImpl.h>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -143,6 +144,22 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   }
   last_.best = select_by_vote(last_.scores, last_.actions, H, ranking_.vote_top);
   return last_.actions[static_cast<size_t>(last_.best) * static_cast<size_t>(H)];
+}
+
+std::string describe_ranking(const PlanRanking& r) {
+  std::vector<std::string> parts;
+  const auto weighted = [](double w, std::string what) { return w == 1.0 ? what : fmt::format("{:g} {}", w, what); };
+  if (r.return_weight != 0.0) parts.push_back(weighted(r.return_weight, "nu"));
+  if (r.gain_weight != 0.0)
+    parts.push_back(weighted(r.gain_weight, r.gain_discount == 1.0 ? std::string("gain")
+                                                                   : fmt::format("gain(discount {:g})", r.gain_discount)));
+  if (r.rollout_weight != 0.0)
+    parts.push_back(weighted(r.rollout_weight, fmt::format("rollout({} draws, horizon {})", r.rollout.samples,
+                                                           r.rollout.horizon)));
+  if (parts.empty()) return "travel only";
+  std::string out = parts[0];
+  for (size_t i = 1; i < parts.size(); ++i) out += " + " + parts[i];
+  return out;
 }
 
 namespace {

@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "planner/decode.h"
 #include "policies/plan_gain.h"
@@ -39,6 +40,10 @@ struct PlanRanking {
   int vote_top = 0;
 };
 
+// What a plan's score is made of, for labels: "nu", "gain(discount 0.5)", "rollout(256 draws, horizon 40)",
+// "nu + gain(...)"; the travel term of CD-AS is not included.
+std::string describe_ranking(const PlanRanking& ranking);
+
 class DiffusionPlannerPolicy final : public Policy {
  public:
   DiffusionPlannerPolicy(std::shared_ptr<const PlannerModels> models, const ActionTable& actions,
@@ -57,6 +62,7 @@ class DiffusionPlannerPolicy final : public Policy {
   const SamplerTiming& timing() const { return timing_; }  // summed over decisions
   const GuidedSampler& sampler() const { return sampler_; }
   const PlannerModels& models() const { return *models_; }
+  const PlanRanking& ranking() const { return ranking_; }
 
  private:
   std::shared_ptr<const PlannerModels> models_;

@@ -208,6 +208,19 @@ TEST(Selection, VoteTakesTheFirstActionMostOfTheTopPlansShare) {
   EXPECT_EQ(select_by_vote(scores, actions, 2, 1000), 1);  // more than N: every plan votes
 }
 
+TEST(Selection, DescribesWhatThePlansAreRankedBy) {
+  PlanRanking r;  // Algorithm 1
+  EXPECT_EQ(describe_ranking(r), "nu");
+  r.return_weight = 0, r.gain_weight = 1, r.gain_discount = 0.5;
+  EXPECT_EQ(describe_ranking(r), "gain(discount 0.5)");
+  r.gain_weight = 0, r.rollout_weight = 1, r.rollout.samples = 256, r.rollout.horizon = 40;
+  EXPECT_EQ(describe_ranking(r), "rollout(256 draws, horizon 40)");
+  r.return_weight = 2, r.gain_weight = 1, r.gain_discount = 1;
+  EXPECT_EQ(describe_ranking(r), "2 nu + gain + rollout(256 draws, horizon 40)");
+  r.return_weight = r.gain_weight = r.rollout_weight = 0;
+  EXPECT_EQ(describe_ranking(r), "travel only");
+}
+
 TEST(Sampler, WorkersSplitTheBatchWithoutChangingThePlans) {
   for (auto [rows, cols, H] : {std::tuple{1, 16, 6}, std::tuple{8, 8, 4}}) {
     auto models = tiny_models(rows, cols, H);
