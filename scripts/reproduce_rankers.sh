@@ -11,8 +11,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
 OUT=${OUT:-runs/rankers}
-GAIN='--set planner.return_weight=0 --set planner.gain_weight=1'
-ROLLOUT='--set planner.return_weight=0 --set planner.rollout_weight=1 --set rollout.draws=targets --set rollout.samples=256 --set rollout.horizon=40'
+# Every ranker below is set by the shared planner.* keys, so the D-AS ranker a config ships (planner.das) is cleared.
+SHARED='--set planner.das.return_weight=-1 --set planner.das.gain_weight=-1 --set planner.das.gain_discount=-1 --set planner.das.rollout_weight=-1'
+GAIN="$SHARED --set planner.return_weight=0 --set planner.gain_weight=1"
+ROLLOUT="$SHARED --set planner.return_weight=0 --set planner.rollout_weight=1 --set rollout.draws=targets --set rollout.samples=256 --set rollout.horizon=40"
+NU="$SHARED"
 EIGS='--set eval.policies=[eig,eig_bernoulli,eig_rollout] --set eval.trials=200'
 # name | config | extra keys (the seed-0 test trials unless a seed is set)
 runs=(
@@ -28,6 +31,15 @@ runs=(
   "gain_J3k4_s035_seed2|8x8_J3k4_sigma0.35|$GAIN --set planner.gain_discount=0.5 --set seed=2 --set eval.policies=[das,eig_bernoulli]"
   "rollout_J3k4_s05|8x8_J3k4_sigma0.5|$ROLLOUT --set eval.policies=[das,eig,eig_bernoulli]"
   "rollout_J3k4_s05_seed2|8x8_J3k4_sigma0.5|$ROLLOUT --set seed=2 --set eval.policies=[das,eig_bernoulli]"
+  # stop 31: the shipped rankers' choice where tuning read level (fresh seed-2 trials), and J3 k4 sigma 0.5's horizon (tuning)
+  "gain_8x8_s0625_seed2|8x8_sigma0.0625|$GAIN --set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
+  "rollout_8x8_s0625_seed2|8x8_sigma0.0625|$ROLLOUT --set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
+  "nu_8x8_s0625_seed2|8x8_sigma0.0625|$NU --set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
+  "gain_J3k4_s0625_seed2|8x8_J3k4_sigma0.0625|$GAIN --set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
+  "rollout_J3k4_s0625_seed2|8x8_J3k4_sigma0.0625|$ROLLOUT --set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
+  "nu_J3k4_s0625_seed2|8x8_J3k4_sigma0.0625|$NU --set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
+  "rollout_h40_J3k4_s05_tune|8x8_J3k4_sigma0.5|$ROLLOUT --set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
+  "rollout_h80_J3k4_s05_tune|8x8_J3k4_sigma0.5|$ROLLOUT --set rollout.horizon=80 --set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
   "eig_rollout_8x8_s0625|8x8_sigma0.0625|$EIGS $ROLLOUT"
   "eig_rollout_8x8_s02|8x8_sigma0.2|$EIGS $ROLLOUT"
   "eig_rollout_8x8_s035|8x8_sigma0.35|$EIGS"
@@ -49,3 +61,17 @@ for r in "${runs[@]}"; do
   [ "${name#eig_rollout}" != "$name" ] && other=eig_rollout
   "$CDAS" compare "$OUT/$name:$base" "$OUT/$name:$other" | tail -1
 done
+# The figure of docs/results.md § The shipped D-AS, from the runs above that exist.
+rows=()
+for r in "8x8 σ1/16, gain, test|gain_8x8_s0625" "8x8 σ1/16, gain, fresh|gain_8x8_s0625_seed2" \
+         "8x8 σ0.35, gain γ0.5, test|gain_8x8_s035" "J3k4 σ1/16, rollout, test|rollout_J3k4_s0625" \
+         "J3k4 σ1/16, rollout, fresh|rollout_J3k4_s0625_seed2" "lossy J3k4, gain, test|gain_lossy" \
+         "J3k4 σ0.35, rollout, test|rollout_J3k4_s035" "J3k4 σ0.35, rollout, fresh|rollout_J3k4_s035_seed2" \
+         "J3k4 σ0.5, rollout, test|rollout_J3k4_s05" "J3k4 σ0.5, rollout, fresh|rollout_J3k4_s05_seed2"; do
+  label=${r%%|*}; name=${r#*|}
+  [ -f "$OUT/$name/results.json" ] && rows+=("$label|$OUT/$name:eig_bernoulli|$OUT/$name:das")
+done
+if [ ${#rows[@]} -gt 0 ]; then
+  /usr/bin/python3 scripts/plot_paired.py --percent --goal -15 \
+    --title "Shipped D-AS against eig_bernoulli (test: seed 0; fresh: seed 2)" --out "$OUT/shipped_das_vs_eig_bernoulli.png" "${rows[@]}"
+fi

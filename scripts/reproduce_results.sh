@@ -20,6 +20,9 @@ settings=("$@")
                                        1x16_sigma0.0625 1x16_sigma0.2)
 
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[reproduce] $label: $((SECONDS - t0)) s"; }
+# The table is Algorithm 1 (D-AS ranks its plans by nu). Several 8x8 configs ship another ranker for D-AS
+# (planner.das, docs/results.md § The shipped D-AS); scripts/reproduce_rankers.sh reruns those.
+ALGORITHM1=(--set planner.das.return_weight=1 --set planner.das.gain_weight=0 --set planner.das.rollout_weight=0)
 
 for s in "${settings[@]}"; do
   if [ -z "${SKIP_TRAIN:-}" ]; then
@@ -34,7 +37,7 @@ for s in "${settings[@]}"; do
   trials=50; [ "${s#1x16}" != "$s" ] && trials=200
   for a in 3 10; do
     timed "tune $s alpha $a" "$CDAS" evaluate -q --config "configs/eval/$s.yaml" --set seed=1 --set eval.trials=$trials \
-      --set 'eval.policies=[das, eig]' --set planner.alpha=$a --set eval.plots=false --set eval.out_dir=runs/tune/${s}_a$a
+      --set 'eval.policies=[das, eig]' "${ALGORITHM1[@]}" --set planner.alpha=$a --set eval.plots=false --set eval.out_dir=runs/tune/${s}_a$a
   done
   alpha=$(/usr/bin/python3 scripts/pick_best.py --policy das 3=runs/tune/${s}_a3/results.json 10=runs/tune/${s}_a10/results.json)
   shipped=$("$CDAS" config --config "configs/eval/$s.yaml" --key planner.alpha)
@@ -42,7 +45,7 @@ for s in "${settings[@]}"; do
   # Test trials (seed 0): every config of the setting (c_s = 50, the lossy team) with that alpha.
   for cfg in configs/eval/$s.yaml configs/eval/${s}_*.yaml; do
     [ -f "$cfg" ] || continue
-    timed "evaluate $(basename "$cfg" .yaml)" "$CDAS" evaluate -q --config "$cfg" --set planner.alpha=$alpha
+    timed "evaluate $(basename "$cfg" .yaml)" "$CDAS" evaluate -q --config "$cfg" "${ALGORITHM1[@]}" --set planner.alpha=$alpha
   done
 done
 /usr/bin/python3 scripts/results_table.py runs/eval/*/results.json > runs/results_table.md

@@ -8,6 +8,7 @@ team: {agents: 3, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 50}
 recovery: {rule: probability}
 cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
+rollout: {draws: targets, samples: 256, horizon: 40, candidates: 16}  # the rollout ranker of D-AS (and eig_rollout): the sigma >= 0.35 configs' choice, the settings stop 29 ran here
 planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs/train/8x8_J3k4_sigma0.0625_*.yaml)
   trajectory: checkpoints/8x8_J3k4_sigma0.0625_trajectory
   return: checkpoints/8x8_J3k4_sigma0.0625_return
@@ -17,6 +18,11 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   alpha: 3.0  # the J3 k4 sigma 1/16 choice at c_s = 0 (tuning trials, seed 1, 50: alpha 3 / 10 gave 8.02 / 8.22 censored team measurements, EIG 8.08)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
+  # D-AS ranks its plans by the rollout value of their first action (the rollout section), beyond the paper: level with
+  # the gain ranker on tuning trials (seed 1, 50: 7.80 against 7.26) and ahead on fresh ones (seed 2, 100: 7.81 against
+  # 8.34, -0.53 +- 0.39), docs/results.md § The shipped D-AS. CD-AS keeps nu - lambda * travel.
+  # Algorithm 1 (the paper's nu ranking): --set planner.das.return_weight=1 --set planner.das.rollout_weight=0
+  das: {return_weight: 0, rollout_weight: 1}
   cdas: {steps: 8}  # CD-AS alone: 8 steps within one paired SE of 32 on tuning trials (seed 1, 100: -0.08 ± 0.48 measurements, +0.3 ± 0.8 s)
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1

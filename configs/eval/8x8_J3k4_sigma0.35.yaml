@@ -18,9 +18,11 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials): alpha 3 / 10 gave 14.82 / 15.34 censored team measurements (EIG 14.76)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
-  # Algorithm 1 ranks the plans by the return model (the paper's method, the main table). Beyond the paper,
-  # --set planner.return_weight=0 --set planner.rollout_weight=1 ranks them by the rollout value of their
-  # first action: 15.6% fewer team measurements than eig_bernoulli on test trials (docs/results.md § D-AS by ranker).
+  # D-AS ranks its plans by the rollout value of their first action (the rollout section), beyond the paper: chosen on
+  # tuning trials (seed 1, 40: level with the gain ranker, 10.75 / 10.80) and on fresh ones (seed 2, 100: 10.85 against
+  # 12.17), docs/results.md § D-AS by ranker. CD-AS keeps nu - lambda * travel. Algorithm 1 (the paper's nu ranking):
+  # --set planner.das.return_weight=1 --set planner.das.rollout_weight=0
+  das: {return_weight: 0, rollout_weight: 1}
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 60

@@ -18,6 +18,10 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials): alpha 3 / 10 gave 26.64 / 27.44 censored team measurements (EIG 27.50)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
+  # D-AS ranks its plans by the rollout value of their first action (the rollout section), beyond the paper: the J3 k4
+  # sigma 0.35 choice, not tuned here (docs/results.md § D-AS by ranker). CD-AS keeps nu - lambda * travel.
+  # Algorithm 1 (the paper's nu ranking): --set planner.das.return_weight=1 --set planner.das.rollout_weight=0
+  das: {return_weight: 0, rollout_weight: 1}
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 80

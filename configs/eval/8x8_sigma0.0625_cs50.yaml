@@ -17,6 +17,7 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials, 8 steps): alpha 3 / 10 gave 3.56 / 3.72 censored measurements (EIG 3.26)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
+  das: {return_weight: 0, gain_weight: 1}  # D-AS ranks its plans by their information gain: level with nu on tuning trials (seed 1, 50: 3.44 against 3.56) and with the rollout ranker (tuning, and fresh seed-2 trials: 3.13 against 3.23, -0.10 +- 0.22), which costs more; CD-AS keeps nu - lambda * travel. Algorithm 1: --set planner.das.return_weight=1 --set planner.das.gain_weight=0
 eval:
   trials: 10
   max_measurements: 40
