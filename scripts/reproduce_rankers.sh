@@ -40,6 +40,9 @@ runs=(
   "nu_J3k4_s0625_seed2|8x8_J3k4_sigma0.0625|$NU --set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
   "rollout_h40_J3k4_s05_tune|8x8_J3k4_sigma0.5|$ROLLOUT --set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
   "rollout_h80_J3k4_s05_tune|8x8_J3k4_sigma0.5|$ROLLOUT --set rollout.horizon=80 --set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
+  # stop 31: CD-AS at c_s = 50 in the two teams, as the configs ship it (gain - 0.02 * travel), on the test trials
+  "cdas_gain_J3k4_s0625_cs50|8x8_J3k4_sigma0.0625_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]"
+  "cdas_gain_lossy_cs50|8x8_J3k4_sigma0.0625_lossy_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]"
   "eig_rollout_8x8_s0625|8x8_sigma0.0625|$EIGS $ROLLOUT"
   "eig_rollout_8x8_s02|8x8_sigma0.2|$EIGS $ROLLOUT"
   "eig_rollout_8x8_s035|8x8_sigma0.35|$EIGS"
@@ -59,6 +62,7 @@ for r in "${runs[@]}"; do
     --set eval.plots=false --set eval.out_dir="$OUT/$name"
   base=eig_bernoulli; other=das
   [ "${name#eig_rollout}" != "$name" ] && other=eig_rollout
+  [ "${name#cdas}" != "$name" ] && base=eig && other=cdas
   "$CDAS" compare "$OUT/$name:$base" "$OUT/$name:$other" | tail -1
 done
 # The figure of docs/results.md § The shipped D-AS, from the runs above that exist.
