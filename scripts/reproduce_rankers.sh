@@ -11,8 +11,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
 OUT=${OUT:-runs/rankers}
-# Every ranker below is set by the shared planner.* keys, so the D-AS ranker a config ships (planner.das) is cleared.
-SHARED='--set planner.das.return_weight=-1 --set planner.das.gain_weight=-1 --set planner.das.gain_discount=-1 --set planner.das.rollout_weight=-1'
+# Every ranker below is set by the shared planner.* keys, so the D-AS ranker and steps a config ships (planner.das)
+# are cleared: these runs are at the shared planner.steps, as they ran (stops 28-31).
+SHARED='--set planner.das.steps=0 --set planner.das.return_weight=-1 --set planner.das.gain_weight=-1 --set planner.das.gain_discount=-1 --set planner.das.rollout_weight=-1'
 GAIN="$SHARED --set planner.return_weight=0 --set planner.gain_weight=1"
 ROLLOUT="$SHARED --set planner.return_weight=0 --set planner.rollout_weight=1 --set rollout.draws=targets --set rollout.samples=256 --set rollout.horizon=40"
 NU="$SHARED"
@@ -40,6 +41,17 @@ runs=(
   "nu_J3k4_s0625_seed2|8x8_J3k4_sigma0.0625|$NU --set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
   "rollout_h40_J3k4_s05_tune|8x8_J3k4_sigma0.5|$ROLLOUT --set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
   "rollout_h80_J3k4_s05_tune|8x8_J3k4_sigma0.5|$ROLLOUT --set rollout.horizon=80 --set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
+  # stop 31: D-AS as the configs ship it (the ranker above and 8 sampling steps): tuning trials against the
+  # 32-step tuning runs (gain_8x8_s035_tune is stop 28's), then the test trials and fresh seed-2 trials
+  "steps8_8x8_s035_tune|8x8_sigma0.35|--set seed=1 --set eval.trials=50 --set eval.policies=[das,eig,eig_bernoulli]"
+  "steps8_J3k4_s0625_tune|8x8_J3k4_sigma0.0625|--set seed=1 --set eval.trials=50 --set eval.policies=[das,eig,eig_bernoulli]"
+  "steps8_J3k4_s035_tune|8x8_J3k4_sigma0.35|--set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
+  "steps8_J3k4_s05_tune|8x8_J3k4_sigma0.5|--set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
+  "shipped_8x8_s035|8x8_sigma0.35|--set eval.policies=[das,eig,eig_bernoulli]"
+  "shipped_J3k4_s0625|8x8_J3k4_sigma0.0625|--set eval.policies=[das,eig,eig_bernoulli]"
+  "shipped_J3k4_s035|8x8_J3k4_sigma0.35|--set eval.policies=[das,eig,eig_bernoulli]"
+  "shipped_J3k4_s035_seed2|8x8_J3k4_sigma0.35|--set seed=2 --set eval.policies=[das,eig_bernoulli]"
+  "shipped_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[das,eig,eig_bernoulli]"
   # stop 31: CD-AS at c_s = 50 in the two teams, as the configs ship it (gain - 0.02 * travel), on the test trials
   "cdas_gain_J3k4_s0625_cs50|8x8_J3k4_sigma0.0625_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]"
   "cdas_gain_lossy_cs50|8x8_J3k4_sigma0.0625_lossy_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]"
@@ -68,10 +80,10 @@ done
 # The figure of docs/results.md § The shipped D-AS, from the runs above that exist.
 rows=()
 for r in "8x8 σ1/16, gain, test|gain_8x8_s0625" "8x8 σ1/16, gain, fresh|gain_8x8_s0625_seed2" \
-         "8x8 σ0.35, gain γ0.5, test|gain_8x8_s035" "J3k4 σ1/16, rollout, test|rollout_J3k4_s0625" \
-         "J3k4 σ1/16, rollout, fresh|rollout_J3k4_s0625_seed2" "lossy J3k4, gain, test|gain_lossy" \
-         "J3k4 σ0.35, rollout, test|rollout_J3k4_s035" "J3k4 σ0.35, rollout, fresh|rollout_J3k4_s035_seed2" \
-         "J3k4 σ0.5, rollout, test|rollout_J3k4_s05" "J3k4 σ0.5, rollout, fresh|rollout_J3k4_s05_seed2"; do
+         "8x8 σ0.35, gain γ0.5, 8 steps, test|shipped_8x8_s035" "J3k4 σ1/16, rollout, 8 steps, test|shipped_J3k4_s0625" \
+         "J3k4 σ1/16, rollout, 32 steps, fresh|rollout_J3k4_s0625_seed2" "lossy J3k4, gain, test|gain_lossy" \
+         "J3k4 σ0.35, rollout, 8 steps, test|shipped_J3k4_s035" "J3k4 σ0.35, rollout, 8 steps, fresh|shipped_J3k4_s035_seed2" \
+         "J3k4 σ0.5, rollout, 8 steps, test|shipped_J3k4_s05" "J3k4 σ0.5, rollout, 32 steps, fresh|rollout_J3k4_s05_seed2"; do
   label=${r%%|*}; name=${r#*|}
   [ -f "$OUT/$name/results.json" ] && rows+=("$label|$OUT/$name:eig_bernoulli|$OUT/$name:das")
 done

@@ -23,7 +23,7 @@ timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[reproduce] $lab
 # The table is Algorithm 1 (D-AS and CD-AS rank their plans by nu, CD-AS less 0.1 * travel). Several 8x8 configs
 # ship another ranker for D-AS, and the c_s = 50 team configs for CD-AS (planner.das / planner.cdas,
 # docs/results.md § The shipped D-AS); scripts/reproduce_rankers.sh reruns those.
-ALGORITHM1=(--set planner.das.return_weight=1 --set planner.das.gain_weight=0 --set planner.das.rollout_weight=0
+ALGORITHM1=(--set planner.das.steps=0 --set planner.das.return_weight=1 --set planner.das.gain_weight=0 --set planner.das.rollout_weight=0
             --set planner.cdas.return_weight=1 --set planner.cdas.gain_weight=0 --set planner.cdas.rollout_weight=0
             --set planner.lambda=0.1)
 

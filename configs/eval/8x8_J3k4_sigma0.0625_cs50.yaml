@@ -21,8 +21,9 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   # D-AS ranks its plans by the rollout value of their first action (the rollout section), beyond the paper: level with
   # the gain ranker on tuning trials (seed 1, 50: 7.80 against 7.26) and ahead on fresh ones (seed 2, 100: 7.81 against
   # 8.34, -0.53 +- 0.39), docs/results.md § The shipped D-AS. CD-AS keeps nu - lambda * travel.
-  # Algorithm 1 (the paper's nu ranking): --set planner.das.return_weight=1 --set planner.das.rollout_weight=0
-  das: {return_weight: 0, rollout_weight: 1}
+  # Algorithm 1 (the paper's nu ranking): --set planner.das.return_weight=1 --set planner.das.rollout_weight=0 --set planner.das.steps=0
+  # D-AS samples with 8 steps (stop 31): within one paired SE of 32 on tuning trials with this ranker (the c_s = 0 config's tuning, seed 1, 50: -0.04 +- 0.26 team measurements)
+  das: {steps: 8, return_weight: 0, rollout_weight: 1}
   cdas: {steps: 8, return_weight: 0, gain_weight: 1}  # CD-AS alone: 8 steps within one paired SE of 32 on tuning trials (seed 1, 100: -0.08 ± 0.48 measurements, +0.3 ± 0.8 s)
   # CD-AS ranks its plans by gain - 0.02 * travel at c_s = 50, beyond the paper: on tuning trials (seed 1, 50) it cost
   # less than nu - 0.1 * travel in both teams (J3 k4: 460 against 471 s; lossy: 450 against 481 s; neither resolved) and

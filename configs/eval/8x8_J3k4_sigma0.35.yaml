@@ -21,8 +21,9 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   # D-AS ranks its plans by the rollout value of their first action (the rollout section), beyond the paper: chosen on
   # tuning trials (seed 1, 40: level with the gain ranker, 10.75 / 10.80) and on fresh ones (seed 2, 100: 10.85 against
   # 12.17), docs/results.md § D-AS by ranker. CD-AS keeps nu - lambda * travel. Algorithm 1 (the paper's nu ranking):
-  # --set planner.das.return_weight=1 --set planner.das.rollout_weight=0
-  das: {return_weight: 0, rollout_weight: 1}
+  # --set planner.das.return_weight=1 --set planner.das.rollout_weight=0 --set planner.das.steps=0
+  # D-AS samples with 8 steps (stop 31): within one paired SE of 32 on tuning trials with this ranker (seed 1, 40: +0.07 +- 0.79 team measurements)
+  das: {steps: 8, return_weight: 0, rollout_weight: 1}
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 60

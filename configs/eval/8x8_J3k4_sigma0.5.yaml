@@ -19,9 +19,10 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
   # D-AS ranks its plans by the rollout value of their first action (the rollout section), beyond the paper: the J3 k4
-  # sigma 0.35 choice, not tuned here (docs/results.md § D-AS by ranker). CD-AS keeps nu - lambda * travel.
-  # Algorithm 1 (the paper's nu ranking): --set planner.das.return_weight=1 --set planner.das.rollout_weight=0
-  das: {return_weight: 0, rollout_weight: 1}
+  # sigma 0.35 choice, its horizon (40 against 80) chosen on this setting's tuning trials (docs/results.md § The shipped D-AS). CD-AS keeps nu - lambda * travel.
+  # Algorithm 1 (the paper's nu ranking): --set planner.das.return_weight=1 --set planner.das.rollout_weight=0 --set planner.das.steps=0
+  # D-AS samples with 8 steps (stop 31): within one paired SE of 32 on tuning trials with this ranker (seed 1, 40: +0.33 +- 1.16 team measurements)
+  das: {steps: 8, return_weight: 0, rollout_weight: 1}
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 80
