@@ -47,11 +47,13 @@ runs=(
   "steps8_J3k4_s0625_tune|8x8_J3k4_sigma0.0625|--set seed=1 --set eval.trials=50 --set eval.policies=[das,eig,eig_bernoulli]"
   "steps8_J3k4_s035_tune|8x8_J3k4_sigma0.35|--set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
   "steps8_J3k4_s05_tune|8x8_J3k4_sigma0.5|--set seed=1 --set eval.trials=40 --set eval.policies=[das,eig_bernoulli]"
+  "steps8_lossy_tune|8x8_J3k4_sigma0.0625_lossy|--set seed=1 --set eval.trials=50 --set eval.policies=[das,eig,eig_bernoulli]"
   "shipped_8x8_s035|8x8_sigma0.35|--set eval.policies=[das,eig,eig_bernoulli]"
   "shipped_J3k4_s0625|8x8_J3k4_sigma0.0625|--set eval.policies=[das,eig,eig_bernoulli]"
   "shipped_J3k4_s035|8x8_J3k4_sigma0.35|--set eval.policies=[das,eig,eig_bernoulli]"
   "shipped_J3k4_s035_seed2|8x8_J3k4_sigma0.35|--set seed=2 --set eval.policies=[das,eig_bernoulli]"
   "shipped_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[das,eig,eig_bernoulli]"
+  "shipped_lossy|8x8_J3k4_sigma0.0625_lossy|--set eval.policies=[das,eig,eig_bernoulli]"
   # stop 31: CD-AS at c_s = 50 in the two teams, as the configs ship it (gain - 0.02 * travel), on the test trials
   "cdas_gain_J3k4_s0625_cs50|8x8_J3k4_sigma0.0625_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]"
   "cdas_gain_lossy_cs50|8x8_J3k4_sigma0.0625_lossy_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]"
@@ -81,7 +83,7 @@ done
 rows=()
 for r in "8x8 σ1/16, gain, test|gain_8x8_s0625" "8x8 σ1/16, gain, fresh|gain_8x8_s0625_seed2" \
          "8x8 σ0.35, gain γ0.5, 8 steps, test|shipped_8x8_s035" "J3k4 σ1/16, rollout, 8 steps, test|shipped_J3k4_s0625" \
-         "J3k4 σ1/16, rollout, 32 steps, fresh|rollout_J3k4_s0625_seed2" "lossy J3k4, gain, test|gain_lossy" \
+         "J3k4 σ1/16, rollout, 32 steps, fresh|rollout_J3k4_s0625_seed2" "lossy J3k4, gain, 8 steps, test|shipped_lossy" \
          "J3k4 σ0.35, rollout, 8 steps, test|shipped_J3k4_s035" "J3k4 σ0.35, rollout, 8 steps, fresh|shipped_J3k4_s035_seed2" \
          "J3k4 σ0.5, rollout, 8 steps, test|shipped_J3k4_s05" "J3k4 σ0.5, rollout, 32 steps, fresh|rollout_J3k4_s05_seed2"; do
   label=${r%%|*}; name=${r#*|}
