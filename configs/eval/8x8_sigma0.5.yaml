@@ -18,6 +18,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials): alpha 3 / 10 gave 12.58 / 13.22 censored measurements (EIG 13.26)
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
+  das: {steps: 8}  # D-AS samples with 8 steps (stop 31): within one paired SE of 32 on tuning trials (seed 1, 50: +0.76 +- 1.32 measurements); 32: --set planner.das.steps=0
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
