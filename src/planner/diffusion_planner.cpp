@@ -1,13 +1,13 @@
 #include "planner/diffusion_planner.h"
 
 #include <ATen/CPUGeneratorImpl.h>
-#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <sstream>
 
 #include "core/limits.h"
 #include "planner/planner_config.h"
@@ -147,15 +147,19 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
 }
 
 std::string describe_ranking(const PlanRanking& r) {
+  const auto number = [](double x) {
+    std::ostringstream o;
+    o << x;  // %g-like: 0.5, 2, 1e+09
+    return o.str();
+  };
+  const auto weighted = [&](double w, const std::string& what) { return w == 1.0 ? what : number(w) + " " + what; };
   std::vector<std::string> parts;
-  const auto weighted = [](double w, std::string what) { return w == 1.0 ? what : fmt::format("{:g} {}", w, what); };
   if (r.return_weight != 0.0) parts.push_back(weighted(r.return_weight, "nu"));
   if (r.gain_weight != 0.0)
-    parts.push_back(weighted(r.gain_weight, r.gain_discount == 1.0 ? std::string("gain")
-                                                                   : fmt::format("gain(discount {:g})", r.gain_discount)));
+    parts.push_back(weighted(r.gain_weight, r.gain_discount == 1.0 ? "gain" : "gain(discount " + number(r.gain_discount) + ")"));
   if (r.rollout_weight != 0.0)
-    parts.push_back(weighted(r.rollout_weight, fmt::format("rollout({} draws, horizon {})", r.rollout.samples,
-                                                           r.rollout.horizon)));
+    parts.push_back(weighted(r.rollout_weight, "rollout(" + std::to_string(r.rollout.samples) + " draws, horizon " +
+                                                   std::to_string(r.rollout.horizon) + ")"));
   if (parts.empty()) return "travel only";
   std::string out = parts[0];
   for (size_t i = 1; i < parts.size(); ++i) out += " + " + parts[i];
