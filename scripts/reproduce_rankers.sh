@@ -57,6 +57,8 @@ runs=(
   "shipped_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[das,eig,eig_bernoulli]"
   "shipped_lossy|8x8_J3k4_sigma0.0625_lossy|--set eval.policies=[das,eig,eig_bernoulli]"
   "shipped_8x8_s05|8x8_sigma0.5|--set eval.policies=[das,eig,eig_bernoulli]"
+  "shipped_lossy_seed2|8x8_J3k4_sigma0.0625_lossy|--set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
+  "steps32_lossy_seed2|8x8_J3k4_sigma0.0625_lossy|--set planner.das.steps=0 --set seed=2 --set eval.policies=[das,eig,eig_bernoulli]"
   # stop 31: CD-AS at c_s = 50 in the two teams, as the configs ship it (gain - 0.02 * travel), on the test trials
   "cdas_gain_J3k4_s0625_cs50|8x8_J3k4_sigma0.0625_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]"
   "cdas_gain_lossy_cs50|8x8_J3k4_sigma0.0625_lossy_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]"
