@@ -18,6 +18,7 @@
 # Then: cdas compare runs/rounds/<setting>_round0:das runs/rounds/<setting>_<recipe round>:das
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/algorithm1.sh
 CDAS=${CDAS:-build/bin/cdas}
 threads=${THREADS:+--set threads=$THREADS}
 s=$1 r=$2 recipe=${3:-select}
@@ -65,7 +66,7 @@ esac
 eval_round() {  # test trials of D-AS (Algorithm 1, as docs/results.md's rounds) with the trajectory model $2, into runs/rounds/<setting>_$1
   local out=runs/rounds/${s}_$1
   [ -f "$out/results.json" ] || timed "evaluate D-AS $1" "$CDAS" evaluate -q $threads --config "configs/eval/$s.yaml" \
-    --set planner.das.steps=0 --set planner.das.return_weight=1 --set planner.das.gain_weight=0 --set planner.das.rollout_weight=0 \
+    "${DAS_ALGORITHM1[@]}" \
     --set "planner.trajectory=$2" --set "eval.policies=[das,eig,eig_bernoulli]" --set eval.plots=false \
     --set "eval.out_dir=$out"
 }

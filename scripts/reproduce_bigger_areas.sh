@@ -8,6 +8,7 @@
 #   test runs: the planners about 0.5 s a decision on one core, CAST about 1 s
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/algorithm1.sh
 CDAS=${CDAS:-build/bin/cdas}
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[bigger] $label: $((SECONDS - t0)) s"; }
 
@@ -41,7 +42,7 @@ few() {  # NAME SETTING SEED POLICIES STEPS [SAMPLER]
   timed "few steps $1" "$CDAS" evaluate -q --config configs/eval/$2.yaml --set seed=$3 --set eval.trials=100 \
     --set eval.stop_at_recovery=true --set "eval.policies=$4" --set planner.steps=$5 \
     --set planner.sampler=${6:-ancestral} --set eval.out_dir=runs/fewsteps/$1 \
-    --set planner.das.steps=0 --set planner.das.return_weight=1 --set planner.das.gain_weight=0 --set planner.das.rollout_weight=0  # Algorithm 1, as the study ran
+    "${DAS_ALGORITHM1[@]}"  # Algorithm 1, as the study ran
 }
 for st in 32 8 4; do few cdas_tune_s$st 8x8_sigma0.0625 1 '[eig, cdas]' $st; done
 for st in 8 4; do few cdas_tune_ddim$st 8x8_sigma0.0625 1 '[eig, cdas]' $st ddim; done

@@ -20,12 +20,10 @@ settings=("$@")
                                        1x16_sigma0.0625 1x16_sigma0.2)
 
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[reproduce] $label: $((SECONDS - t0)) s"; }
-# The table is Algorithm 1 (D-AS and CD-AS rank their plans by nu, CD-AS less 0.1 * travel). Several 8x8 configs
-# ship another ranker for D-AS, and the c_s = 50 team configs for CD-AS (planner.das / planner.cdas,
-# docs/results.md § The shipped D-AS); scripts/reproduce_rankers.sh reruns those.
-ALGORITHM1=(--set planner.das.steps=0 --set planner.das.return_weight=1 --set planner.das.gain_weight=0 --set planner.das.rollout_weight=0
-            --set planner.cdas.return_weight=1 --set planner.cdas.gain_weight=0 --set planner.cdas.rollout_weight=0
-            --set planner.lambda=0.1)
+# The table is Algorithm 1 (D-AS and CD-AS rank their plans by nu, CD-AS less 0.1 * travel), whatever the
+# configs ship beyond it; scripts/reproduce_rankers.sh reruns what they ship.
+source scripts/algorithm1.sh
+ALGORITHM1=("${DAS_ALGORITHM1[@]}" "${CDAS_ALGORITHM1[@]}")
 
 for s in "${settings[@]}"; do
   if [ -z "${SKIP_TRAIN:-}" ]; then
