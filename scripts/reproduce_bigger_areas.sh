@@ -42,7 +42,7 @@ few() {  # NAME SETTING SEED POLICIES STEPS [SAMPLER]
   timed "few steps $1" "$CDAS" evaluate -q --config configs/eval/$2.yaml --set seed=$3 --set eval.trials=100 \
     --set eval.stop_at_recovery=true --set "eval.policies=$4" --set planner.steps=$5 \
     --set planner.sampler=${6:-ancestral} --set eval.out_dir=runs/fewsteps/$1 \
-    "${DAS_ALGORITHM1[@]}"  # Algorithm 1, as the study ran
+    "${DAS_ALGORITHM1[@]}" --set planner.cdas.steps=0  # Algorithm 1 at planner.steps for both, as the study ran
 }
 for st in 32 8 4; do few cdas_tune_s$st 8x8_sigma0.0625 1 '[eig, cdas]' $st; done
 for st in 8 4; do few cdas_tune_ddim$st 8x8_sigma0.0625 1 '[eig, cdas]' $st ddim; done
