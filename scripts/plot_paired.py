@@ -10,6 +10,9 @@ import json
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from results_table import censored, mean_se  # noqa: E402  (one definition of both, shared with the table)
+
 
 def load(spec):
     path, _, policy = spec.rpartition(":")
@@ -20,8 +23,7 @@ def load(spec):
     if policy not in res["policies"]:
         sys.exit(f"{path}: no policy '{policy}' (it ran {', '.join(res['policies'])})")
     M = res["max_measurements"]
-    trials = {t["trial"]: (t["first_recovery"] if t["first_recovery"] is not None else M + 1)
-              for t in res["policies"][policy]["trials"]}
+    trials = {t["trial"]: censored(t, M) for t in res["policies"][policy]["trials"]}
     return path, res["config"]["seed"], trials
 
 
@@ -33,10 +35,8 @@ def paired(base_spec, other_spec):
     common = sorted(set(base) & set(other))
     if len(common) < 2:
         sys.exit(f"{bp} and {op} share {len(common)} trials")
-    d = [other[i] - base[i] for i in common]
-    n = len(d)
-    mean = sum(d) / n
-    se = (sum((x - mean) ** 2 for x in d) / (n - 1) / n) ** 0.5
+    mean, se = mean_se([other[i] - base[i] for i in common])
+    n = len(common)
     base_mean = sum(base[i] for i in common) / n
     return mean, se, base_mean, n
 

@@ -65,11 +65,16 @@ def paired_against(res, pol, other):
         return None
     M = res["max_measurements"]
     a, b = res["policies"][pol]["trials"], res["policies"][other]["trials"]
-    d = [censored(x, M) - censored(y, M) for x, y in zip(a, b)]
+    mean, se = mean_se([censored(x, M) - censored(y, M) for x, y in zip(a, b)])
+    return {"mean": mean, "se": se}
+
+
+def mean_se(d):
+    """Mean and standard error (n - 1 in the variance, as cdas's summarize) of paired differences."""
     n = len(d)
     mean = sum(d) / n
     sd = (sum((x - mean) ** 2 for x in d) / (n - 1)) ** 0.5 if n > 1 else 0.0
-    return {"mean": mean, "se": sd / n ** 0.5}
+    return mean, sd / n ** 0.5
 
 
 def main(argv):
