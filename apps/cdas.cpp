@@ -105,10 +105,11 @@ int run_merge_eval(const std::vector<std::string>& dirs, const std::string& out)
   return 0;
 }
 
-int run_compare(const std::vector<std::string>& args) {
+int run_compare(const std::vector<std::string>& args, const std::string& format) {
   std::vector<cdas::RunPolicy> runs;
   for (const auto& a : args) runs.push_back(cdas::parse_run_policy(a));
-  std::fputs(cdas::comparison_table(cdas::compare_runs(runs)).c_str(), stdout);
+  const auto compared = cdas::compare_runs(runs);
+  std::fputs((format == "json" ? cdas::comparison_json(compared) : cdas::comparison_table(compared)).c_str(), stdout);
   return 0;
 }
 
@@ -321,12 +322,14 @@ Command add_merge_eval(CLI::App& app) {
 
 Command add_compare(CLI::App& app) {
   auto args = std::make_shared<std::vector<std::string>>();
+  auto format = std::make_shared<std::string>("md");
   auto* cmd = app.add_subcommand(
       "compare", "paired differences of one policy across evaluations of the same trials (e.g. two model rounds)");
   cmd->add_option("runs", *args, "BASE:POLICY OTHER:POLICY ...: a results.json (or its folder) and a policy it ran")
       ->required()
       ->expected(2, 1000);
-  return {cmd, [args] { return run_compare(*args); }};
+  cmd->add_option("-f,--format", *format, "md (a markdown table) or json")->check(CLI::IsMember({"md", "json"}));
+  return {cmd, [args, format] { return run_compare(*args, *format); }};
 }
 
 Command add_generate(CLI::App& app) {

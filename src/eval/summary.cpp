@@ -476,4 +476,20 @@ std::string comparison_table(const std::vector<ComparedRun>& runs) {
   return os.str();
 }
 
+std::string comparison_json(const std::vector<ComparedRun>& runs) {
+  nlohmann::json out = {{"runs", nlohmann::json::array()}};
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i];
+    out["runs"].push_back({{"path", r.source.path},
+                           {"policy", r.source.policy},
+                           {"base", i == 0},
+                           {"trials", r.summary.trials.size()},
+                           {"censored_measurements", stat_json(r.summary.censored_measurements)},
+                           {"censored_cost_s", stat_json(r.summary.censored_cost)},
+                           {"delta_measurements", i == 0 ? nlohmann::json(nullptr) : stat_json(r.delta_measurements)},
+                           {"delta_cost_s", i == 0 ? nlohmann::json(nullptr) : stat_json(r.delta_cost_s)}});
+  }
+  return out.dump(2) + "\n";
+}
+
 }  // namespace cdas

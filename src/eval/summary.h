@@ -112,6 +112,10 @@ struct ComparedRun {
 };
 std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs);
 std::string comparison_table(const std::vector<ComparedRun>& runs);
+// The same comparison for scripts: {"runs": [{path, policy, base, trials, censored_measurements,
+// censored_cost_s, delta_measurements, delta_cost_s}]}, each statistic {mean, se, count}; the base's
+// deltas are null.
+std::string comparison_json(const std::vector<ComparedRun>& runs);
 
 }  // namespace cdas
 

@@ -271,6 +271,16 @@ TEST(Cli, CompareGivesPairedDifferencesAcrossRunsOfTheSameTrials) {
   EXPECT_EQ(runs[1].delta_measurements.count, 6);
   const std::string table = comparison_table(runs);
   EXPECT_NE(table.find("(base) | random | 6 |"), std::string::npos) << table;
+  const auto json = nlohmann::json::parse(comparison_json(runs));
+  ASSERT_EQ(json.at("runs").size(), 2u);
+  EXPECT_TRUE(json["runs"][0]["base"].get<bool>());
+  EXPECT_TRUE(json["runs"][0]["delta_measurements"].is_null());
+  EXPECT_EQ(json["runs"][1]["policy"], "ts");
+  EXPECT_NEAR(json["runs"][1]["delta_measurements"]["mean"].get<double>(), runs[1].delta_measurements.mean, 1e-12);
+  EXPECT_NEAR(json["runs"][1]["delta_cost_s"]["se"].get<double>(), runs[1].delta_cost_s.se, 1e-12);
+  EXPECT_NEAR(json["runs"][1]["censored_measurements"]["mean"].get<double>(), mb, 1e-9);
+  ASSERT_EQ(run_cli("compare -f json " + (dir / "a").string() + ":random " + (dir / "b").string() + ":ts", dir / "log"), 0);
+  EXPECT_EQ(nlohmann::json::parse(read_file((dir / "log").string())), json);
 
   ASSERT_EQ(run_cli("compare " + (dir / "a").string() + ":random " + (dir / "other_seed").string() + ":ts", dir / "log"), 2);
   EXPECT_NE(read_file((dir / "log").string()).find("key 'seed' differs"), std::string::npos) << read_file((dir / "log").string());
