@@ -75,7 +75,7 @@ wanted=("$@")
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[rankers] $label: $((SECONDS - t0)) s"; }
 for r in "${runs[@]}"; do
   IFS='|' read -r name cfg keys <<< "$r"
-  if [ ${#wanted[@]} -gt 0 ] && [[ ! " ${wanted[*]} " =~ " $name " ]]; then continue; fi
+  if [ ${#wanted[@]} -gt 0 ]; then case " ${wanted[*]} " in *" $name "*) ;; *) continue ;; esac; fi
   # shellcheck disable=SC2086  # the keys are words on purpose
   timed "$name" "$CDAS" evaluate -q --config "configs/eval/$cfg.yaml" $keys ${TRIALS:+--set eval.trials=$TRIALS} \
     --set eval.plots=false --set eval.out_dir="$OUT/$name"

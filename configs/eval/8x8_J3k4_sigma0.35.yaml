@@ -24,6 +24,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   # --set planner.das.return_weight=1 --set planner.das.rollout_weight=0 --set planner.das.steps=0
   # D-AS samples with 8 steps (stop 31): within one paired SE of 32 on tuning trials with this ranker (seed 1, 40: +0.07 +- 0.79 team measurements)
   das: {steps: 8, return_weight: 0, rollout_weight: 1}
+  cdas: {steps: 16}  # CD-AS samples with 16 steps (stop 32): within one paired SE of 32 on tuning trials (seed 1, 40: -0.20 ± 1.41 team measurements, +0.8 ± 2.8 s; 8 steps read +1.73 ± 1.57, beyond); 32: --set planner.cdas.steps=0
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 60

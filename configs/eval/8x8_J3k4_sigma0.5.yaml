@@ -23,6 +23,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   # Algorithm 1 (the paper's nu ranking): --set planner.das.return_weight=1 --set planner.das.rollout_weight=0 --set planner.das.steps=0
   # D-AS samples with 8 steps (stop 31): within one paired SE of 32 on tuning trials with this ranker (seed 1, 40: +0.33 +- 1.16 team measurements)
   das: {steps: 8, return_weight: 0, rollout_weight: 1}
+  cdas: {steps: 8}  # CD-AS samples with 8 steps (stop 32): within one paired SE of 32 on tuning trials (seed 1, 40: +0.68 ± 2.43 team measurements, +4.0 ± 4.3 s); 32: --set planner.cdas.steps=0
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 80

@@ -19,6 +19,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   guidance: posterior
   # D-AS samples with 8 steps (stop 31): within one paired SE of 32 on tuning trials with this ranker (seed 1, 50: -0.38 +- 0.63 measurements)
   das: {steps: 8, return_weight: 0, gain_weight: 1, gain_discount: 0.5}  # D-AS ranks its plans by their discounted information gain, chosen on tuning trials (seed 1, 50: 5.24 against 5.88 with nu); CD-AS keeps nu - lambda * travel. Algorithm 1: --set planner.das.return_weight=1 --set planner.das.gain_weight=0 --set planner.das.steps=0
+  cdas: {steps: 8}  # CD-AS samples with 8 steps (stop 32): within one paired SE of 32 on tuning trials (seed 1, 100: -0.22 ± 0.80 measurements, +0.6 ± 1.5 s); 32: --set planner.cdas.steps=0
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Regenerates docs/results.md § Every shipped 8x8 planner within 0.5 s (stop 32): the tuning trials
+# (seed 1) that chose CD-AS's sampling steps in the sigma 0.35 / 0.5 configs, the D-AS variants
+# tried at 8x8 sigma 0.2, CD-AS's ranker at 8x8 sigma 0.35 c_s = 50 and its lambda at 8x8 sigma 1/16,
+# each paired (cdas compare) against the config's 32-step or shipped planner on the same trials;
+# then the test trials (seed 0) of what the configs now ship. The shipped checkpoints are used as they are.
+# Usage: scripts/reproduce_steps.sh [run ...]   (default: every run below; names as in the list)
+#        TRIALS=n overrides every run's trial count (a smoke run); OUT=dir (default runs/steps).
+# Times on the 2-core development machine, one thread each, two to four runs sharing it: one agent
+# 3-25 min a run, J3 k4 6-35 min (40 tuning trials), J3 k4 test runs 30-70 min (100 trials).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+CDAS=${CDAS:-build/bin/cdas}
+OUT=${OUT:-runs/steps}
+TUNE='--set seed=1'
+# name | config | extra keys | the run it is paired against ("-": none; the test runs pair against their own EIG)
+runs=(
+  "cd32_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=32|-"
+  "cd8_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_8x8_s035"
+  "cd32_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas]|-"
+  "cd8_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_8x8_s05"
+  "cd16_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=16|cd32_8x8_s05"
+  "cd32_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=32|-"
+  "cd8_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_J3k4_s035"
+  "cd16_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=16|cd32_J3k4_s035"
+  "cd32_J3k4_s05|8x8_J3k4_sigma0.5|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=32|-"
+  "cd8_J3k4_s05|8x8_J3k4_sigma0.5|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_J3k4_s05"
+  "d32_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das]|-"
+  "d16_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=16|d32_8x8_s02"
+  "dN50_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.samples=50|d32_8x8_s02"
+  "dgain8_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=8 --set planner.das.return_weight=0 --set planner.das.gain_weight=1|d32_8x8_s02"
+  "cdnu_8x8_s035_cs50|8x8_sigma0.35_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig] --set planner.cdas.return_weight=1 --set planner.cdas.gain_weight=0 --set planner.cdas.gain_discount=-1 --set planner.lambda=0.1|-"
+  "cdgain_8x8_s035_cs50|8x8_sigma0.35_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.cdas.gain_discount=0.5 --set planner.lambda=0.02|cdnu_8x8_s035_cs50"
+  "lambda0.1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.lambda=0.1|-"
+  "lambda0.5_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.lambda=0.5|lambda0.1_8x8_s0625"
+  # the test trials (seed 0, 100) of the configs as they now ship
+  "test_cdas_8x8_s035|8x8_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
+  "test_cdas_8x8_s035_cs50|8x8_sigma0.35_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
+  "test_cdas_J3k4_s035|8x8_J3k4_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
+  "test_cdas_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
+)
+wanted=("$@")
+timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[steps] $label: $((SECONDS - t0)) s"; }
+for r in "${runs[@]}"; do
+  IFS='|' read -r name cfg keys against <<< "$r"
+  if [ ${#wanted[@]} -gt 0 ]; then case " ${wanted[*]} " in *" $name "*) ;; *) continue ;; esac; fi
+  # shellcheck disable=SC2086  # the keys are words on purpose
+  timed "$name" "$CDAS" evaluate -q --config "configs/eval/$cfg.yaml" $keys ${TRIALS:+--set eval.trials=$TRIALS} \
+    --set threads=1 --set eval.plots=false --set eval.out_dir="$OUT/$name"
+  case $name in d*) policy=das ;; *) policy=cdas ;; esac
+  if [ "$against" != "-" ] && [ -f "$OUT/$against/results.json" ]; then
+    "$CDAS" compare "$OUT/$against:$policy" "$OUT/$name:$policy" | tail -1
+  elif [ "${name#test_}" != "$name" ] || [ "${name#cdnu}" != "$name" ]; then
+    "$CDAS" compare "$OUT/$name:eig" "$OUT/$name:cdas" | tail -1
+  fi
+done
