@@ -15,11 +15,11 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   samples: 100
   steps: 32
   alpha: 10.0  # chosen on tuning trials (seed 1, 50 trials): alpha 3 / 10 gave 7.18 / 5.88 censored measurements
-  lambda: 0.1  # cdas only: return traded per metre of travel
+  lambda: 0.02  # cdas only: ranking traded per metre of travel; a metre (1 s) is a fiftieth of a measurement (50 s), as in the team c_s = 50 configs
   guidance: posterior
   # D-AS samples with 8 steps (stop 31): within one paired SE of 32 on tuning trials with this ranker (seed 1, 50: -0.38 +- 0.63 measurements)
-  das: {steps: 8, return_weight: 0, gain_weight: 1, gain_discount: 0.5}  # D-AS ranks its plans by their discounted information gain, chosen on tuning trials (seed 1, 50: 5.24 against 5.88 with nu); CD-AS keeps nu - lambda * travel. Algorithm 1: --set planner.das.return_weight=1 --set planner.das.gain_weight=0 --set planner.das.steps=0
-  cdas: {steps: 8}  # CD-AS samples with 8 steps (stop 32): within one paired SE of 32 on tuning trials (seed 1, 100: -0.22 ± 0.80 measurements, +0.6 ± 1.5 s); 32: --set planner.cdas.steps=0
+  das: {steps: 8, return_weight: 0, gain_weight: 1, gain_discount: 0.5}  # D-AS ranks its plans by their discounted information gain, chosen on tuning trials (seed 1, 50: 5.24 against 5.88 with nu). Algorithm 1: --set planner.das.return_weight=1 --set planner.das.gain_weight=0 --set planner.das.steps=0
+  cdas: {steps: 8, return_weight: 0, gain_weight: 1, gain_discount: 0.5}  # CD-AS ranks by D-AS's discounted gain less lambda * travel, chosen on tuning trials (seed 1, 100: 274.5 s against 427.1 s with nu - 0.1 * travel, -152.6 ± 39.4; EIG 365.6); 8 steps within one paired SE of 32 there with nu (-0.22 ± 0.80 measurements, +0.6 ± 1.5 s)
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
