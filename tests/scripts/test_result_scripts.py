@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The result scripts on real `cdas evaluate` output: results_table.py lists a policy that two runs
 of the same trials share once and pairs every row with the reference; pick_best.py names the run
-with fewer censored measurements and names a bad argument. Usage: test_result_scripts.py CDAS SCRIPTS_DIR"""
+with fewer censored measurements and names a bad argument; cost_with_sensing.py gives what a run at
+that sensing time gives. Usage: test_result_scripts.py CDAS SCRIPTS_DIR"""
 import json
 import os
 import subprocess
@@ -13,8 +14,8 @@ CDAS, SCRIPTS = sys.argv[1], sys.argv[2]
 PY = "/usr/bin/python3"
 
 
-def evaluate(out_dir, policies):
-    subprocess.run([CDAS, "evaluate", "-q", "--set", "grid.rows=1", "--set", "grid.cols=16", "--set", "eval.trials=6",
+def evaluate(out_dir, policies, *extra):
+    subprocess.run([CDAS, "evaluate", "-q", *extra, "--set", "grid.rows=1", "--set", "grid.cols=16", "--set", "eval.trials=6",
                     "--set", "eval.max_measurements=10", "--set", f"eval.policies=[{', '.join(policies)}]",
                     "--set", "eval.reference=eig", "--set", "eval.stop_at_recovery=true", "--set", "eval.plots=false",
                     "--set", "threads=1", "--set", f"eval.out_dir={out_dir}"], check=True, stdout=subprocess.DEVNULL)
@@ -53,6 +54,18 @@ class ResultScripts(unittest.TestCase):
         self.assertEqual(picked, "a" if means["a"] <= means["b"] else "b")
         tie = self.script("pick_best.py", "--policy", "eig", f"first={self.a}", f"second={self.b}").stdout.strip()
         self.assertEqual(tie, "first")  # the same EIG trials: a tie goes to the first
+
+    def test_cost_with_sensing_matches_a_run_at_that_sensing_time(self):
+        at50 = evaluate(os.path.join(self.tmp.name, "cs50"), ["eig", "random"], "--set", "cost.sensing_s=50")
+        with open(at50) as f:
+            p = json.load(f)["policies"]
+        out = self.script("cost_with_sensing.py", self.a, "50").stdout.splitlines()
+        for policy, line in zip(["eig", "random"], out):
+            self.assertTrue(line.startswith(f"{policy}: {p[policy]['censored_cost_s']['mean']:.1f} ± "), line)
+        teams = self.script("cost_with_sensing.py", evaluate(os.path.join(self.tmp.name, "team"), ["eig"], "--set",
+                                                             "team.agents=2"), "50", check=False)
+        self.assertNotEqual(teams.returncode, 0)
+        self.assertIn("2 agents; this holds for one agent only", teams.stderr)
 
     def test_pick_best_names_what_is_wrong(self):
         bad = self.script("pick_best.py", "no_equals_sign", check=False)
