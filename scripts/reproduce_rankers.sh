@@ -72,10 +72,12 @@ runs=(
   "eig_rollout_J3k4_s05|8x8_J3k4_sigma0.5|$EIGS"
 )
 wanted=("$@")
-timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[rankers] $label: $((SECONDS - t0)) s"; }
+RUN_LIST_TAG=rankers
+# shellcheck source=scripts/run_list.sh
+source scripts/run_list.sh
 for r in "${runs[@]}"; do
   IFS='|' read -r name cfg keys <<< "$r"
-  if [ ${#wanted[@]} -gt 0 ]; then case " ${wanted[*]} " in *" $name "*) ;; *) continue ;; esac; fi
+  is_wanted "$name" "${wanted[@]}" || continue
   # shellcheck disable=SC2086  # the keys are words on purpose
   timed "$name" "$CDAS" evaluate -q --config "configs/eval/$cfg.yaml" $keys ${TRIALS:+--set eval.trials=$TRIALS} \
     --set eval.plots=false --set eval.out_dir="$OUT/$name"
