@@ -17,9 +17,12 @@ TUNE='--set seed=1'
 runs=(
   "cd32_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=32|-"
   "cd8_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_8x8_s035"
-  "cd32_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas]|-"
-  "cd8_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_8x8_s05"
-  "cd16_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=16|cd32_8x8_s05"
+  "cd32_8x8_s05_50|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas]|-"
+  "cd8_8x8_s05_50|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_8x8_s05_50"
+  "cd16_8x8_s05_50|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=16|cd32_8x8_s05_50"
+  # sigma 0.5's 8 steps read 1.4 SE over 32 in cost on 50 trials: the same two on 100 (this stop ran the 32-step one as two shards)
+  "cd32_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=100 --set eval.policies=[cdas]|-"
+  "cd8_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_8x8_s05"
   "cd32_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=32|-"
   "cd8_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_J3k4_s035"
   "cd16_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=16|cd32_J3k4_s035"

@@ -19,6 +19,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   lambda: 0.1  # cdas only: return traded per metre of travel
   guidance: posterior
   das: {steps: 8}  # D-AS samples with 8 steps (stop 31): within one paired SE of 32 on tuning trials (seed 1, 50: +0.76 +- 1.32 measurements); 32: --set planner.das.steps=0
+  cdas: {steps: 8}  # CD-AS samples with 8 steps (stop 32): within one paired SE of 32 on tuning trials (seed 1, 100: +0.16 ± 1.07 measurements, +1.4 ± 2.1 s; the first 50 alone read +3.9 ± 2.8 s); 32: --set planner.cdas.steps=0
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
