@@ -41,6 +41,7 @@ runs=(
   "test_cdas_8x8_s035_cs50|8x8_sigma0.35_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
   "test_cdas_J3k4_s035|8x8_J3k4_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
   "test_cdas_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
+  "test_cdas_8x8_s05|8x8_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
 )
 wanted=("$@")
 RUN_LIST_TAG=steps
