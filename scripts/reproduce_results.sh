@@ -21,7 +21,7 @@ settings=("$@")
 
 timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[reproduce] $label: $((SECONDS - t0)) s"; }
 # The table is Algorithm 1 (D-AS and CD-AS rank their plans by nu, CD-AS less 0.1 * travel), whatever the
-# configs ship beyond it; scripts/reproduce_rankers.sh reruns what they ship.
+# configs ship beyond it; scripts/reproduce_rankers.sh (D-AS) and reproduce_steps.sh (CD-AS) rerun what they ship.
 source scripts/algorithm1.sh
 ALGORITHM1=("${DAS_ALGORITHM1[@]}" "${CDAS_ALGORITHM1[@]}")
 
