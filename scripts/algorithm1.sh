@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Sourced by the scripts that reproduce Algorithm 1 runs (the paper's method): the keys that undo what
 # the configs ship beyond it. D-AS: its own steps and ranker (planner.das, docs/results.md § The shipped
 # D-AS); CD-AS: the ranker and lambda of the c_s = 50 configs of the teams and of 8x8 sigma 0.35 (planner.cdas,

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Sourced by the reproduce_* scripts that run a list of named evaluations (reproduce_rankers.sh,
 # reproduce_steps.sh). Set RUN_LIST_TAG first: it prefixes the timing lines.
 # is_wanted NAME [WANTED ...]: true when no names were asked for, or NAME is one of them.
