@@ -34,7 +34,9 @@ prev_train_cfg=configs/train/${s}_trajectory.yaml
 for f in "$data_cfg" "$train_cfg" "$prev_train_cfg" "configs/eval/$s.yaml" "configs/data/$s.yaml"; do
   [ -f "$f" ] || { echo "improvement_round: no $f" >&2; exit 2; }
 done
-timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[round] $label: $((SECONDS - t0)) s"; }
+TIMED_TAG=round
+# shellcheck source=scripts/common.sh
+source scripts/common.sh
 key() { "$CDAS" config --config "$1" --key "$2"; }
 episodes=$(key "$data_cfg" data.out) ckpt=$(key "$train_cfg" train.out)
 case $recipe in

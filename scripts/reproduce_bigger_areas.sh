@@ -10,7 +10,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/algorithm1.sh
 CDAS=${CDAS:-build/bin/cdas}
-timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[bigger] $label: $((SECONDS - t0)) s"; }
+TIMED_TAG=bigger
+# shellcheck source=scripts/common.sh
+source scripts/common.sh
 
 # The two 16x16 settings (sigma 0.2: data 90 s, rho 931 s; CAST about 30 min a shard of 25 trials).
 for s in 16x16_J3k4_sigma0.0625 16x16_J3k4_sigma0.2; do

@@ -72,9 +72,9 @@ runs=(
   "eig_rollout_J3k4_s05|8x8_J3k4_sigma0.5|$EIGS"
 )
 wanted=("$@")
-RUN_LIST_TAG=rankers
-# shellcheck source=scripts/run_list.sh
-source scripts/run_list.sh
+TIMED_TAG=rankers
+# shellcheck source=scripts/common.sh
+source scripts/common.sh
 for r in "${runs[@]}"; do
   IFS='|' read -r name cfg keys <<< "$r"
   is_wanted "$name" "${wanted[@]}" || continue

@@ -19,7 +19,9 @@ settings=("$@")
 [ ${#settings[@]} -gt 0 ] || settings=(8x8_sigma0.0625 8x8_sigma0.2 8x8_sigma0.35 8x8_sigma0.5 8x8_J3k4_sigma0.0625 8x8_J3k4_sigma0.35 8x8_J3k4_sigma0.5
                                        1x16_sigma0.0625 1x16_sigma0.2)
 
-timed() { local label=$1; shift; local t0=$SECONDS; "$@"; echo "[reproduce] $label: $((SECONDS - t0)) s"; }
+TIMED_TAG=reproduce
+# shellcheck source=scripts/common.sh
+source scripts/common.sh
 # The table is Algorithm 1 (D-AS and CD-AS rank their plans by nu, CD-AS less 0.1 * travel), whatever the
 # configs ship beyond it; scripts/reproduce_rankers.sh (D-AS) and reproduce_steps.sh (CD-AS) rerun what they ship.
 source scripts/algorithm1.sh
