@@ -13,50 +13,49 @@ cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
 OUT=${OUT:-runs/steps}
 TUNE='--set seed=1'
-# name | config | extra keys | the run it is paired against ("-": none; the test runs pair against their own EIG)
+# name | config | extra keys | the planner it times | the run it is paired against ("-": none; the test runs pair against their own EIG)
 runs=(
-  "cd32_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=32|-"
-  "cd8_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_8x8_s035"
-  "cd32_8x8_s05_50|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas]|-"
-  "cd8_8x8_s05_50|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_8x8_s05_50"
-  "cd16_8x8_s05_50|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=16|cd32_8x8_s05_50"
+  "cd32_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=32|cdas|-"
+  "cd8_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=8|cdas|cd32_8x8_s035"
+  "cd32_8x8_s05_50|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas]|cdas|-"
+  "cd8_8x8_s05_50|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=8|cdas|cd32_8x8_s05_50"
+  "cd16_8x8_s05_50|8x8_sigma0.5|$TUNE --set eval.trials=50 --set eval.policies=[cdas] --set planner.cdas.steps=16|cdas|cd32_8x8_s05_50"
   # sigma 0.5's 8 steps read 1.4 SE over 32 in cost on 50 trials: the same two on 100 (this stop ran the 32-step one as two shards)
-  "cd32_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=100 --set eval.policies=[cdas]|-"
-  "cd8_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_8x8_s05"
-  "cd32_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=32|-"
-  "cd8_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_J3k4_s035"
-  "cd16_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=16|cd32_J3k4_s035"
-  "cd32_J3k4_s05|8x8_J3k4_sigma0.5|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=32|-"
-  "cd8_J3k4_s05|8x8_J3k4_sigma0.5|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=8|cd32_J3k4_s05"
-  "d32_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das]|-"
-  "d16_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=16|d32_8x8_s02"
-  "dN50_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.samples=50|d32_8x8_s02"
-  "dgain8_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=8 --set planner.das.return_weight=0 --set planner.das.gain_weight=1|d32_8x8_s02"
-  "cdnu_8x8_s035_cs50|8x8_sigma0.35_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig] --set planner.cdas.return_weight=1 --set planner.cdas.gain_weight=0 --set planner.cdas.gain_discount=-1 --set planner.lambda=0.1|-"
-  "cdgain_8x8_s035_cs50|8x8_sigma0.35_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.cdas.gain_discount=0.5 --set planner.lambda=0.02|cdnu_8x8_s035_cs50"
-  "lambda0.1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.lambda=0.1|-"
-  "lambda0.5_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.lambda=0.5|lambda0.1_8x8_s0625"
+  "cd32_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=100 --set eval.policies=[cdas]|cdas|-"
+  "cd8_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=8|cdas|cd32_8x8_s05"
+  "cd32_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=32|cdas|-"
+  "cd8_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=8|cdas|cd32_J3k4_s035"
+  "cd16_J3k4_s035|8x8_J3k4_sigma0.35|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=16|cdas|cd32_J3k4_s035"
+  "cd32_J3k4_s05|8x8_J3k4_sigma0.5|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=32|cdas|-"
+  "cd8_J3k4_s05|8x8_J3k4_sigma0.5|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.steps=8|cdas|cd32_J3k4_s05"
+  "d32_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das]|das|-"
+  "d16_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=16|das|d32_8x8_s02"
+  "dN50_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.samples=50|das|d32_8x8_s02"
+  "dgain8_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=8 --set planner.das.return_weight=0 --set planner.das.gain_weight=1|das|d32_8x8_s02"
+  "cdnu_8x8_s035_cs50|8x8_sigma0.35_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig] --set planner.cdas.return_weight=1 --set planner.cdas.gain_weight=0 --set planner.cdas.gain_discount=-1 --set planner.lambda=0.1|cdas|-"
+  "cdgain_8x8_s035_cs50|8x8_sigma0.35_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.cdas.gain_discount=0.5 --set planner.lambda=0.02|cdas|cdnu_8x8_s035_cs50"
+  "lambda0.1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.lambda=0.1|cdas|-"
+  "lambda0.5_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.lambda=0.5|cdas|lambda0.1_8x8_s0625"
   # the test trials (seed 0, 100) of the configs as they now ship
-  "test_cdas_8x8_s035|8x8_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
-  "test_cdas_8x8_s035_cs50|8x8_sigma0.35_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
-  "test_cdas_J3k4_s035|8x8_J3k4_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
-  "test_cdas_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
-  "test_cdas_8x8_s05|8x8_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|-"
+  "test_cdas_8x8_s035|8x8_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
+  "test_cdas_8x8_s035_cs50|8x8_sigma0.35_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
+  "test_cdas_J3k4_s035|8x8_J3k4_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
+  "test_cdas_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
+  "test_cdas_8x8_s05|8x8_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
 )
 wanted=("$@")
-RUN_LIST_TAG=steps
-# shellcheck source=scripts/run_list.sh
-source scripts/run_list.sh
+TIMED_TAG=steps
+# shellcheck source=scripts/common.sh
+source scripts/common.sh
 for r in "${runs[@]}"; do
-  IFS='|' read -r name cfg keys against <<< "$r"
+  IFS='|' read -r name cfg keys policy against <<< "$r"
   is_wanted "$name" "${wanted[@]}" || continue
   # shellcheck disable=SC2086  # the keys are words on purpose
   timed "$name" "$CDAS" evaluate -q --config "configs/eval/$cfg.yaml" $keys ${TRIALS:+--set eval.trials=$TRIALS} \
     --set threads=1 --set eval.plots=false --set eval.out_dir="$OUT/$name"
-  case $name in d*) policy=das ;; *) policy=cdas ;; esac
   if [ "$against" != "-" ] && [ -f "$OUT/$against/results.json" ]; then
     "$CDAS" compare "$OUT/$against:$policy" "$OUT/$name:$policy" | tail -1
   elif [ "${name#test_}" != "$name" ] || [ "${name#cdnu}" != "$name" ]; then
-    "$CDAS" compare "$OUT/$name:eig" "$OUT/$name:cdas" | tail -1
+    "$CDAS" compare "$OUT/$name:eig" "$OUT/$name:$policy" | tail -1
   fi
 done
