@@ -10,9 +10,10 @@ Usage: /usr/bin/python3 scripts/cost_with_sensing.py RESULTS.json C_S [REFERENCE
 Prints each policy's censored cost at C_S, mean ± SE, and its paired difference to REFERENCE (eig).
 """
 import json
+import os
 import sys
 
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from results_table import mean_se  # noqa: E402  (one definition of the paired SE)
 
 
@@ -31,8 +32,7 @@ def main():
         sys.exit(f"{path}: no policy '{reference}' (it ran {', '.join(j['policy_order'])})")
 
     def cost(t):  # the censored cost: to the first recovery, else to the last measurement
-        recovered = t["first_recovery"] is not None and t["first_recovery"] >= 0
-        if recovered:
+        if t["first_recovery"] is not None:  # null when never recovered, as results_table.censored reads it
             return t["cost_to_recovery_s"] + (cs - run_cs) * t["first_recovery"]
         return t["cost_at_end_s"] + (cs - run_cs) * m
 
