@@ -19,7 +19,10 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   guidance: posterior
   das: {return_weight: 0, gain_weight: 1}  # D-AS ranks its plans by their information gain: level with nu on tuning trials (seed 1, 50: 3.44 against 3.56) and with the rollout ranker (tuning, and fresh seed-2 trials: 3.13 against 3.23, -0.10 +- 0.22), which costs more; CD-AS keeps nu - lambda * travel. Algorithm 1: --set planner.das.return_weight=1 --set planner.das.gain_weight=0
 eval:
-  trials: 10
+  trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
-  policies: [das, cdas, eig, ts, cast, random]
+  # With one agent D-AS, EIG and TS choose as at c_s = 0 (8x8_sigma0.0625.yaml has their rows).
+  policies: [cdas, eig, eig_bernoulli, cast]
+  reference: eig
+  stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/8x8_sigma0.0625_cs50

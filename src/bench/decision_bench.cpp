@@ -366,9 +366,12 @@ std::vector<nlohmann::ordered_json> time_instance(const BenchInstance& in, Bench
   InstanceSetup u = configure(in, world, o, scratch);
   auto policy = registry.create(in.policy, PolicyContext{u.config, world.actions});  // the planner's sets one LibTorch thread
   const auto* planner = dynamic_cast<const DiffusionPlannerPolicy*>(policy.get());
-  if (planner)
-    u.setting = fmt::format("N={} steps={} H={} rank={}", in.samples, planner->sampler().schedule().size(),
+  if (planner) {
+    const SamplerOptions& so = planner->sampler().options();
+    const std::string sampler = so.sampler == SamplerKind::kDdim ? fmt::format(" ddim(eta {})", so.eta) : "";
+    u.setting = fmt::format("N={} steps={}{} H={} rank={}", in.samples, planner->sampler().schedule().size(), sampler,
                             planner->sampler().horizon(), describe_ranking(planner->ranking()));
+  }
   Rng rng(static_cast<std::uint64_t>(world.config.seed) + 1);
   spdlog::info("bench: {} on {} {} ({} threads)", in.policy, in.grid, u.setting, in.threads);
   const SamplerTiming before = planner ? planner->timing() : SamplerTiming{};

@@ -175,8 +175,8 @@ SamplerOptions sampler_options(const PlannerLayerConfig& c, bool cost_aware, con
   o.alpha = c.planner.alpha_for(cost_aware);
   o.lambda = cost_aware ? c.planner.lambda : 0.0;
   o.guidance = parse_guidance(c.planner.guidance);
-  o.sampler = parse_sampler(c.planner.sampler);
-  o.eta = c.planner.eta;
+  o.sampler = parse_sampler(c.planner.sampler_for(cost_aware));
+  o.eta = c.planner.eta_for(cost_aware);
   o.n_guide_steps = c.planner.n_guide_steps;
   o.t_stopgrad = c.planner.t_stopgrad;
   o.clip = trajectory.spec.clip;

@@ -9,9 +9,9 @@
 
 namespace cdas {
 
-// planner.das / planner.cdas: one planner's own sampling steps and guidance scale, where the
-// two were tuned apart (CD-AS kept its quality at 8 steps where D-AS did not). 0 / -1 = the
-// shared planner.steps / planner.alpha.
+// planner.das / planner.cdas: one planner's own sampling steps, sampler and guidance scale, where
+// the two were tuned apart (CD-AS kept its quality at 8 steps where D-AS did not). 0 / empty / -1
+// = the shared planner.steps / planner.sampler / planner.alpha.
 struct PlannerPolicyOverrides {
   int steps = 0;
   double alpha = -1.0;
@@ -20,9 +20,15 @@ struct PlannerPolicyOverrides {
   double gain_weight = -1.0;
   double gain_discount = -1.0;
   double rollout_weight = -1.0;
+  std::string sampler;  // empty: the shared planner.sampler
+  double eta = -1.0;
   template <class V>
   void visit(V& v) {
     v.field("steps", steps, int_range(0, 10000));
+    v.field("sampler", sampler,
+            Constraint<std::string>{[](const std::string& s) { return s.empty() || s == "ancestral" || s == "ddim"; },
+                                    "empty (planner.sampler), ancestral or ddim"});
+    v.field("eta", eta, or_shared("planner.eta", 1.0, "1"));
     v.field("alpha", alpha, or_shared("planner.alpha", 1e9, "1e9"));
     v.field("return_weight", return_weight, or_shared("planner.return_weight", 1e9, "1e9"));
     v.field("gain_weight", gain_weight, or_shared("planner.gain_weight", 1e9, "1e9"));
@@ -86,6 +92,11 @@ struct PlannerConfig {
     const double own = (cost_aware ? cdas : das).*key;
     return own >= 0.0 ? own : shared;
   }
+  const std::string& sampler_for(bool cost_aware) const {
+    const std::string& own = (cost_aware ? cdas : das).sampler;
+    return own.empty() ? sampler : own;
+  }
+  double eta_for(bool cost_aware) const { return own_or_shared(&PlannerPolicyOverrides::eta, eta, cost_aware); }
   double alpha_for(bool cost_aware) const { return own_or_shared(&PlannerPolicyOverrides::alpha, alpha, cost_aware); }
   double return_weight_for(bool cost_aware) const {
     return own_or_shared(&PlannerPolicyOverrides::return_weight, return_weight, cost_aware);

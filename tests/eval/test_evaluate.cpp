@@ -208,7 +208,8 @@ TEST(Cli, ConfigKeyPrintsOneResolvedValue) {
   // A section prints its keys, one per line.
   ASSERT_EQ(run_cli("config --set planner.cdas.steps=8 --key planner.cdas", dir / "out"), 0);
   EXPECT_EQ(read_file((dir / "out").string()),
-            "planner.cdas.steps = 8\nplanner.cdas.alpha = -1.0\nplanner.cdas.return_weight = -1.0\n"
+            "planner.cdas.steps = 8\nplanner.cdas.sampler = \nplanner.cdas.eta = -1.0\nplanner.cdas.alpha = -1.0\n"
+            "planner.cdas.return_weight = -1.0\n"
             "planner.cdas.gain_weight = -1.0\nplanner.cdas.gain_discount = -1.0\nplanner.cdas.rollout_weight = -1.0\n");
   fs::remove_all(dir);
 }
@@ -241,6 +242,22 @@ TEST(Cli, EachPlannerTakesItsOwnStepsWhereTheConfigGivesThem) {
       << read_file((dir / "log").string());
   EXPECT_EQ(run_cli("config --set planner.das.gain_discount=2", dir / "log"), 2);
   EXPECT_NE(read_file((dir / "log").string()).find("-1 (planner.gain_discount) or a number in [0, 1]"), std::string::npos)
+      << read_file((dir / "log").string());
+  // A planner's own sampler and eta, or the shared keys' where it gives none.
+  PlannerConfig p;
+  p.sampler = "ancestral";
+  p.eta = 0.0;
+  p.das.sampler = "ddim";
+  p.das.eta = 0.5;
+  EXPECT_EQ(p.sampler_for(false), "ddim");
+  EXPECT_EQ(p.sampler_for(true), "ancestral");
+  EXPECT_EQ(p.eta_for(false), 0.5);
+  EXPECT_EQ(p.eta_for(true), 0.0);
+  EXPECT_EQ(run_cli("config --set planner.das.sampler=dpm", dir / "log"), 2);
+  EXPECT_NE(read_file((dir / "log").string()).find("empty (planner.sampler), ancestral or ddim"), std::string::npos)
+      << read_file((dir / "log").string());
+  EXPECT_EQ(run_cli("config --set planner.cdas.eta=1.5", dir / "log"), 2);
+  EXPECT_NE(read_file((dir / "log").string()).find("-1 (planner.eta) or a number in [0, 1]"), std::string::npos)
       << read_file((dir / "log").string());
   fs::remove_all(dir);
 }
