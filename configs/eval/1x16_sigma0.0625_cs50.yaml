@@ -16,6 +16,7 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   steps: 16
   alpha: 10.0  # chosen on tuning trials (seed 1, 200 trials): alpha 3 / 10 gave 3.09 / 3.00 censored measurements (EIG 3.22)
   lambda: 0.1  # cdas only: return traded per metre of travel
+  # CD-AS keeps Algorithm 1's nu - 0.1 * travel at c_s = 50 (stop 33): tuning trials (seed 1, 200) read it level with the plan gain - 0.02 * travel (+4.6 ± 7.7 s for the gain), and fresh ones (seed 2, 200) too (+6.2 ± 6.9 s): nu is the cheaper to compute
   guidance: posterior
 eval:
   trials: 200  # test trials (seed 0); choices were made on seed 1

@@ -16,6 +16,7 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   steps: 8  # chosen on tuning trials (seed 1; D-AS 50, CD-AS 100): 8 steps within one paired SE of 32 (docs/bigger_areas.md)
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials, 8 steps): alpha 3 / 10 gave 3.56 / 3.72 censored measurements (EIG 3.26)
   lambda: 0.1  # cdas only: return traded per metre of travel
+  # CD-AS keeps Algorithm 1's nu - 0.1 * travel at c_s = 50 (stop 33): tuning trials (seed 1, 100): 158.3 s against 186.8 s for the plan gain - 0.02 * travel (+28.5 ± 12.5 for the gain)
   guidance: posterior
   das: {return_weight: 0, gain_weight: 1}  # D-AS ranks its plans by their information gain: level with nu on tuning trials (seed 1, 50: 3.44 against 3.56) and with the rollout ranker (tuning, and fresh seed-2 trials: 3.13 against 3.23, -0.10 +- 0.22), which costs more; CD-AS keeps nu - lambda * travel. Algorithm 1: --set planner.das.return_weight=1 --set planner.das.gain_weight=0
 eval:

@@ -16,6 +16,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
   steps: 32  # not 8: D-AS at 8 steps was +0.60 ± 0.29 censored measurements on tuning trials (seed 1, 100; docs/bigger_areas.md)
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials): alpha 3 / 10 / 30 gave 3.28 / 4.02 / 3.94 censored measurements
   lambda: 0.1  # cdas only: return traded per metre of travel
+  # CD-AS keeps Algorithm 1's nu - 0.1 * travel at c_s = 50 (stop 33): tuning trials (seed 1, 100) read it level with the plan gain - 0.02 * travel (-8.9 ± 15.2 s for the gain), fresh ones (seed 2, 100) +25.6 ± 19.0 s for the gain
   guidance: posterior
   cdas: {steps: 8}  # CD-AS alone: 8 steps within one paired SE of 32 on tuning trials (seed 1, 100: -0.15 ± 0.34 measurements, +0.0 ± 0.4 s)
 eval:
