@@ -13,7 +13,7 @@ cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
 OUT=${OUT:-runs/steps}
 TUNE='--set seed=1'
-# name | config | extra keys | the planner it times | the run it is paired against ("-": none; the test runs pair against their own EIG)
+# name | config | extra keys | the planner it times | the run it is paired against ("-": none; "eig": its own run's EIG)
 runs=(
   "cd32_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=32|cdas|-"
   "cd8_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=8|cdas|cd32_8x8_s035"
@@ -32,16 +32,49 @@ runs=(
   "d16_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=16|das|d32_8x8_s02"
   "dN50_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.samples=50|das|d32_8x8_s02"
   "dgain8_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=8 --set planner.das.return_weight=0 --set planner.das.gain_weight=1|das|d32_8x8_s02"
-  "cdnu_8x8_s035_cs50|8x8_sigma0.35_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig] --set planner.cdas.return_weight=1 --set planner.cdas.gain_weight=0 --set planner.cdas.gain_discount=-1 --set planner.lambda=0.1|cdas|-"
+  "cdnu_8x8_s035_cs50|8x8_sigma0.35_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig] --set planner.cdas.return_weight=1 --set planner.cdas.gain_weight=0 --set planner.cdas.gain_discount=-1 --set planner.lambda=0.1|cdas|eig"
   "cdgain_8x8_s035_cs50|8x8_sigma0.35_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.cdas.gain_discount=0.5 --set planner.lambda=0.02|cdas|cdnu_8x8_s035_cs50"
   "lambda0.1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.lambda=0.1|cdas|-"
   "lambda0.5_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.lambda=0.5|cdas|lambda0.1_8x8_s0625"
+  # stop 33: D-AS at sigma 0.2 with 24 ancestral or 16 DDIM steps (planner.das.sampler), against d32_8x8_s02
+  "d24_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=24|das|d32_8x8_s02"
+  "dddim16_8x8_s02|8x8_sigma0.2|$TUNE --set eval.trials=100 --set eval.policies=[das] --set planner.das.steps=16 --set planner.das.sampler=ddim|das|d32_8x8_s02"
+  # stop 33: CD-AS ranked by gain - 0.02 * travel in the other one-agent c_s = 50 configs, against the shipped
+  # nu - 0.1 * travel on tuning trials, then on fresh seed-2 trials where the two read level
+  "cdnu_8x8_s0625_cs50|8x8_sigma0.0625_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig]|cdas|eig"
+  "cdgain_8x8_s0625_cs50|8x8_sigma0.0625_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.02|cdas|cdnu_8x8_s0625_cs50"
+  "cdnu_8x8_s02_cs50|8x8_sigma0.2_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas,eig]|cdas|eig"
+  "cdgain_8x8_s02_cs50|8x8_sigma0.2_cs50|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.02|cdas|cdnu_8x8_s02_cs50"
+  "cdnu_8x8_s02_cs50_seed2|8x8_sigma0.2_cs50|--set seed=2 --set eval.trials=100 --set eval.policies=[cdas,eig]|cdas|eig"
+  "cdgain_8x8_s02_cs50_seed2|8x8_sigma0.2_cs50|--set seed=2 --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.02|cdas|cdnu_8x8_s02_cs50_seed2"
+  "cdnu_1x16_s0625_cs50|1x16_sigma0.0625_cs50|$TUNE --set eval.policies=[cdas,eig]|cdas|eig"
+  "cdgain_1x16_s0625_cs50|1x16_sigma0.0625_cs50|$TUNE --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.02|cdas|cdnu_1x16_s0625_cs50"
+  "cdnu_1x16_s0625_cs50_seed2|1x16_sigma0.0625_cs50|--set seed=2 --set eval.policies=[cdas,eig]|cdas|eig"
+  "cdgain_1x16_s0625_cs50_seed2|1x16_sigma0.0625_cs50|--set seed=2 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.02|cdas|cdnu_1x16_s0625_cs50_seed2"
+  "cdnu_1x16_s02_cs50|1x16_sigma0.2_cs50|$TUNE --set eval.policies=[cdas,eig]|cdas|eig"
+  "cdgain_1x16_s02_cs50|1x16_sigma0.2_cs50|$TUNE --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.02|cdas|cdnu_1x16_s02_cs50"
+  "cdnu_1x16_s02_cs50_seed2|1x16_sigma0.2_cs50|--set seed=2 --set eval.policies=[cdas,eig]|cdas|eig"
+  "cdgain_1x16_s02_cs50_seed2|1x16_sigma0.2_cs50|--set seed=2 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.02|cdas|cdnu_1x16_s02_cs50_seed2"
+  # stop 33: CD-AS ranked by gain - lambda * travel at c_s = 0, where CAST costs less (against lambda0.1_8x8_s0625 / cd8_8x8_s05)
+  "cdgain0.1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.1|cdas|lambda0.1_8x8_s0625"
+  "cdgain0.3_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.3|cdas|lambda0.1_8x8_s0625"
+  "cdgain1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=1|cdas|lambda0.1_8x8_s0625"
+  "cdgain0.1_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.1|cdas|cd8_8x8_s05"
+  "cdgain0.3_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=0.3|cdas|cd8_8x8_s05"
+  "cdgain1_8x8_s05|8x8_sigma0.5|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.lambda=1|cdas|cd8_8x8_s05"
+  # stop 33: the lossy team's D-AS at 8 steps (shipped) and 32 on 150 tuning trials (stop 31 chose 8 on the first 50)
+  "d8_lossy_150|8x8_J3k4_sigma0.0625_lossy|$TUNE --set eval.trials=150 --set eval.policies=[das,eig]|das|eig"
+  "d32_lossy_150|8x8_J3k4_sigma0.0625_lossy|$TUNE --set eval.trials=150 --set eval.policies=[das] --set planner.das.steps=0|das|d8_lossy_150"
+  # stop 33: J3 k4 sigma 0.35 at c_s = 50 (new config): CD-AS's ranker on tuning trials
+  "cdnu_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
+  "cdgain_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.cdas.gain_discount=0.5 --set planner.lambda=0.02|cdas|cdnu_J3k4_s035_cs50"
+  "cdroll_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.rollout_weight=1 --set planner.lambda=0.02|cdas|cdnu_J3k4_s035_cs50"
   # the test trials (seed 0, 100) of the configs as they now ship
-  "test_cdas_8x8_s035|8x8_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
-  "test_cdas_8x8_s035_cs50|8x8_sigma0.35_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
-  "test_cdas_J3k4_s035|8x8_J3k4_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
-  "test_cdas_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
-  "test_cdas_8x8_s05|8x8_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|-"
+  "test_cdas_8x8_s035|8x8_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
+  "test_cdas_8x8_s035_cs50|8x8_sigma0.35_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
+  "test_cdas_J3k4_s035|8x8_J3k4_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
+  "test_cdas_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
+  "test_cdas_8x8_s05|8x8_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
 )
 wanted=("$@")
 TIMED_TAG=steps
@@ -53,9 +86,9 @@ for r in "${runs[@]}"; do
   # shellcheck disable=SC2086  # the keys are words on purpose
   timed "$name" "$CDAS" evaluate -q --config "configs/eval/$cfg.yaml" $keys ${TRIALS:+--set eval.trials=$TRIALS} \
     --set threads=1 --set eval.plots=false --set eval.out_dir="$OUT/$name"
-  if [ "$against" != "-" ] && [ -f "$OUT/$against/results.json" ]; then
-    "$CDAS" compare "$OUT/$against:$policy" "$OUT/$name:$policy" | tail -1
-  elif [ "${name#test_}" != "$name" ] || [ "${name#cdnu}" != "$name" ]; then
+  if [ "$against" = "eig" ]; then
     "$CDAS" compare "$OUT/$name:eig" "$OUT/$name:$policy" | tail -1
+  elif [ "$against" != "-" ] && [ -f "$OUT/$against/results.json" ]; then
+    "$CDAS" compare "$OUT/$against:$policy" "$OUT/$name:$policy" | tail -1
   fi
 done
