@@ -3,11 +3,13 @@
 # (seed 1) that chose CD-AS's sampling steps in the sigma 0.35 / 0.5 configs, the D-AS variants
 # tried at 8x8 sigma 0.2, CD-AS's ranker at 8x8 sigma 0.35 c_s = 50 and its lambda at 8x8 sigma 1/16,
 # each paired (cdas compare) against the config's 32-step or shipped planner on the same trials;
-# then the test trials (seed 0) of what the configs now ship. The shipped checkpoints are used as they are.
+# then the test trials (seed 0) of what the configs now ship. Since stop 33 also § c_s = 50 in every one-agent
+# setting and in J3 k4 sigma 0.35 (the stop-33 blocks below). The shipped checkpoints are used as they are.
 # Usage: scripts/reproduce_steps.sh [run ...]   (default: every run below; names as in the list)
 #        TRIALS=n overrides every run's trial count (a smoke run); OUT=dir (default runs/steps).
 # Times on the 2-core development machine, one thread each, two to four runs sharing it: one agent
-# 3-25 min a run, J3 k4 6-35 min (40 tuning trials), J3 k4 test runs 30-70 min (100 trials).
+# 3-25 min a run, J3 k4 6-35 min (40 tuning trials), J3 k4 test runs 30-70 min (100 trials). Stop 33's
+# machine ran the same planner about twice as fast: one agent 1-11 min, J3 k4 5 min (40) to 19 min (100).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
@@ -75,6 +77,10 @@ runs=(
   "test_cdas_J3k4_s035|8x8_J3k4_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
   "test_cdas_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
   "test_cdas_8x8_s05|8x8_sigma0.5|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
+  # stop 33: the two c_s = 50 settings the table lacked (CAST's run is the longest: 17 min for J3 k4 sharing the cores)
+  "test_8x8_s0625_cs50|8x8_sigma0.0625_cs50|--set eval.policies=[cdas,eig,eig_bernoulli,cast]|cdas|eig"
+  "test_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|--set eval.policies=[das,cdas,eig,eig_bernoulli,ts]|cdas|eig"
+  "test_cast_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|--set eval.policies=[cast,eig]|cast|eig"
 )
 wanted=("$@")
 TIMED_TAG=steps

@@ -16,6 +16,7 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   steps: 16
   alpha: 3.0  # chosen on tuning trials (seed 1, 200 trials): alpha 3 / 10 gave 3.15 / 3.60 censored measurements (EIG 3.25)
   lambda: 0.1  # cdas only: return traded per metre of travel
+  # CD-AS keeps Algorithm 1's nu - 0.1 * travel at c_s = 50 (stop 33): tuning trials (seed 1, 200) read it level with the plan gain - 0.02 * travel (+2.0 ± 8.7 s for the gain), fresh ones (seed 2, 200) +18.3 ± 8.7 s for the gain
   guidance: posterior
 eval:
   trials: 200  # test trials (seed 0); choices were made on seed 1
