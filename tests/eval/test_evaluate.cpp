@@ -261,6 +261,35 @@ TEST(Cli, EachPlannerTakesItsOwnStepsWhereTheConfigGivesThem) {
       << read_file((dir / "log").string());
   fs::remove_all(dir);
 }
+
+TEST(Cli, PlannerDasSamplerSamplesAsTheSharedKeyWouldForDasAlone) {
+  const fs::path dir = temp_dir("cli_planner_sampler");
+  const std::string src = CDAS_SOURCE_DIR;
+  const std::string common = "evaluate -q --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.trials=1 "
+                             "--set eval.max_measurements=4 --set eval.stop_at_recovery=false --set eval.plots=false "
+                             "--set planner.samples=8 --set planner.steps=4 --set eval.policies=[das,cdas] --set threads=1 "
+                             "--set planner.trajectory=" + src + "/checkpoints/8x8_sigma0.2_trajectory --set planner.return=" +
+                             src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
+                             "/checkpoints/8x8_sigma0.2_distance --set planner.das.steps=0 --set planner.cdas.steps=0";
+  const auto run = [&](const std::string& keys, const std::string& name) {
+    EXPECT_EQ(run_cli(common + keys + " --set eval.out_dir=" + (dir / name).string(), dir / "log"), 0)
+        << read_file((dir / "log").string());
+    return nlohmann::json::parse(read_file((dir / name / "results.json").string()))["policies"];
+  };
+  // A trial's path (first recovery, cost) with its decision times left out: those are wall times.
+  const auto path = [](const nlohmann::json& policy) {
+    auto t = policy["trials"][0];
+    t.erase("decision_s");
+    return t.dump();
+  };
+  const auto ancestral = run("", "ancestral");
+  const auto shared = run(" --set planner.sampler=ddim", "shared");
+  const auto own = run(" --set planner.das.sampler=ddim", "own");
+  EXPECT_EQ(path(own["das"]), path(shared["das"]));    // D-AS samples with its own DDIM
+  EXPECT_EQ(path(own["cdas"]), path(ancestral["cdas"]));  // and CD-AS keeps the shared ancestral sampler
+  EXPECT_NE(path(shared["das"]), path(ancestral["das"]));  // the samplers lead to different searches here
+  fs::remove_all(dir);
+}
 #endif
 
 TEST(Cli, CompareGivesPairedDifferencesAcrossRunsOfTheSameTrials) {
