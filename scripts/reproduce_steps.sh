@@ -4,7 +4,7 @@
 # tried at 8x8 sigma 0.2, CD-AS's ranker at 8x8 sigma 0.35 c_s = 50 and its lambda at 8x8 sigma 1/16,
 # each paired (cdas compare) against the config's 32-step or shipped planner on the same trials;
 # then the test trials (seed 0) of what the configs now ship. Since stop 33 also § c_s = 50 in every one-agent
-# setting and in J3 k4 sigma 0.35 (the stop-33 blocks below). The shipped checkpoints are used as they are.
+# setting and in J3 k4 sigma 0.35 and 0.5 (the stop-33 blocks below). The shipped checkpoints are used as they are.
 # Usage: scripts/reproduce_steps.sh [run ...]   (default: every run below; names as in the list)
 #        TRIALS=n overrides every run's trial count (a smoke run); OUT=dir (default runs/steps).
 # Times on the 2-core development machine, one thread each, two to four runs sharing it: one agent
@@ -71,6 +71,10 @@ runs=(
   "cdnu_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
   "cdgain_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.cdas.gain_discount=0.5 --set planner.lambda=0.02|cdas|cdnu_J3k4_s035_cs50"
   "cdroll_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.rollout_weight=1 --set planner.lambda=0.02|cdas|cdnu_J3k4_s035_cs50"
+  # stop 33: J3 k4 sigma 0.5 at c_s = 50 (new config): CD-AS's ranker on tuning trials
+  "cdnu_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
+  "cdgain_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.cdas.gain_discount=0.5 --set planner.lambda=0.02|cdas|cdnu_J3k4_s05_cs50"
+  "cdroll_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.rollout_weight=1 --set planner.lambda=0.02|cdas|cdnu_J3k4_s05_cs50"
   # the test trials (seed 0, 100) of the configs as they now ship
   "test_cdas_8x8_s035|8x8_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
   "test_cdas_8x8_s035_cs50|8x8_sigma0.35_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
@@ -81,6 +85,9 @@ runs=(
   "test_8x8_s0625_cs50|8x8_sigma0.0625_cs50|--set eval.policies=[cdas,eig,eig_bernoulli,cast]|cdas|eig"
   "test_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|--set eval.policies=[das,cdas,eig,eig_bernoulli,ts]|cdas|eig"
   "test_cast_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|--set eval.policies=[cast,eig]|cast|eig"
+  "test_das_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|--set eval.policies=[das,eig,eig_bernoulli,ts]|das|eig"
+  "test_cdas_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|--set eval.policies=[cdas,eig]|cdas|eig"
+  "test_cast_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|--set eval.policies=[cast,eig]|cast|eig"
 )
 wanted=("$@")
 TIMED_TAG=steps
