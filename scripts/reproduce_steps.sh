@@ -85,6 +85,7 @@ runs=(
   "test_8x8_s0625_cs50|8x8_sigma0.0625_cs50|--set eval.policies=[cdas,eig,eig_bernoulli,cast]|cdas|eig"
   "test_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|--set eval.policies=[das,cdas,eig,eig_bernoulli,ts]|cdas|eig"
   "test_cast_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|--set eval.policies=[cast,eig]|cast|eig"
+  "fresh_das_J3k4_s035_cs50|8x8_J3k4_sigma0.35_cs50|--set seed=2 --set eval.policies=[das,eig,eig_bernoulli]|das|eig"
   "test_das_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|--set eval.policies=[das,eig,eig_bernoulli,ts]|das|eig"
   "test_cdas_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|--set eval.policies=[cdas,eig]|cdas|eig"
   "test_cast_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|--set eval.policies=[cast,eig]|cast|eig"
