@@ -106,3 +106,17 @@ for r in "${runs[@]}"; do
     "$CDAS" compare "$OUT/$against:$policy" "$OUT/$name:$policy" | tail -1
   fi
 done
+# The figure of docs/results.md § c_s = 50 in every one-agent setting and in J3 k4 sigma 0.35 and 0.5 (stop 33).
+rows=()
+for r in "J3k4 σ0.35 c_s=50, D-AS, test|test_J3k4_s035_cs50:eig_bernoulli|test_J3k4_s035_cs50:das" \
+         "J3k4 σ0.35 c_s=50, D-AS, fresh|fresh_das_J3k4_s035_cs50:eig_bernoulli|fresh_das_J3k4_s035_cs50:das" \
+         "J3k4 σ0.35 c_s=50, CD-AS, test|test_J3k4_s035_cs50:eig_bernoulli|test_J3k4_s035_cs50:cdas" \
+         "J3k4 σ0.5 c_s=50, D-AS, test|test_das_J3k4_s05_cs50:eig_bernoulli|test_das_J3k4_s05_cs50:das" \
+         "J3k4 σ0.5 c_s=50, CD-AS, test|test_das_J3k4_s05_cs50:eig_bernoulli|test_cdas_J3k4_s05_cs50:cdas"; do
+  IFS='|' read -r label base other <<< "$r"
+  [ -f "$OUT/${base%%:*}/results.json" ] && [ -f "$OUT/${other%%:*}/results.json" ] && rows+=("$label|$OUT/$base|$OUT/$other")
+done
+if [ ${#rows[@]} -gt 0 ] && [ "${TRIALS:-2}" -ge 2 ]; then  # a paired SE needs two trials
+  /usr/bin/python3 scripts/plot_paired.py --percent --goal -15 --title "J3 k4, c_s = 50, against eig_bernoulli" \
+    --out "$OUT/cs50_J3k4_vs_eig_bernoulli.png" "${rows[@]}"
+fi
