@@ -215,18 +215,22 @@ TEST(Cli, ConfigKeyPrintsOneResolvedValue) {
 }
 
 #ifdef CDAS_SOURCE_DIR
+// `cdas evaluate` on configs/eval/8x8_sigma0.2.yaml with its shipped models found from the source tree.
+static std::string evaluate_8x8_sigma02(const std::string& src) {
+  const std::string ckpt = src + "/checkpoints/8x8_sigma0.2_";
+  return "evaluate -q --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set planner.trajectory=" + ckpt +
+         "trajectory --set planner.return=" + ckpt + "return --set planner.distance=" + ckpt + "distance ";
+}
+
 TEST(Cli, EachPlannerTakesItsOwnStepsWhereTheConfigGivesThem) {
   const fs::path dir = temp_dir("cli_planner_overrides");
   const std::string src = CDAS_SOURCE_DIR;
-  const std::string models = " --set planner.trajectory=" + src + "/checkpoints/8x8_sigma0.2_trajectory --set planner.return=" +
-                             src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
-                             "/checkpoints/8x8_sigma0.2_distance";
   // The shared planner.steps (65) is more than the model's 64 training steps: D-AS takes its own
   // 4 and runs, CD-AS takes the shared value (its own reset to 0, whatever the shipped config
   // gives it), and the error names the key it came from.
-  const std::string common = "evaluate -q --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.trials=1 "
+  const std::string common = evaluate_8x8_sigma02(src) + "--set eval.trials=1 "
                              "--set eval.max_measurements=1 --set eval.plots=false --set planner.samples=8 "
-                             "--set planner.steps=65 --set planner.das.steps=4 --set planner.cdas.steps=0" + models;
+                             "--set planner.steps=65 --set planner.das.steps=4 --set planner.cdas.steps=0";
   EXPECT_EQ(run_cli(common + " --set eval.policies=[das] --set eval.out_dir=" + (dir / "das").string(), dir / "log"), 0)
       << read_file((dir / "log").string());
   EXPECT_EQ(run_cli(common + " --set eval.policies=[cdas] --set eval.out_dir=" + (dir / "cdas").string(), dir / "log"), 2);
@@ -265,12 +269,10 @@ TEST(Cli, EachPlannerTakesItsOwnStepsWhereTheConfigGivesThem) {
 TEST(Cli, PlannerDasSamplerSamplesAsTheSharedKeyWouldForDasAlone) {
   const fs::path dir = temp_dir("cli_planner_sampler");
   const std::string src = CDAS_SOURCE_DIR;
-  const std::string common = "evaluate -q --config " + src + "/configs/eval/8x8_sigma0.2.yaml --set eval.trials=1 "
+  const std::string common = evaluate_8x8_sigma02(src) + "--set eval.trials=1 "
                              "--set eval.max_measurements=4 --set eval.stop_at_recovery=false --set eval.plots=false "
                              "--set planner.samples=8 --set planner.steps=4 --set eval.policies=[das,cdas] --set threads=1 "
-                             "--set planner.trajectory=" + src + "/checkpoints/8x8_sigma0.2_trajectory --set planner.return=" +
-                             src + "/checkpoints/8x8_sigma0.2_return --set planner.distance=" + src +
-                             "/checkpoints/8x8_sigma0.2_distance --set planner.das.steps=0 --set planner.cdas.steps=0";
+                             "--set planner.das.steps=0 --set planner.cdas.steps=0";
   const auto run = [&](const std::string& keys, const std::string& name) {
     EXPECT_EQ(run_cli(common + keys + " --set eval.out_dir=" + (dir / name).string(), dir / "log"), 0)
         << read_file((dir / "log").string());
