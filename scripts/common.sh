@@ -12,3 +12,13 @@ is_wanted() {
   case " $* " in *" $name "*) return 0 ;; esac
   return 1
 }
+# plot_paired_rows TITLE OUT_PNG ROW ...: draws scripts/plot_paired.py's chart (in % of the base, with the
+# issue's -15% goal) from "label|BASE_RUN:policy|OTHER_RUN:policy" rows, when there is a row and TRIALS (if
+# set) leaves two trials for a paired SE.
+plot_paired_rows() {
+  local title=$1 out=$2
+  shift 2
+  if [ $# -gt 0 ] && [ "${TRIALS:-2}" -ge 2 ]; then
+    /usr/bin/python3 scripts/plot_paired.py --percent --goal -15 --title "$title" --out "$out" "$@"
+  fi
+}

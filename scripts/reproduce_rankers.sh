@@ -96,7 +96,5 @@ for r in "8x8 σ1/16, gain, test|gain_8x8_s0625" "8x8 σ1/16, gain, fresh|gain_8
   label=${r%%|*}; name=${r#*|}
   [ -f "$OUT/$name/results.json" ] && rows+=("$label|$OUT/$name:eig_bernoulli|$OUT/$name:das")
 done
-if [ ${#rows[@]} -gt 0 ] && [ "${TRIALS:-2}" -ge 2 ]; then  # a paired SE needs two trials
-  /usr/bin/python3 scripts/plot_paired.py --percent --goal -15 \
-    --title "Shipped D-AS against eig_bernoulli (test: seed 0; fresh: seed 2)" --out "$OUT/shipped_das_vs_eig_bernoulli.png" "${rows[@]}"
-fi
+plot_paired_rows "Shipped D-AS against eig_bernoulli (test: seed 0; fresh: seed 2)" "$OUT/shipped_das_vs_eig_bernoulli.png" \
+  "${rows[@]}"

@@ -116,7 +116,4 @@ for r in "J3k4 σ0.35 c_s=50, D-AS, test|test_J3k4_s035_cs50:eig_bernoulli|test_
   IFS='|' read -r label base other <<< "$r"
   [ -f "$OUT/${base%%:*}/results.json" ] && [ -f "$OUT/${other%%:*}/results.json" ] && rows+=("$label|$OUT/$base|$OUT/$other")
 done
-if [ ${#rows[@]} -gt 0 ] && [ "${TRIALS:-2}" -ge 2 ]; then  # a paired SE needs two trials
-  /usr/bin/python3 scripts/plot_paired.py --percent --goal -15 --title "J3 k4, c_s = 50, against eig_bernoulli" \
-    --out "$OUT/cs50_J3k4_vs_eig_bernoulli.png" "${rows[@]}"
-fi
+plot_paired_rows "J3 k4, c_s = 50, against eig_bernoulli" "$OUT/cs50_J3k4_vs_eig_bernoulli.png" "${rows[@]}"
