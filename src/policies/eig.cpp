@@ -60,12 +60,18 @@ double EigPolicy::score(const AgentView& view, int action) {
   refresh(view.belief);
   double s = 0;
   for (int c : view.actions.cells(action)) s += gain_[static_cast<size_t>(c)];
+  if (travel_weight_ > 0.0) {
+    s -= travel_weight_ * view.cost.travel_s(view.actions.grid(), view.position, view.actions.action(action).cell);
+  }
   return s;
 }
 
 int EigPolicy::decide(const AgentView& view, Rng& rng) {
   refresh(view.belief);
-  return argmax_cell_sum(view.actions, gain_.data(), rng);
+  if (travel_weight_ == 0.0) return argmax_cell_sum(view.actions, gain_.data(), rng);
+  ArgmaxTies best(rng);
+  for (int a = 0; a < view.actions.size(); ++a) best.offer(a, score(view, a));
+  return best.best();
 }
 
 void register_eig_policy(PolicyRegistry& registry) {
@@ -77,6 +83,12 @@ void register_eig_policy(PolicyRegistry& registry) {
   // The observation-aware form under its own name, so one table can show both forms.
   registry.add("eig_bernoulli", "greedy expected entropy drop of the per-cell target probabilities (eig.form: bernoulli)",
                [](const PolicyContext&) { return std::make_unique<EigPolicy>(EigForm::kBernoulli); });
+  registry.add("eig_travel", "greedy expected information gain less eig.travel_weight per second of travel (eig.form)",
+               [](const PolicyContext& ctx) {
+                 const auto& eig = ctx.config_as<PolicyLayerConfig>().eig;
+                 return std::make_unique<EigPolicy>(eig.form == "bernoulli" ? EigForm::kBernoulli : EigForm::kGaussian,
+                                                    eig.travel_weight);
+               });
 }
 
 }  // namespace cdas

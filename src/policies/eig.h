@@ -2,6 +2,8 @@
 //   gaussian:  EIG(x) = sum_{i in FOV(x)} 1/2 log(1 + var_i / sigma^2)   (independent of y)
 //   bernoulli: EIG(x) = sum_{i in FOV(x)} H(p_i) - E_y[H(p_i | y)], y_i ~ N(beta_i, sigma^2)
 // Per-cell gains are cached and recomputed only for cells whose belief changed.
+// With a travel weight w > 0 (policy eig_travel) the score is EIG(x) - w * travel_s(position, x):
+// a greedy searcher that pays for the time it spends moving, as CAST and CD-AS do.
 #pragma once
 
 #include <vector>
@@ -14,7 +16,7 @@ enum class EigForm { kGaussian, kBernoulli };
 
 class EigPolicy final : public Policy {
  public:
-  explicit EigPolicy(EigForm form) : form_(form) {}
+  explicit EigPolicy(EigForm form, double travel_weight = 0.0) : form_(form), travel_weight_(travel_weight) {}
   int decide(const AgentView& view, Rng& rng) override;
   // The score the policy maximises, for tests and for labelling.
   double score(const AgentView& view, int action);
@@ -24,6 +26,7 @@ class EigPolicy final : public Policy {
  private:
   void refresh(const KalmanBelief& belief);
   EigForm form_;
+  double travel_weight_;
   std::vector<double> gain_;
   std::vector<double> cached_var_;
 };

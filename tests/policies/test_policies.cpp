@@ -38,6 +38,37 @@ TEST(Eig, GaussianPicksTheBruteForceArgmax) {
   }
 }
 
+// eig_travel maximises EIG less w per second of travel from the agent's cell; w = 0 is greedy EIG, and a
+// weight no gain can repay keeps the agent where it stands.
+TEST(Eig, TravelWeightTradesGainForTravelTime) {
+  const Grid g{8, 8};
+  const ActionTable t(g, 3);
+  CostModel cost;
+  cost.speed_mps = 2.0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const KalmanBelief b = random_belief(g.cells(), 0.2, seed, 40);
+    const int position = static_cast<int>(seed * 7 % 64);
+    const AgentView v{t, b, cost, 0, 1, position, 0.0, 0};
+    for (double w : {0.0, 0.3, 1e5}) {
+      EigPolicy p(EigForm::kGaussian, w);
+      double best = -1e300;
+      for (int a = 0; a < t.size(); ++a) {
+        double s = 0;
+        for (int c : t.cells(a)) s += 0.5 * std::log(1.0 + b.var()[c] / (0.2 * 0.2));
+        s -= w * g.distance(position, t.action(a).cell) / 2.0;
+        best = std::max(best, s);
+      }
+      Rng rng(seed);
+      const int chosen = p.decide(v, rng);
+      EXPECT_NEAR(p.score(v, chosen), best, 1e-9 * (1.0 + std::abs(best))) << "w " << w;
+      if (w > 1e4) EXPECT_EQ(t.action(chosen).cell, position);
+    }
+    Rng a(seed), b2(seed);
+    EigPolicy plain(EigForm::kGaussian), zero(EigForm::kGaussian, 0.0);
+    EXPECT_EQ(plain.decide(v, a), zero.decide(v, b2));
+  }
+}
+
 TEST(Eig, TiesAreBrokenAtRandom) {
   const ActionTable t(Grid{8, 8}, 3);
   const KalmanBelief b(64, 0.0625);
@@ -150,12 +181,13 @@ TEST(Registry, KnowsTheSearchPolicies) {
   EXPECT_TRUE(r.contains("ts"));
   EXPECT_TRUE(r.contains("random"));
   EXPECT_TRUE(r.contains("eig_bernoulli"));
+  EXPECT_TRUE(r.contains("eig_travel"));
   const Config c;
   const ActionTable t(Grid{1, 16}, 3);
   try {
     r.create("nope", PolicyContext{c, t});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("known policies: cast, eig, eig_bernoulli, eig_rollout, random, ts"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("known policies: cast, eig, eig_bernoulli, eig_rollout, eig_travel, random, ts"), std::string::npos) << e.what();
   }
 }
