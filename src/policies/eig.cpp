@@ -83,10 +83,11 @@ void register_eig_policy(PolicyRegistry& registry) {
   // The observation-aware form under its own name, so one table can show both forms.
   registry.add("eig_bernoulli", "greedy expected entropy drop of the per-cell target probabilities (eig.form: bernoulli)",
                [](const PolicyContext&) { return std::make_unique<EigPolicy>(EigForm::kBernoulli); });
-  registry.add("eig_travel", "greedy expected information gain less eig.travel_weight per second of travel (eig.form)",
+  registry.add("eig_travel", "greedy expected information gain less eig.travel_weight per second of travel (eig.travel_form, else eig.form)",
                [](const PolicyContext& ctx) {
                  const auto& eig = ctx.config_as<PolicyLayerConfig>().eig;
-                 return std::make_unique<EigPolicy>(eig.form == "bernoulli" ? EigForm::kBernoulli : EigForm::kGaussian,
+                 const std::string& form = eig.travel_form.empty() ? eig.form : eig.travel_form;
+                 return std::make_unique<EigPolicy>(form == "bernoulli" ? EigForm::kBernoulli : EigForm::kGaussian,
                                                     eig.travel_weight);
                });
 }

@@ -11,10 +11,14 @@ namespace cdas {
 struct EigConfig {
   std::string form = "gaussian";  // gaussian: sum of 1/2 log(1 + var/sigma^2); bernoulli: entropy drop of p_i
   double travel_weight = 0.1;     // eig_travel only: gain (nats) given up per second of travel to the action's cell
+  std::string travel_form;        // eig_travel only: its gain's form; empty = eig.form
   template <class V>
   void visit(V& v) {
     v.field("form", form, one_of({"gaussian", "bernoulli"}));
     v.field("travel_weight", travel_weight, real_range(0.0, 1e6));
+    v.field("travel_form", travel_form,
+            Constraint<std::string>{[](const std::string& s) { return s.empty() || s == "gaussian" || s == "bernoulli"; },
+                                    "empty (eig.form), gaussian or bernoulli"});
   }
 };
 

@@ -69,6 +69,37 @@ TEST(Eig, TravelWeightTradesGainForTravelTime) {
   }
 }
 
+// The registered eig_travel reads its weight and its gain's form from the config: eig.travel_form, where set,
+// overrides eig.form (so a table can show the Gaussian eig beside a travel-aware bernoulli gain).
+TEST(Eig, TravelPolicyTakesItsFormAndWeightFromTheConfig) {
+  PolicyRegistry r;
+  register_search_policies(r);
+  const Grid g{8, 8};
+  const ActionTable t(g, 3);
+  const CostModel cost;
+  const Config c = parse_config("grid: {rows: 8, cols: 8}\nsensing: {sigma: 0.35}\n"
+                                "eig: {form: gaussian, travel_form: bernoulli, travel_weight: 0.02}\n", "t");
+  int differs_from_gaussian = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const KalmanBelief b = random_belief(g.cells(), 0.35, seed, 30);
+    const AgentView v{t, b, cost, 0, 1, static_cast<int>(seed * 5 % 64), 0.0, 0};
+    EigPolicy expected(EigForm::kBernoulli, 0.02), gaussian(EigForm::kGaussian, 0.02);
+    auto made = r.create("eig_travel", PolicyContext{c, t});
+    Rng a(seed), b2(seed), b3(seed);
+    const int chosen = made->decide(v, a);
+    EXPECT_EQ(chosen, expected.decide(v, b2)) << "seed " << seed;
+    differs_from_gaussian += chosen != gaussian.decide(v, b3);
+  }
+  EXPECT_GT(differs_from_gaussian, 0);  // the two forms choose apart here, so the check above can fail
+  try {
+    parse_config("eig: {travel_form: bernouli}\n", "t.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("eig.travel_form"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gaussian or bernoulli"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Eig, TiesAreBrokenAtRandom) {
   const ActionTable t(Grid{8, 8}, 3);
   const KalmanBelief b(64, 0.0625);
