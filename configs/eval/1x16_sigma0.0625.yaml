@@ -7,6 +7,7 @@ targets: {k: 1}
 team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
 recovery: {rule: probability}
+eig: {travel_weight: 0.05}  # eig_travel: the largest weight whose measurements stayed within one paired SE of the greedy EIG it extends, on tuning trials (seed 1, 200: 0.02 / 0.05 / 0.1 read -0.12 / +0.12 / +0.52 ± 0.15-0.21 measurements against eig and 5.1 / 4.9 / 4.1 s, eig 17.3 s)
 cast: {depth: 2, rollouts: 5000, root: uniform}  # the paper's CAST settings
 planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   trajectory: checkpoints/1x16_sigma0.0625_trajectory
@@ -20,7 +21,7 @@ planner:  # D-AS / CD-AS: shipped checkpoints of this setting
 eval:
   trials: 200  # test trials (seed 0); choices were made on seed 1
   max_measurements: 12  # good policies recover by T = 6-7; keeps `make demo` short
-  policies: [das, cdas, eig, eig_bernoulli, ts, cast, random]
+  policies: [das, cdas, eig, eig_bernoulli, eig_travel, ts, cast, random]
   reference: eig
   stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/1x16_sigma0.0625

@@ -7,6 +7,7 @@ targets: {k: 4}
 team: {agents: 3, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
 recovery: {rule: probability}
+eig: {travel_weight: 0.3}  # eig_travel: the largest weight whose measurements stayed within one paired SE of the greedy EIG it extends, on tuning trials (seed 1, 100: 0.1 / 0.2 / 0.3 / 0.5 read +0.45 / +0.29 / +0.37 / +1.80 ± 0.42-0.55 team measurements against eig and 11.1 / 9.5 / 8.1 / 4.5 s, eig 20.4 s)
 cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
 rollout: {draws: targets, samples: 256, horizon: 40, candidates: 16}  # the rollout ranker of D-AS (and eig_rollout): the sigma >= 0.35 configs' choice, the settings stop 29 ran here
 planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs/train/8x8_J3k4_sigma0.0625_*.yaml)
@@ -28,7 +29,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
-  policies: [das, cdas, eig, eig_bernoulli, ts, cast, random]
+  policies: [das, cdas, eig, eig_bernoulli, eig_travel, ts, cast, random]
   reference: eig
   stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/8x8_J3k4_sigma0.0625

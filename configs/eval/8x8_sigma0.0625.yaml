@@ -7,6 +7,7 @@ targets: {k: 1}
 team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
 recovery: {rule: probability}
+eig: {travel_weight: 0.3}  # eig_travel: the largest weight whose measurements stayed within one paired SE of the greedy EIG it extends, on tuning trials (seed 1, 100: 0.1 / 0.2 / 0.3 / 0.5 / 1 read -0.24 / -0.08 / +0.20 / +0.43 / +2.66 measurements against eig and 3.7 / 3.1 / 2.6 / 2.3 / 1.9 s, eig 8.1 s)
 cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
 planner:  # D-AS / CD-AS: shipped checkpoints of this setting
   trajectory: checkpoints/8x8_sigma0.0625_trajectory
@@ -34,7 +35,7 @@ eval:
   max_measurements: 40
   # The learned baselines' sigma = 1/16 models had 5000 episodes and smaller budgets than rho (the
   # sigma = 0.2 ones were retrained to match): add them with --set eval.policies=[..., iql, diffusion_policy, diffuser].
-  policies: [das, cdas, eig, eig_bernoulli, ts, cast, random]
+  policies: [das, cdas, eig, eig_bernoulli, eig_travel, ts, cast, random]
   reference: eig
   stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/8x8_sigma0.0625

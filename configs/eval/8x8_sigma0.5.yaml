@@ -7,6 +7,7 @@ targets: {k: 1}
 team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
 cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
 recovery: {rule: probability}
+eig: {travel_form: bernoulli, travel_weight: 0.02}  # eig_travel: the largest weight whose measurements stayed within one paired SE of the greedy EIG it extends, on tuning trials (seed 1, 100: 0.005 / 0.01 / 0.02 / 0.05 read +0.59 / +0.65 / +0.49 / +2.78 ± 0.78-1.13 measurements against eig_bernoulli and 13.8 / 12.2 / 9.7 / 5.8 s, eig_bernoulli 20.0 s)
 cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
 rollout: {draws: targets, samples: 256, horizon: 40, candidates: 16}  # eig_rollout: chosen on tuning trials (seed 1) of 8x8 sigma 0.35 (docs/results.md)
 planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs/train/8x8_sigma0.5_*.yaml)
@@ -23,7 +24,7 @@ planner:  # D-AS / CD-AS: models trained on this setting's own episodes (configs
 eval:
   trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
-  policies: [das, cdas, eig, eig_bernoulli, eig_rollout, ts, cast, random]
+  policies: [das, cdas, eig, eig_bernoulli, eig_travel, eig_rollout, ts, cast, random]
   reference: eig
   stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/8x8_sigma0.5
