@@ -4,7 +4,8 @@
 # tried at 8x8 sigma 0.2, CD-AS's ranker at 8x8 sigma 0.35 c_s = 50 and its lambda at 8x8 sigma 1/16,
 # each paired (cdas compare) against the config's 32-step or shipped planner on the same trials;
 # then the test trials (seed 0) of what the configs now ship. Since stop 33 also § c_s = 50 in every one-agent
-# setting and in J3 k4 sigma 0.35 and 0.5 (the stop-33 blocks below). The shipped checkpoints are used as they are.
+# setting and in J3 k4 sigma 0.35 and 0.5 (the stop-33 blocks below), and since stop 34 § A greedy that pays for travel,
+# and CD-AS trained on it (the stop-34 blocks). The shipped checkpoints are used as they are.
 # Usage: scripts/reproduce_steps.sh [run ...]   (default: every run below; names as in the list)
 #        TRIALS=n overrides every run's trial count (a smoke run); OUT=dir (default runs/steps).
 # Times on the 2-core development machine, one thread each, two to four runs sharing it: one agent
@@ -15,7 +16,7 @@ cd "$(dirname "$0")/.."
 CDAS=${CDAS:-build/bin/cdas}
 OUT=${OUT:-runs/steps}
 TUNE='--set seed=1'
-# name | config | extra keys | the planner it times | the run it is paired against ("-": none; "eig": its own run's EIG)
+# name | config | extra keys | the planner it times | the run it is paired against ("-": none; "eig", "eig_bernoulli": that policy of its own run)
 runs=(
   "cd32_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=32|cdas|-"
   "cd8_8x8_s035|8x8_sigma0.35|$TUNE --set eval.trials=100 --set eval.policies=[cdas] --set planner.cdas.steps=8|cdas|cd32_8x8_s035"
@@ -75,6 +76,47 @@ runs=(
   "cdnu_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
   "cdgain_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.gain_weight=1 --set planner.cdas.gain_discount=0.5 --set planner.lambda=0.02|cdas|cdnu_J3k4_s05_cs50"
   "cdroll_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|$TUNE --set eval.trials=40 --set eval.policies=[cdas] --set planner.cdas.return_weight=0 --set planner.cdas.rollout_weight=1 --set planner.lambda=0.02|cdas|cdnu_J3k4_s05_cs50"
+  # stop 34: D-AS's steps again where it misses "not worse than EIG": 8x8 sigma 1/16 (its 8 steps were chosen with nu, before
+  # the gain ranker) and the lossy team, each on 300 tuning trials (the first 150 of the lossy pair are d8/d32_lossy_150's)
+  "d8_8x8_s0625_300|8x8_sigma0.0625|$TUNE --set eval.trials=300 --set eval.policies=[das,eig,eig_bernoulli]|das|eig"
+  "d32_8x8_s0625_300|8x8_sigma0.0625|$TUNE --set eval.trials=300 --set eval.policies=[das] --set planner.das.steps=32|das|d8_8x8_s0625_300"
+  "d8_lossy_300|8x8_J3k4_sigma0.0625_lossy|$TUNE --set eval.trials=300 --set eval.policies=[das,eig,eig_bernoulli]|das|eig"
+  "d32_lossy_300|8x8_J3k4_sigma0.0625_lossy|$TUNE --set eval.trials=300 --set eval.policies=[das] --set planner.das.steps=0|das|d8_lossy_300"
+  # stop 34: eig_travel's weight on tuning trials, in the five c_s = 0 settings where CAST cost less than CD-AS (the
+  # configs ship the largest weight whose measurements stay within one paired SE of the greedy EIG it extends)
+  "et0.1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.1|eig_travel|eig"
+  "et0.2_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.2|eig_travel|eig"
+  "et0.3_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.3|eig_travel|eig"
+  "et0.5_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.5|eig_travel|eig"
+  "et1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=1|eig_travel|eig"
+  "et0.02_1x16_s0625|1x16_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.02|eig_travel|eig"
+  "et0.05_1x16_s0625|1x16_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.05|eig_travel|eig"
+  "et0.1_1x16_s0625|1x16_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.1|eig_travel|eig"
+  "et0.1_J3k4_s0625|8x8_J3k4_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.1|eig_travel|eig"
+  "et0.2_J3k4_s0625|8x8_J3k4_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.2|eig_travel|eig"
+  "et0.3_J3k4_s0625|8x8_J3k4_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.3|eig_travel|eig"
+  "et0.5_J3k4_s0625|8x8_J3k4_sigma0.0625|$TUNE --set eval.policies=[eig,eig_travel] --set eig.travel_weight=0.5|eig_travel|eig"
+  "et0.005_8x8_s05|8x8_sigma0.5|$TUNE --set eval.policies=[eig_bernoulli,eig_travel] --set eig.travel_weight=0.005|eig_travel|eig_bernoulli"
+  "et0.01_8x8_s05|8x8_sigma0.5|$TUNE --set eval.policies=[eig_bernoulli,eig_travel] --set eig.travel_weight=0.01|eig_travel|eig_bernoulli"
+  "et0.02_8x8_s05|8x8_sigma0.5|$TUNE --set eval.policies=[eig_bernoulli,eig_travel] --set eig.travel_weight=0.02|eig_travel|eig_bernoulli"
+  "et0.05_8x8_s05|8x8_sigma0.5|$TUNE --set eval.policies=[eig_bernoulli,eig_travel] --set eig.travel_weight=0.05|eig_travel|eig_bernoulli"
+  "et0.005_J3k4_s05|8x8_J3k4_sigma0.5|$TUNE --set eval.policies=[eig_bernoulli,eig_travel] --set eig.travel_weight=0.005|eig_travel|eig_bernoulli"
+  "et0.01_J3k4_s05|8x8_J3k4_sigma0.5|$TUNE --set eval.policies=[eig_bernoulli,eig_travel] --set eig.travel_weight=0.01|eig_travel|eig_bernoulli"
+  "et0.02_J3k4_s05|8x8_J3k4_sigma0.5|$TUNE --set eval.policies=[eig_bernoulli,eig_travel] --set eig.travel_weight=0.02|eig_travel|eig_bernoulli"
+  # stop 34: CD-AS with the models trained on eig_travel episodes (8x8_sigma0.0625_travel, 1x16_sigma0.0625_travel;
+  # scripts/train_checkpoints.sh _travel_ retrains them): lambda on tuning trials, against the shipped CD-AS on the same trials
+  "cd_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[cdas,cast]|cdas|-"
+  "cdtr0.1_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas,eig] --set planner.lambda=0.1|cdas|cd_8x8_s0625"
+  "cdtr0.3_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.3|cdas|cd_8x8_s0625"
+  "cdtr1_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cd_8x8_s0625"
+  "cdtr3_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cd_8x8_s0625"
+  "cdtr10_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=10|cdas|cd_8x8_s0625"
+  "cdl1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cd_8x8_s0625"
+  "cdl3_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cd_8x8_s0625"
+  "cd_1x16_s0625|1x16_sigma0.0625|$TUNE --set eval.policies=[cdas,cast]|cdas|-"
+  "cdtr0.1_1x16_s0625|1x16_sigma0.0625_travel|$TUNE --set eval.policies=[cdas,eig] --set planner.lambda=0.1|cdas|cd_1x16_s0625"
+  "cdtr1_1x16_s0625|1x16_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cd_1x16_s0625"
+  "cdtr3_1x16_s0625|1x16_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cd_1x16_s0625"
   # the test trials (seed 0, 100) of the configs as they now ship
   "test_cdas_8x8_s035|8x8_sigma0.35|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
   "test_cdas_8x8_s035_cs50|8x8_sigma0.35_cs50|--set eval.policies=[cdas,eig,eig_bernoulli]|cdas|eig"
@@ -89,6 +131,16 @@ runs=(
   "test_das_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|--set eval.policies=[das,eig,eig_bernoulli,ts]|das|eig"
   "test_cdas_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|--set eval.policies=[cdas,eig]|cdas|eig"
   "test_cast_J3k4_s05_cs50|8x8_J3k4_sigma0.5_cs50|--set eval.policies=[cast,eig]|cast|eig"
+  # stop 34: eig_travel on the test trials of its five settings, and the travel-trained CD-AS beside CAST
+  "test_et_8x8_s0625|8x8_sigma0.0625|--set eval.policies=[eig,eig_bernoulli,eig_travel]|eig_travel|eig"
+  "test_et_1x16_s0625|1x16_sigma0.0625|--set eval.policies=[eig,eig_bernoulli,eig_travel]|eig_travel|eig"
+  "test_et_J3k4_s0625|8x8_J3k4_sigma0.0625|--set eval.policies=[eig,eig_bernoulli,eig_travel]|eig_travel|eig"
+  "test_et_8x8_s05|8x8_sigma0.5|--set eval.policies=[eig,eig_bernoulli,eig_travel]|eig_travel|eig"
+  "test_et_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[eig,eig_bernoulli,eig_travel]|eig_travel|eig"
+  "test_cd_8x8_s0625|8x8_sigma0.0625|--set eval.policies=[cdas]|cdas|-"
+  "test_travel_8x8_s0625|8x8_sigma0.0625_travel||cdas|test_cd_8x8_s0625"
+  "test_cd_1x16_s0625|1x16_sigma0.0625|--set eval.policies=[cdas]|cdas|-"
+  "test_travel_1x16_s0625|1x16_sigma0.0625_travel||cdas|test_cd_1x16_s0625"
 )
 wanted=("$@")
 TIMED_TAG=steps
@@ -100,8 +152,8 @@ for r in "${runs[@]}"; do
   # shellcheck disable=SC2086  # the keys are words on purpose
   timed "$name" "$CDAS" evaluate -q --config "configs/eval/$cfg.yaml" $keys ${TRIALS:+--set eval.trials=$TRIALS} \
     --set threads=1 --set eval.plots=false --set eval.out_dir="$OUT/$name"
-  if [ "$against" = "eig" ]; then
-    "$CDAS" compare "$OUT/$name:eig" "$OUT/$name:$policy" | tail -1
+  if [ "$against" = "eig" ] || [ "$against" = "eig_bernoulli" ]; then
+    "$CDAS" compare "$OUT/$name:$against" "$OUT/$name:$policy" | tail -1
   elif [ "$against" != "-" ] && [ -f "$OUT/$against/results.json" ]; then
     "$CDAS" compare "$OUT/$against:$policy" "$OUT/$name:$policy" | tail -1
   fi
