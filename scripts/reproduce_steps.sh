@@ -106,11 +106,16 @@ runs=(
   # stop 34: CD-AS with the models trained on eig_travel episodes (8x8_sigma0.0625_travel, 1x16_sigma0.0625_travel;
   # scripts/train_checkpoints.sh _travel_ retrains them): lambda on tuning trials, against the shipped CD-AS on the same trials
   "cd_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[cdas,cast]|cdas|-"
-  "cdtr0.1_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas,eig] --set planner.lambda=0.1|cdas|cd_8x8_s0625"
-  "cdtr0.3_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.3|cdas|cd_8x8_s0625"
-  "cdtr1_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cd_8x8_s0625"
-  "cdtr3_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cd_8x8_s0625"
-  "cdtr10_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=10|cdas|cd_8x8_s0625"
+  "cdtr0.1_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas,eig] --set planner.lambda=0.1 --set planner.samples=100|cdas|cd_8x8_s0625"
+  "cdtr0.3_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.3 --set planner.samples=100|cdas|cd_8x8_s0625"
+  "cdtr1_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=1 --set planner.samples=100|cdas|cd_8x8_s0625"
+  "cdtr3_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=3 --set planner.samples=100|cdas|cd_8x8_s0625"
+  "cdtr10_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.lambda=10 --set planner.samples=100|cdas|cd_8x8_s0625"
+  # then N at lambda 1 (the config as shipped: N 200), and the two that read level on fresh trials
+  "cdtrN200_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas]|cdas|cdtr1_8x8_s0625"
+  "cdtrN400_8x8_s0625|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas] --set planner.samples=400|cdas|cdtrN200_8x8_s0625"
+  "cdtrN200_8x8_s0625_seed2|8x8_sigma0.0625_travel|--set seed=2 --set eval.policies=[cdas,cast]|cdas|-"
+  "cdtrN400_8x8_s0625_seed2|8x8_sigma0.0625_travel|--set seed=2 --set eval.policies=[cdas] --set planner.samples=400|cdas|cdtrN200_8x8_s0625_seed2"
   "cdl1_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cd_8x8_s0625"
   "cdl3_8x8_s0625|8x8_sigma0.0625|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cd_8x8_s0625"
   "cd_1x16_s0625|1x16_sigma0.0625|$TUNE --set eval.policies=[cdas,cast]|cdas|-"
@@ -139,6 +144,7 @@ runs=(
   "test_et_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[eig,eig_bernoulli,eig_travel]|eig_travel|eig"
   "test_cd_8x8_s0625|8x8_sigma0.0625|--set eval.policies=[cdas]|cdas|-"
   "test_travel_8x8_s0625|8x8_sigma0.0625_travel||cdas|test_cd_8x8_s0625"
+  "test_travelN100_8x8_s0625|8x8_sigma0.0625_travel|--set eval.policies=[cdas,das] --set planner.samples=100|cdas|test_cd_8x8_s0625"
   "test_cd_1x16_s0625|1x16_sigma0.0625|--set eval.policies=[cdas]|cdas|-"
   "test_travel_1x16_s0625|1x16_sigma0.0625_travel||cdas|test_cd_1x16_s0625"
 )
