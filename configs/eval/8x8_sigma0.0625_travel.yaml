@@ -15,7 +15,7 @@ planner:  # D-AS / CD-AS: models trained on eig_travel episodes (configs/train/8
   trajectory: checkpoints/8x8_sigma0.0625_travel_trajectory
   return: checkpoints/8x8_sigma0.0625_travel_return
   distance: checkpoints/8x8_sigma0.0625_travel_distance
-  samples: 200  # cdas: chosen on tuning trials (seed 1, 100; lambda 1): N 100 / 200 / 400 gave 3.4 / 3.0 / 2.8 s; 200 and 400 read level there (-0.2 ± 0.2) and on fresh seed-2 trials (3.4 / 3.2 s, -0.2 ± 0.2), so the cheaper one ships (301 / 502 ms a decision, cdas bench on a loaded machine)
+  samples: 200  # cdas: chosen on tuning trials (seed 1, 100; lambda 1): N 100 / 200 / 400 gave 3.4 / 3.0 / 2.8 s; 200 and 400 read level there (-0.2 ± 0.2) and on fresh seed-2 trials (3.4 / 3.2 s, -0.2 ± 0.2), so the cheaper one ships (186 / 445 ms a decision, cdas bench, idle machine)
   steps: 8  # chosen on tuning trials (seed 1; D-AS 50, CD-AS 100): 8 steps within one paired SE of 32 (docs/bigger_areas.md)
   alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials, 8 steps): alpha 3 / 10 gave 3.56 / 3.72 censored measurements (EIG 3.26)
   lambda: 1.0  # cdas only: return traded per metre of travel; chosen on tuning trials (seed 1, 100): lambda 0.1 / 0.3 / 1 / 3 / 10 gave 4.7 / 3.6 / 3.4 / 3.5 / 3.7 s (CAST 3.0, eig_travel 2.6)
