@@ -58,6 +58,10 @@ void EigPolicy::refresh(const KalmanBelief& belief) {
 
 double EigPolicy::score(const AgentView& view, int action) {
   refresh(view.belief);
+  return score_refreshed(view, action);
+}
+
+double EigPolicy::score_refreshed(const AgentView& view, int action) const {
   double s = 0;
   for (int c : view.actions.cells(action)) s += gain_[static_cast<size_t>(c)];
   if (travel_weight_ > 0.0) {
@@ -70,7 +74,7 @@ int EigPolicy::decide(const AgentView& view, Rng& rng) {
   refresh(view.belief);
   if (travel_weight_ == 0.0) return argmax_cell_sum(view.actions, gain_.data(), rng);
   ArgmaxTies best(rng);
-  for (int a = 0; a < view.actions.size(); ++a) best.offer(a, score(view, a));
+  for (int a = 0; a < view.actions.size(); ++a) best.offer(a, score_refreshed(view, a));
   return best.best();
 }
 

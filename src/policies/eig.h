@@ -25,6 +25,7 @@ class EigPolicy final : public Policy {
 
  private:
   void refresh(const KalmanBelief& belief);
+  double score_refreshed(const AgentView& view, int action) const;  // score() after refresh()
   EigForm form_;
   double travel_weight_;
   std::vector<double> gain_;

@@ -61,7 +61,9 @@ TEST(Eig, TravelWeightTradesGainForTravelTime) {
       Rng rng(seed);
       const int chosen = p.decide(v, rng);
       EXPECT_NEAR(p.score(v, chosen), best, 1e-9 * (1.0 + std::abs(best))) << "w " << w;
-      if (w > 1e4) EXPECT_EQ(t.action(chosen).cell, position);
+      if (w > 1e4) {
+        EXPECT_EQ(t.action(chosen).cell, position);
+      }
     }
     Rng a(seed), b2(seed);
     EigPolicy plain(EigForm::kGaussian), zero(EigForm::kGaussian, 0.0);
