@@ -307,6 +307,15 @@ Constraint<std::string> one_of(std::vector<std::string> choices) {
           words};
 }
 
+Constraint<std::string> one_of_or_empty(std::vector<std::string> choices, const std::string& empty_means) {
+  std::string words = "empty (" + empty_means + ")";
+  for (size_t i = 0; i < choices.size(); ++i) words += (i + 1 == choices.size() ? " or " : ", ") + choices[i];
+  return {[choices = std::move(choices)](const std::string& s) {
+            return s.empty() || std::find(choices.begin(), choices.end(), s) != choices.end();
+          },
+          words};
+}
+
 Constraint<bool> any_bool() {
   return {[](const bool&) { return true; }, "true or false"};
 }

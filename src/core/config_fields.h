@@ -39,6 +39,8 @@ Constraint<int> int_range(int lo, int hi);
 Constraint<std::int64_t> int64_range(std::int64_t lo, std::int64_t hi);
 Constraint<double> real_range(double lo, double hi, bool lo_open = false);
 Constraint<std::string> one_of(std::vector<std::string> choices);
+// One of `choices`, or empty to take another key's value (the words name it: "empty (planner.sampler), a or b").
+Constraint<std::string> one_of_or_empty(std::vector<std::string> choices, const std::string& empty_means);
 Constraint<bool> any_bool();
 Constraint<std::vector<std::string>> nonempty_list();
 Constraint<std::string> nonempty_string(const std::string& what);

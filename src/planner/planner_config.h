@@ -25,9 +25,7 @@ struct PlannerPolicyOverrides {
   template <class V>
   void visit(V& v) {
     v.field("steps", steps, int_range(0, 10000));
-    v.field("sampler", sampler,
-            Constraint<std::string>{[](const std::string& s) { return s.empty() || s == "ancestral" || s == "ddim"; },
-                                    "empty (planner.sampler), ancestral or ddim"});
+    v.field("sampler", sampler, one_of_or_empty({"ancestral", "ddim"}, "planner.sampler"));
     v.field("eta", eta, or_shared("planner.eta", 1.0, "1"));
     v.field("alpha", alpha, or_shared("planner.alpha", 1e9, "1e9"));
     v.field("return_weight", return_weight, or_shared("planner.return_weight", 1e9, "1e9"));

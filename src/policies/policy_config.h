@@ -16,9 +16,7 @@ struct EigConfig {
   void visit(V& v) {
     v.field("form", form, one_of({"gaussian", "bernoulli"}));
     v.field("travel_weight", travel_weight, real_range(0.0, 1e6));
-    v.field("travel_form", travel_form,
-            Constraint<std::string>{[](const std::string& s) { return s.empty() || s == "gaussian" || s == "bernoulli"; },
-                                    "empty (eig.form), gaussian or bernoulli"});
+    v.field("travel_form", travel_form, one_of_or_empty({"gaussian", "bernoulli"}, "eig.form"));
   }
 };
 
