@@ -19,7 +19,8 @@ UNet2dOptions unet_options(const ModelSpec& s) {
       .state_dim(s.unet.state_dim)
       .groups(s.unet.groups)
       .sigma(s.sigma)
-      .frame_channels(s.frame_channels);
+      .frame_channels(s.frame_channels)
+      .position(s.state == "belief_position");
 }
 GatOptions gat_options(const ModelSpec& s) {
   return GatOptions(s.horizon, s.rows, s.cols)
@@ -79,7 +80,25 @@ PlanModel make_model(const ModelSpec& spec) {
   } else {
     throw std::invalid_argument("no model for family '" + spec.family + "' with arch '" + spec.arch + "'");
   }
+  // A planner hands all its models one state; each reads the channels its spec names, so a
+  // belief model skips the agent's cell that a belief_position model needs.
+  const int64_t channels = spec.state_channels();
+  m.forward = [inner = std::move(m.forward), channels, state = spec.state, family = spec.family](
+                  const torch::Tensor& s, const torch::Tensor& x, const torch::Tensor& t) {
+    if (s.dim() != 4 || s.size(1) == channels) return inner(s, x, t);
+    if (s.size(1) < channels)
+      throw std::invalid_argument("a " + family + " model with state '" + state + "' reads " + std::to_string(channels) +
+                                  " state channels, got " + std::to_string(s.size(1)));
+    return inner(s.narrow(1, 0, channels), x, t);
+  };
   return m;
+}
+
+torch::Tensor append_position(const torch::Tensor& belief, const torch::Tensor& position) {
+  const int64_t B = belief.size(0), R = belief.size(2), C = belief.size(3);
+  auto cell = torch::zeros({B, R * C}, belief.options());
+  cell.scatter_(1, position.to(torch::kInt64).reshape({B, 1}).to(belief.device()), 1.0);
+  return torch::cat({belief, cell.reshape({B, 1, R, C})}, 1);
 }
 
 }  // namespace cdas

@@ -11,7 +11,7 @@
 namespace cdas {
 
 // A built network: its module (for parameters, buffers and serialisation) and a forward over
-// (state [B,2,R,C], plan [B,H,R,C], step [B]) -> [B,H,R,C] (trajectory) or [B] (return, distance);
+// (state [B,2,R,C] or [B,3,R,C], plan [B,H,R,C], step [B]) -> [B,H,R,C] (trajectory) or [B] (return, distance);
 // iql: actor logits [B, A] from the state alone (plan and step are ignored).
 struct PlanModel {
   ModelSpec spec;
@@ -21,6 +21,12 @@ struct PlanModel {
   torch::Tensor target_mean, target_std;
 };
 
+// forward takes a state of at least spec.state_channels() channels and reads the first that many;
+// fewer throw std::invalid_argument naming the spec's state.
 PlanModel make_model(const ModelSpec& spec);
+
+// belief [B,2,R,C] and the agent's cell (row-major index) [B] -> [B,3,R,C], the third channel
+// one-hot at the cell: the state of a belief_position model.
+torch::Tensor append_position(const torch::Tensor& belief, const torch::Tensor& position);
 
 }  // namespace cdas

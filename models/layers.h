@@ -68,7 +68,7 @@ class ResidualBlockImpl : public torch::nn::Cloneable<ResidualBlockImpl> {
 TORCH_MODULE(ResidualBlock);
 
 // The belief as network input: state [B, 2, R, C] -> [B, 2 R C] = [mean; var / sigma^2] (mean in
-// [0, 1], variance in (0, 1]).
+// [0, 1], variance in (0, 1]). Channels past the second (the agent's cell) are passed as they are.
 torch::Tensor scaled_belief(const torch::Tensor& state, double sigma);
 
 // Mish, x * tanh(softplus(x)), as x * n / (n + 2) with n = e^x (e^x + 2): one vectorised exp

@@ -43,11 +43,15 @@ struct GatConfig {
 
 struct ModelConfig {
   std::string return_arch = "gat";  // return model nu: gat | unet
+  // What the trajectory model sees: belief (mean, var; the paper's) or belief_position (plus the
+  // acting agent's cell, so a plan can learn to start near it). Other families read the belief.
+  std::string state = "belief";
   UNetConfig unet;
   GatConfig gat;
   template <class V>
   void visit(V& v) {
     v.field("return_arch", return_arch, one_of({"gat", "unet"}));
+    v.field("state", state, one_of({"belief", "belief_position"}));
     v.section("unet", unet);
     v.section("gat", gat);
   }

@@ -25,6 +25,7 @@ std::string ModelSpec::to_json() const {
   j["prediction"] = prediction;
   j["actions"] = actions;
   j["frame_channels"] = frame_channels;
+  if (state != "belief") j["state"] = state;  // written only when not the belief alone: older specs read as before
   j["mlp"] = mlp;
   j["unet"] = {{"width", unet.width}, {"multipliers", unet.multipliers}, {"time_dim", unet.time_dim},
                {"state_dim", unet.state_dim}, {"groups", unet.groups}};
@@ -68,6 +69,7 @@ ModelSpec ModelSpec::from_json(const std::string& text) {
   s.prediction = j.value("prediction", std::string("x0"));
   s.actions = j.contains("actions") ? spec_int(j.at("actions"), "actions") : 0;
   s.frame_channels = j.contains("frame_channels") ? spec_int(j.at("frame_channels"), "frame_channels") : 1;
+  s.state = j.value("state", std::string("belief"));
   s.mlp = j.contains("mlp") ? spec_ints(j.at("mlp"), "mlp") : std::vector<int>{};
   const auto& u = j.at("unet");
   s.unet.width = spec_int(u.at("width"), "unet.width");
@@ -102,6 +104,10 @@ void ModelSpec::check() const {
   one_of("arch", arch, {"unet", "gat", "mlp"});
   one_of("prediction", prediction, {"x0", "epsilon"});
   one_of("schedule", schedule, {"cosine", "linear"});
+  one_of("state", state, {"belief", "belief_position"});
+  if (state == "belief_position" && !(family == "trajectory" && arch == "unet"))
+    throw std::invalid_argument("spec key 'state': belief_position is for trajectory U-Nets, this is a " + family + " " +
+                                arch);
   in("horizon", horizon, 1, 256);
   in("rows", rows, 1, 1024);
   in("cols", cols, 1, 1024);
@@ -134,10 +140,10 @@ double ModelSpec::min_parameters() const {
   double p = 0;
   if (arch == "unet") {
     const double kk = rows == 1 ? 3 : 9;  // 1x3 kernels on one row, 3x3 otherwise
-    p += 2 * n * 2 * unet.state_dim;      // the state encoder's first layer
+    p += state_channels() * n * 2 * unet.state_dim;  // the state encoder's first layer
     std::vector<double> ch;
     for (int m : unet.multipliers) ch.push_back(static_cast<double>(unet.width) * m);
-    double in = static_cast<double>(horizon) * frame_channels;
+    double in = static_cast<double>(horizon) * frame_channels + (state_channels() - 2);
     // Two residual blocks of two convolutions per level: down (in -> c, c -> c), middle (c -> c
     // twice) and up (2c -> c, c -> c).
     for (double c : ch) p += (in * c + 3 * c * c) * kk, in = c;

@@ -21,6 +21,9 @@ struct ModelSpec {
   std::string prediction = "x0";  // trajectory: x0 | epsilon
   int actions = 0;                // iql: size of the action table
   int frame_channels = 1;         // channels per plan frame: 3 for the diffuser families
+  // What the network sees of the world: belief (mean, var) or belief_position (plus the acting
+  // agent's cell, one-hot: trajectory U-Nets only). Older checkpoints have no such key: belief.
+  std::string state = "belief";
   std::vector<int> mlp;           // iql: hidden widths
   UNetConfig unet;
   GatConfig gat;
@@ -43,6 +46,8 @@ struct ModelSpec {
   double floats_per_plan(bool with_gradient) const;
   // The cells each graph-attention node attends to: n when dense, at most 2r^2 + 2r + 1 when local.
   double attended_cells() const;
+  // Channels of the state the network reads: 2 (belief) or 3 (belief_position).
+  int state_channels() const { return state == "belief_position" ? 3 : 2; }
   bool operator==(const ModelSpec& o) const { return to_json() == o.to_json(); }
 };
 

@@ -45,10 +45,12 @@ void check_unet_grid(const UNet2dOptions& o) {
   if (o.horizon() < 1) throw std::invalid_argument("U-Net horizon must be at least 1");
 }
 
-StateEncoderImpl::StateEncoderImpl(int64_t c, int64_t d, double s) : cells(c), dim(d), sigma(s) { reset(); }
+StateEncoderImpl::StateEncoderImpl(int64_t c, int64_t d, double s, int64_t k) : cells(c), dim(d), channels(k), sigma(s) {
+  reset();
+}
 
 void StateEncoderImpl::reset() {
-  fc1 = register_module("fc1", torch::nn::Linear(2 * cells, 2 * dim));
+  fc1 = register_module("fc1", torch::nn::Linear(channels * cells, 2 * dim));
   fc2 = register_module("fc2", torch::nn::Linear(2 * dim, dim));
 }
 
@@ -63,8 +65,8 @@ void UNet2dImpl::reset() {
   const bool row = one_row(options);
   const int64_t cond = options.time_dim() + options.state_dim();
   time = register_module("time", TimeEmbedding(TimeEmbeddingOptions(options.time_dim())));
-  state_encoder = register_module("state_encoder",
-                                  StateEncoder(options.rows() * options.cols(), options.state_dim(), options.sigma()));
+  state_encoder = register_module("state_encoder", StateEncoder(options.rows() * options.cols(), options.state_dim(),
+                                                                options.sigma(), options.position() ? 3 : 2));
   down_blocks = register_module("down_blocks", torch::nn::ModuleList());
   down_samples = register_module("down_samples", torch::nn::ModuleList());
   mid = register_module("mid", torch::nn::ModuleList());
@@ -76,7 +78,7 @@ void UNet2dImpl::reset() {
   auto block = [&](int64_t in, int64_t out) {
     return ResidualBlock(ResidualBlockOptions(in, out, cond).groups(options.groups()).one_row(row));
   };
-  int64_t in = options.horizon() * options.frame_channels();
+  int64_t in = options.horizon() * options.frame_channels() + (options.position() ? 1 : 0);
   for (int64_t i = 0; i < L; ++i) {
     down_blocks->push_back(block(in, ch[size_t(i)]));
     down_blocks->push_back(block(ch[size_t(i)], ch[size_t(i)]));
@@ -101,7 +103,7 @@ torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tenso
   const auto cond = film_condition(time, state_encoder, state, t);
   const auto L = static_cast<int64_t>(options.multipliers().size());
   std::vector<torch::Tensor> skips;
-  auto h = x;
+  auto h = options.position() ? torch::cat({x, state.narrow(1, 2, 1).expand({x.size(0), 1, x.size(2), x.size(3)})}, 1) : x;
   for (int64_t i = 0; i < L; ++i) {
     h = down_blocks[size_t(2 * i)]->as<ResidualBlock>()->forward(h, cond);
     h = down_blocks[size_t(2 * i + 1)]->as<ResidualBlock>()->forward(h, cond);

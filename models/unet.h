@@ -26,18 +26,22 @@ struct UNet2dOptions {
   TORCH_ARG(double, sigma) = 0.0625;  // the belief's variance is fed as var / sigma^2
   // Channels per plan frame: 1 (action masks) or 3 (Diffuser's joint mean, variance, action).
   TORCH_ARG(int64_t, frame_channels) = 1;
+  // The state has a third channel, the acting agent's cell (one-hot): the belief encoder reads it,
+  // and it is stacked onto the plan frames the first block sees, so a plan can start near it.
+  TORCH_ARG(bool, position) = false;
 };
 
 // Throws std::invalid_argument when the grid cannot be halved (levels - 1) times.
 void check_unet_grid(const UNet2dOptions& o);
 
-// Encodes the belief s = [mean; var] (2 x rows x cols) into a vector.
+// Encodes the belief s = [mean; var] (2 x rows x cols), with the agent's cell as a third channel
+// when channels = 3, into a vector.
 class StateEncoderImpl : public torch::nn::Cloneable<StateEncoderImpl> {
  public:
-  StateEncoderImpl(int64_t cells, int64_t dim, double sigma);
+  StateEncoderImpl(int64_t cells, int64_t dim, double sigma, int64_t channels = 2);
   void reset() override;
   torch::Tensor forward(const torch::Tensor& state);
-  int64_t cells, dim;
+  int64_t cells, dim, channels;
   double sigma;
   torch::nn::Linear fc1{nullptr}, fc2{nullptr};
 };
@@ -47,8 +51,8 @@ class UNet2dImpl : public torch::nn::Cloneable<UNet2dImpl> {
  public:
   explicit UNet2dImpl(const UNet2dOptions& options);
   void reset() override;
-  // state [B,2,R,C], x [B,H*F,R,C], t [B] (diffusion step, float) -> prediction [B,H*F,R,C]
-  // (F = frame_channels)
+  // state [B,2,R,C] ([B,3,R,C] with position), x [B,H*F,R,C], t [B] (diffusion step, float) ->
+  // prediction [B,H*F,R,C] (F = frame_channels)
   torch::Tensor forward(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t);
   UNet2dOptions options;
   TimeEmbedding time{nullptr};

@@ -20,7 +20,13 @@ ModelSpec spec_from_config(const TrainLayerConfig& c, int rows, int cols, double
   s.diffusion_steps = c.diffusion.steps;
   s.schedule = c.diffusion.schedule;
   s.clip = c.diffusion.clip;
-  if (c.train.model == "trajectory") s.prediction = c.diffusion.prediction;
+  if (c.train.model == "trajectory") {
+    s.prediction = c.diffusion.prediction;
+    s.state = c.model.state;
+  } else if (c.model.state != "belief") {
+    throw ConfigError(c.source + ": key 'model.state': " + c.model.state + " is for train.model trajectory, this trains " +
+                      c.train.model + " (use belief)");
+  }
   if (c.train.model == "diffuser" || c.train.model == "diffuser_value") s.frame_channels = 3;
   if (c.train.model == "iql") {
     s.actions = ActionTable(Grid{rows, cols}, c.sensing.fov_depth).size();

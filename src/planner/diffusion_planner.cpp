@@ -87,7 +87,7 @@ DiffusionPlannerPolicy::DiffusionPlannerPolicy(std::shared_ptr<const PlannerMode
 int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   torch::NoGradGuard no_grad;
   const Grid& g = view.actions.grid();
-  auto state = belief_state(view.belief, g);
+  auto state = agent_state(view.belief, g, view.position);
   // Noise always comes from a CPU generator (the same plans on any device, up to rounding).
   at::Generator gen = at::detail::createCPUGenerator(rng.next_u64());
   const torch::Device device = models_->trajectory.module->parameters().front().device();
@@ -101,7 +101,7 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
     last_.scores[static_cast<size_t>(p)] = -lambda * last_.travel_cells[static_cast<size_t>(p)] * cell_size_m_;
   if (ranking_.return_weight != 0.0) {
     auto frames = decoder_.frames_of(last_.actions, N, H).to(device);
-    auto states = state.unsqueeze(0).expand({N, 2, g.rows, g.cols});
+    auto states = state.unsqueeze(0).expand({N, state.size(0), g.rows, g.cols});
     // Scored in the sampler's chunks, so this call stays within the same memory.
     const int64_t chunk = sampler_.options().max_batch > 0 ? sampler_.options().max_batch : N;
     auto value = torch::empty({N}, frames.options());

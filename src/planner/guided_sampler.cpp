@@ -77,7 +77,7 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
   const auto t_begin = clock::now();
   // The belief and the step stay broadcast along the batch (stride 0), so that the trajectory
   // model computes their condition once per call instead of once per plan.
-  const auto states = state.unsqueeze(0).expand({N, 2, s.rows, s.cols});
+  const auto states = state.unsqueeze(0).expand({N, state.size(0), s.rows, s.cols});
   auto x = torch::randn({N, s.horizon * s.frame_channels, s.rows, s.cols}, gen,
                         torch::TensorOptions().dtype(torch::kFloat32))
                .to(device);

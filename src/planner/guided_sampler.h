@@ -65,7 +65,7 @@ class GuidedSampler {
   const SamplerOptions& options() const { return opt_; }
   const NoiseSchedule& schedule() const { return schedule_; }
   int horizon() const { return trajectory_.spec.horizon; }
-  // state [2, R, C] -> plans [N, H * F, R, C] (F = the trajectory model's frame channels)
+  // state [2, R, C] ([3, R, C] with the agent's cell; each model reads its own channels) -> plans [N, H * F, R, C] (F = the trajectory model's frame channels)
   torch::Tensor sample(const torch::Tensor& state, at::Generator& gen, SamplerTiming* timing = nullptr,
                        const SampleCondition& condition = nullptr) const;
   // grad of the guidance objective at x (one autograd call), the return model at step `t`;

@@ -27,6 +27,16 @@ torch::Tensor belief_state(const KalmanBelief& b, const Grid& g) {
   return state;
 }
 
+torch::Tensor agent_state(const KalmanBelief& b, const Grid& g, int position) {
+  if (position < 0 || position >= g.cells())
+    throw std::out_of_range("agent_state: cell " + std::to_string(position) + " is outside the " + std::to_string(g.rows) +
+                            "x" + std::to_string(g.cols) + " grid");
+  auto state = torch::zeros({3, g.rows, g.cols});
+  state.narrow(0, 0, 2).copy_(belief_state(b, g));
+  state.data_ptr<float>()[2 * g.cells() + position] = 1.0f;
+  return state;
+}
+
 void check_model_world(const PlannerLayerConfig& c, const PlanModel& m, const std::string& key, const std::string& path) {
   if (m.spec.rows != c.grid.rows || m.spec.cols != c.grid.cols)
     throw ConfigError(c.source + ": key '" + key + "': model '" + path + "' is for a " + std::to_string(m.spec.rows) +

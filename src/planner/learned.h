@@ -25,6 +25,9 @@ void register_diffuser_policy(PolicyRegistry& registry);
 
 // The belief as the networks' state [2, R, C]: per-cell mean, then variance.
 torch::Tensor belief_state(const KalmanBelief& belief, const Grid& grid);
+// belief_state plus the agent's cell, one-hot, as a third channel [3, R, C]: what a planner hands
+// its models, each reading the channels its spec names (a belief model the first two).
+torch::Tensor agent_state(const KalmanBelief& belief, const Grid& grid, int position);
 
 // Throws ConfigError naming `key` and `path` when the model was trained for another grid or
 // field of view; warns when its noise level differs.

@@ -101,6 +101,11 @@ TEST(Models, MinParametersIsALowerBoundWithinAFactorOfThree) {
       s.gat.heads = 4;
       specs.push_back(s);
     }
+  for (auto [rows, cols] : {std::pair<int, int>{1, 16}, {8, 8}}) {
+    ModelSpec position = small_spec("trajectory", "unet", rows, cols, 4);
+    position.state = "belief_position";
+    specs.push_back(position);
+  }
   ModelSpec iql = small_spec("iql", "mlp", 8, 8, 4);
   iql.actions = 256;
   iql.mlp = {64, 64};
@@ -351,4 +356,68 @@ TEST(Schedule, RespacingKeepsAlphaBarAtKeptSteps) {
   const NoiseSchedule same = s.respaced(64);
   for (int i = 0; i < 64; ++i) EXPECT_NEAR(same.betas[size_t(i)], s.betas[size_t(i)], 1e-12);
   EXPECT_THROW(s.respaced(65), std::invalid_argument);
+}
+
+TEST(Models, BeliefPositionModelsReadTheAgentsCellAndBeliefModelsSkipIt) {
+  torch::manual_seed(11);
+  torch::NoGradGuard no_grad;
+  const int rows = 8, cols = 8, H = 5;
+  auto belief = torch::rand({4, 2, rows, cols});
+  const auto at_a = append_position(belief, torch::tensor({0, 9, 27, 63}));
+  const auto at_b = append_position(belief, torch::tensor({63, 27, 9, 0}));
+  ASSERT_EQ(at_a.size(1), 3);
+  EXPECT_TRUE(torch::equal(at_a.narrow(1, 0, 2), belief));
+  EXPECT_EQ(at_a.select(1, 2).sum().item<float>(), 4.0f);  // one cell per sample
+  EXPECT_EQ(at_a[1][2][1][1].item<float>(), 1.0f);          // cell 9 = row 1, col 1
+  auto x = torch::randn({4, H, rows, cols}), t = torch::full({4}, 3.0f);
+
+  ModelSpec with = small_spec("trajectory", "unet", rows, cols, H);
+  with.state = "belief_position";
+  PlanModel m = make_model(with);
+  const auto a = m.forward(at_a, x, t), b = m.forward(at_b, x, t);
+  EXPECT_GT((a - b).abs().max().item<float>(), 1e-4) << "the output ignores the agent's cell";
+  // Broadcast along the batch (the sampler's layout), as with every row stored.
+  const auto one = at_a.narrow(0, 0, 1).expand({4, 3, rows, cols});
+  EXPECT_TRUE(torch::allclose(m.forward(one, x, t), m.forward(one.contiguous(), x, t), 1e-5, 1e-5));
+  try {
+    m.forward(belief, x, t);
+    ADD_FAILURE() << "a belief_position model took a 2-channel state";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("belief_position"), std::string::npos) << e.what();
+  }
+
+  // A belief model handed the planner's 3-channel state reads the belief alone.
+  for (const char* family : {"trajectory", "return"}) {
+    PlanModel plain = make_model(small_spec(family, "unet", rows, cols, H));
+    EXPECT_TRUE(torch::equal(plain.forward(at_a, x, t), plain.forward(belief, x, t))) << family;
+    EXPECT_TRUE(torch::equal(plain.forward(at_a, x, t), plain.forward(at_b, x, t))) << family;
+  }
+  PlanModel gat = make_model(small_spec("return", "gat", rows, cols, H));
+  EXPECT_TRUE(torch::equal(gat.forward(at_a, x, t), gat.forward(belief, x, t)));
+}
+
+TEST(Models, TheStateKeyRoundTripsAndOlderSpecsReadAsBelief) {
+  ModelSpec plain = small_spec("trajectory", "unet", 8, 8, 5);
+  EXPECT_EQ(plain.to_json().find("\"state\""), std::string::npos);  // older readers see the same spec
+  EXPECT_EQ(ModelSpec::from_json(plain.to_json()).state, "belief");
+  ModelSpec with = plain;
+  with.state = "belief_position";
+  EXPECT_EQ(with.state_channels(), 3);
+  EXPECT_EQ(ModelSpec::from_json(with.to_json()), with);
+  EXPECT_GT(with.min_parameters(), plain.min_parameters());
+  ModelSpec ret = small_spec("return", "gat", 8, 8, 5);
+  ret.state = "belief_position";
+  try {
+    ret.check();
+    ADD_FAILURE() << "a return model took state belief_position";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("spec key 'state'"), std::string::npos) << e.what();
+  }
+  ret.state = "position";
+  try {
+    ret.check();
+    ADD_FAILURE() << "state 'position' was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expected one of belief, belief_position"), std::string::npos) << e.what();
+  }
 }

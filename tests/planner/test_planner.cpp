@@ -6,6 +6,7 @@
 #include "planner/decode.h"
 #include "planner/guided_sampler.h"
 #include "planner/diffusion_planner.h"
+#include "planner/learned.h"
 #include "tiny_models.h"
 
 using namespace cdas;
@@ -62,6 +63,38 @@ TEST(Planner, UntrainedModelsGiveValidActionsAndFiniteScores) {
     Rng again(1);
     EXPECT_EQ(p.decide(v, again), a);
   }
+}
+
+TEST(Planner, ATrajectoryModelWithPositionPlansFromTheAgentsCell) {
+  const int rows = 8, cols = 8, H = 6;
+  const ActionTable actions(Grid{rows, cols}, 3);
+  const KalmanBelief b(rows * cols, 0.0625);
+  const auto state = agent_state(b, Grid{rows, cols}, 19);
+  EXPECT_TRUE(torch::equal(state.narrow(0, 0, 2), belief_state(b, Grid{rows, cols})));
+  EXPECT_EQ(state[2].sum().item<float>(), 1.0f);
+  EXPECT_EQ(state[2][2][3].item<float>(), 1.0f);  // cell 19 = row 2, col 3
+  EXPECT_THROW(agent_state(b, Grid{rows, cols}, 64), std::out_of_range);
+
+  torch::manual_seed(5);
+  auto models = std::make_shared<PlannerModels>(*tiny_models(rows, cols, H));
+  ModelSpec with = tiny_spec("trajectory", "unet", rows, cols, H);
+  with.state = "belief_position";
+  models->trajectory = make_model(with);
+  SamplerOptions o;
+  o.samples = 8;
+  o.steps = 4;
+  o.lambda = 0.5;
+  // The same noise from two cells gives other plans: the sampler hands the model the cell.
+  GuidedSampler sampler(models->trajectory, models->value, models->distance, o);
+  at::Generator g1 = at::detail::createCPUGenerator(3), g2 = at::detail::createCPUGenerator(3);
+  const auto from_19 = sampler.sample(state, g1), from_40 = sampler.sample(agent_state(b, Grid{rows, cols}, 40), g2);
+  EXPECT_GT((from_19 - from_40).abs().max().item<float>(), 1e-4);
+  DiffusionPlannerPolicy p(models, actions, o, 1.0);
+  const CostModel cost;
+  const AgentView v{actions, b, cost, 0, 1, 19, 0.0, 0};
+  Rng rng(1);
+  const int a = p.decide(v, rng);
+  EXPECT_TRUE(a >= 0 && a < actions.size());
 }
 
 TEST(Sampler, ZeroAlphaIsPlainAncestralSampling) {

@@ -202,3 +202,32 @@ TEST(Training, InitStartsFromACheckpointsWeightsAndRefusesAnotherArchitecture) {
     EXPECT_NE(w.find("no_such_run"), std::string::npos) << w;
   }
 }
+
+TEST(Training, ABeliefPositionTrajectoryModelTrainsSavesItsStateAndOnlyForTrajectories) {
+  TinyRun run("position", "trajectory");
+  run.config.model.state = "belief_position";
+  run.config.train.steps = 30;
+  TrainOptions o;
+  o.progress = false;
+  train_model(run.config, o);
+  const auto losses = val_losses(run.config.train.out + "/metrics.jsonl");
+  ASSERT_GE(losses.size(), 2u);
+  EXPECT_LT(losses.back(), losses.front());
+  PlanModel m = load_model(run.config.train.out, "trajectory");
+  EXPECT_EQ(m.spec.state, "belief_position");
+  torch::manual_seed(3);
+  auto belief = torch::rand({2, 2, 1, 16}), x = torch::randn({2, 4, 1, 16}), t = torch::tensor({1.0f, 9.0f});
+  auto at_0 = append_position(belief, torch::tensor({0, 0})), at_15 = append_position(belief, torch::tensor({15, 15}));
+  EXPECT_FALSE(torch::equal(m.forward(at_0, x, t), m.forward(at_15, x, t)));
+
+  TinyRun other("position_return", "return");
+  other.config.model.state = "belief_position";
+  other.config.train.steps = 2;
+  try {
+    train_model(other.config, o);
+    FAIL() << "a return model trained with model.state belief_position";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'model.state'"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(other.config.train.out + "/checkpoint.pt"));
+}
