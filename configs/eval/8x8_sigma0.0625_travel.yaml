@@ -1,43 +1,14 @@
 # 8x8 grid, sigma = 0.0625, k = 1 target(s), J = 1 agent(s), sensing time c_s = 0 s: configs/eval/8x8_sigma0.0625.yaml
 # with D-AS / CD-AS models trained on the travel-aware greedy EIG's episodes (eig_travel, 0.3 nats per second of travel)
-# instead of EIG's, so that the plans CD-AS ranks travel as little as that teacher (beyond the paper).
-seed: 0
-threads: 0  # 0 = all cores
-grid: {rows: 8, cols: 8}
-sensing: {sigma: 0.0625, fov_depth: 3}
-targets: {k: 1}
-team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
-cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
-recovery: {rule: probability}
-eig: {travel_weight: 0.3}  # eig_travel: the weight of its episodes (configs/data/8x8_sigma0.0625_eig_travel.yaml, chosen on tuning trials)
-cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
-planner:  # D-AS / CD-AS: models trained on eig_travel episodes (configs/train/8x8_sigma0.0625_travel_*.yaml); the keys below are the base config's, not tuned again
+# instead of EIG's, so that the plans CD-AS ranks travel as little as that teacher (beyond the paper). Only the keys
+# below differ from the base config.
+base: configs/eval/8x8_sigma0.0625.yaml
+planner:  # D-AS / CD-AS: models trained on eig_travel episodes (configs/train/8x8_sigma0.0625_travel_*.yaml); the other keys are the base config's, not tuned again
   trajectory: checkpoints/8x8_sigma0.0625_travel_trajectory
   return: checkpoints/8x8_sigma0.0625_travel_return
   distance: checkpoints/8x8_sigma0.0625_travel_distance
   samples: 200  # cdas: chosen on tuning trials (seed 1, 100; lambda 1): N 100 / 200 / 400 gave 3.4 / 3.0 / 2.8 s; 200 and 400 read level there (-0.2 ± 0.2) and on fresh seed-2 trials (3.4 / 3.2 s, -0.2 ± 0.2), so the cheaper one ships (186 / 445 ms a decision, cdas bench, idle machine)
-  steps: 8  # chosen on tuning trials (seed 1; D-AS 50, CD-AS 100): 8 steps within one paired SE of 32 (docs/bigger_areas.md)
-  alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials, 8 steps): alpha 3 / 10 gave 3.56 / 3.72 censored measurements (EIG 3.26)
   lambda: 1.0  # cdas only: return traded per metre of travel; chosen on tuning trials (seed 1, 100): lambda 0.1 / 0.3 / 1 / 3 / 10 gave 4.7 / 3.6 / 3.4 / 3.5 / 3.7 s (CAST 3.0, eig_travel 2.6)
-  guidance: posterior
-  das: {return_weight: 0, gain_weight: 1}  # D-AS ranks its plans by their information gain: level with nu on tuning trials (seed 1, 50: 3.44 against 3.56) and with the rollout ranker (tuning, and fresh seed-2 trials: 3.13 against 3.23, -0.10 +- 0.22), which costs more; CD-AS keeps nu - lambda * travel. Algorithm 1: --set planner.das.return_weight=1 --set planner.das.gain_weight=0
-# The learned baselines, each trained on this setting's EIG episodes (configs/train/8x8_sigma0.0625_*.yaml).
-iql: {checkpoint: checkpoints/8x8_sigma0.0625_iql, sample: false}
-diffusion_policy: {checkpoint: checkpoints/8x8_sigma0.0625_diffusion_policy, steps: 100, n_action_steps: 1}
-diffuser:
-  trajectory: checkpoints/8x8_sigma0.0625_diffuser
-  value: checkpoints/8x8_sigma0.0625_diffuser_value
-  samples: 64
-  steps: 32
-  scale: 10.0
-  n_guide_steps: 2
-  t_stopgrad: 2
 eval:
-  trials: 100  # test trials (seed 0); choices were made on seed 1
-  max_measurements: 40
-  # The learned baselines' sigma = 1/16 models had 5000 episodes and smaller budgets than rho (the
-  # sigma = 0.2 ones were retrained to match): add them with --set eval.policies=[..., iql, diffusion_policy, diffuser].
   policies: [cdas, das, eig, eig_travel, cast]
-  reference: eig
-  stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/8x8_sigma0.0625_travel

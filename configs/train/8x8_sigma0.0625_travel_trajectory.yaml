@@ -1,28 +1,7 @@
 # The trajectory model of 8x8 sigma 0.0625 trained on the travel-aware EIG's episodes (configs/data/8x8_sigma0.0625_eig_travel.yaml),
-# with the budget and architecture of configs/train/8x8_sigma0.0625_trajectory.yaml. One command: cdas train --config configs/train/8x8_sigma0.0625_travel_trajectory.yaml
-seed: 1
-threads: 1  # one thread trains this model faster than two (2100 against 1640 samples/s)
-device: cpu
-windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
-diffusion: {steps: 64, schedule: cosine, clip: true}
-model:
-  return_arch: gat
-  unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
-  gat: {dim: 32, heads: 4, layers: 2}
+# with the budget and architecture of configs/train/8x8_sigma0.0625_trajectory.yaml.
+# Only the keys below differ from the base config. One command: cdas train --config configs/train/8x8_sigma0.0625_travel_trajectory.yaml
+base: configs/train/8x8_sigma0.0625_trajectory.yaml
 train:
-  model: trajectory
   data: datasets/8x8_sigma0.0625_eig_travel.h5
   out: checkpoints/8x8_sigma0.0625_travel_trajectory
-  steps: 16000
-  batch: 128
-  lr: 1.0e-3
-  weight_decay: 1.0e-4
-  warmup: 100
-  lr_min_ratio: 0.05
-  grad_clip: 1.0
-  ema_decay: 0.995
-  log_every: 50
-  val_every: 250
-  val_windows: 2048
-  checkpoint_every: 500
-  noise_return: false

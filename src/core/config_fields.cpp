@@ -413,20 +413,56 @@ int yaml_documents(const std::string& text) {
 }
 }  // namespace
 
-void read_config_text(CoreLayerConfig& cfg, const std::string& yaml_text, const std::string& source_name,
-                      const std::vector<std::string>& overrides) {
-  cfg.source = source_name;
-  YAML::Node root;
+namespace {
+
+YAML::Node load_one_document(const std::string& yaml_text, const std::string& source_name) {
   const int docs = yaml_documents(yaml_text);
   if (docs > 1)
     throw ConfigError(source_name + ": holds " + std::to_string(docs) + " YAML documents (separated by ---); expected one");
   try {
-    root = YAML::Load(yaml_text);
+    return YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(source_name + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
                       std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
-  apply_yaml(cfg, root, source_name);
+}
+
+constexpr size_t kMaxBaseDepth = 16;
+
+// `base: PATH` reads the config at PATH first (and its own base before it), then this file's keys
+// over it: values and lists replace, sections merge key by key. `chain` holds the files read so far.
+void apply_with_bases(CoreLayerConfig& cfg, YAML::Node root, const std::string& source, std::vector<std::string>& chain) {
+  if (root && root.IsMap() && root["base"]) {
+    const YAML::Node base = root["base"];
+    if (!base.IsScalar() || base.Scalar().empty())
+      throw ConfigError(source + ": key 'base': expected the path of a config file to extend, got " + show(base));
+    const std::string path = base.Scalar();
+    std::string trail;
+    for (const auto& c : chain) trail += c + " -> ";
+    if (std::find(chain.begin(), chain.end(), path) != chain.end())
+      throw ConfigError(source + ": key 'base': '" + path + "' extends itself (" + trail + path + ")");
+    if (chain.size() >= kMaxBaseDepth)
+      throw ConfigError(source + ": key 'base': more than " + std::to_string(kMaxBaseDepth) + " configs deep (" + trail + path + ")");
+    std::string text;
+    try {
+      text = read_config_file(path);
+    } catch (const ConfigError& e) {
+      throw ConfigError(source + ": key 'base': " + e.what());
+    }
+    chain.push_back(path);
+    apply_with_bases(cfg, load_one_document(text, path), path, chain);
+    root.remove("base");
+  }
+  apply_yaml(cfg, root, source);
+}
+
+}  // namespace
+
+void read_config_text(CoreLayerConfig& cfg, const std::string& yaml_text, const std::string& source_name,
+                      const std::vector<std::string>& overrides) {
+  cfg.source = source_name;
+  std::vector<std::string> chain{source_name};
+  apply_with_bases(cfg, load_one_document(yaml_text, source_name), source_name, chain);
   for (const auto& o : overrides) apply_override(cfg, o);
   // Checks across keys name the overrides too: the value at fault may come from either.
   if (!overrides.empty()) {

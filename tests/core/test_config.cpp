@@ -7,6 +7,7 @@
 
 #include "config/config.h"
 #include "core/files.h"
+#include "temp_dir.h"
 
 using cdas::Config;
 using cdas::ConfigError;
@@ -129,6 +130,50 @@ TEST(Config, MissingFileNamesPath) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/cfg.yaml"), std::string::npos) << e.what();
   }
+}
+
+TEST(Config, ABaseIsReadFirstAndThisFilesKeysOverIt) {
+  const auto dir = cdas::test_util::temp_dir("config_base");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream((dir / name).string()) << text;
+    return (dir / name).string();
+  };
+  const std::string root = write("root.yaml", "grid: {rows: 8, cols: 8}\nsensing: {sigma: 0.5}\n");
+  const std::string base = write("base.yaml", "base: " + root + "\nplanner: {samples: 100, steps: 8}\neval: {policies: [eig, cast], trials: 7}\n");
+  const std::string child = write("child.yaml", "base: " + base + "\nplanner: {samples: 200}\neval: {policies: [cdas]}\n");
+  const Config c = cdas::load_config(child);
+  EXPECT_EQ(c.grid.rows, 8);                 // from the base's base
+  EXPECT_DOUBLE_EQ(c.sensing.sigma, 0.5);
+  EXPECT_EQ(c.planner.samples, 200);         // this file's value over the base's
+  EXPECT_EQ(c.planner.steps, 8);             // a section merges key by key
+  EXPECT_EQ(c.eval.policies, std::vector<std::string>{"cdas"});  // a list replaces
+  EXPECT_EQ(c.eval.trials, 7);
+  EXPECT_EQ(c.source, child);
+  EXPECT_EQ(c.to_yaml().find("base"), std::string::npos);  // the resolved config stands alone
+  EXPECT_EQ(parse_config(c.to_yaml(), "resolved").to_yaml(), c.to_yaml());
+
+  const auto error = [](const std::string& path) {
+    try {
+      cdas::load_config(path);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string a = (dir / "a.yaml").string(), b = (dir / "b.yaml").string();
+  write("a.yaml", "base: " + b + "\n");
+  write("b.yaml", "base: " + a + "\n");
+  std::string e = error(a);
+  EXPECT_NE(e.find(b + ": key 'base': '" + a + "' extends itself (" + a + " -> " + b + " -> " + a + ")"), std::string::npos) << e;
+  e = error(write("missing.yaml", "base: " + (dir / "nope.yaml").string() + "\n"));
+  EXPECT_NE(e.find("missing.yaml: key 'base': " + (dir / "nope.yaml").string() + ": config file not found"), std::string::npos) << e;
+  e = error(write("listed.yaml", "base: [x.yaml]\n"));
+  EXPECT_NE(e.find("key 'base': expected the path of a config file to extend"), std::string::npos) << e;
+  // A key the base gets wrong is named with the base's path.
+  const std::string bad = write("bad.yaml", "grid: {rowz: 8}\n");
+  e = error(write("on_bad.yaml", "base: " + bad + "\n"));
+  EXPECT_NE(e.find(bad + ": unknown key 'grid.rowz'"), std::string::npos) << e;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Config, InvalidYamlNamesLine) {
