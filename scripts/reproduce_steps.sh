@@ -5,7 +5,8 @@
 # each paired (cdas compare) against the config's 32-step or shipped planner on the same trials;
 # then the test trials (seed 0) of what the configs now ship. Since stop 33 also § c_s = 50 in every one-agent
 # setting and in J3 k4 sigma 0.35 and 0.5 (the stop-33 blocks below), and since stop 34 § A greedy that pays for travel,
-# and CD-AS trained on it (the stop-34 blocks). The shipped checkpoints are used as they are.
+# and CD-AS trained on it (the stop-34 blocks), and since stop 35 § CD-AS whose proposals see the agent (the stop-35
+# blocks). The shipped checkpoints are used as they are.
 # Usage: scripts/reproduce_steps.sh [run ...]   (default: every run below; names as in the list)
 #        TRIALS=n overrides every run's trial count (a smoke run); OUT=dir (default runs/steps).
 # Times on the 2-core development machine, one thread each, two to four runs sharing it: one agent
@@ -147,6 +148,27 @@ runs=(
   "test_travelN100_8x8_s0625|8x8_sigma0.0625_travel|--set eval.policies=[cdas,das] --set planner.samples=100|cdas|test_cd_8x8_s0625"
   "test_cd_1x16_s0625|1x16_sigma0.0625|--set eval.policies=[cdas]|cdas|-"
   "test_travel_1x16_s0625|1x16_sigma0.0625_travel||cdas|test_cd_1x16_s0625"
+  # stop 35: CD-AS whose rho also sees the agent's cell (model.state: belief_position; *_travel_position configs;
+  # scripts/train_checkpoints.sh _travel_ retrains them): lambda on tuning trials, against the travel config's CD-AS
+  "cdtrN200_8x8_s0625_cast|8x8_sigma0.0625_travel|$TUNE --set eval.policies=[cdas,cast]|cdas|-"
+  "cdpos0.1_8x8_s0625|8x8_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.1|cdas|cdtrN200_8x8_s0625_cast"
+  "cdpos0.3_8x8_s0625|8x8_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.3|cdas|cdtrN200_8x8_s0625_cast"
+  "cdpos1_8x8_s0625|8x8_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cdtrN200_8x8_s0625_cast"
+  "cdpos3_8x8_s0625|8x8_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cdtrN200_8x8_s0625_cast"
+  "cdtr3_1x16_s0625_cast|1x16_sigma0.0625_travel|$TUNE --set eval.policies=[cdas,cast]|cdas|-"
+  "cdpos0.3_1x16_s0625|1x16_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.3|cdas|cdtr3_1x16_s0625_cast"
+  "cdpos1_1x16_s0625|1x16_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cdtr3_1x16_s0625_cast"
+  "cdpos3_1x16_s0625|1x16_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cdtr3_1x16_s0625_cast"
+  "cdpos10_1x16_s0625|1x16_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=10|cdas|cdtr3_1x16_s0625_cast"
+  "cd_8x8_s05_cast|8x8_sigma0.5|$TUNE --set eval.policies=[cdas,eig_travel,cast]|cdas|-"
+  "cdpos0.1_8x8_s05|8x8_sigma0.5_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.1|cdas|cd_8x8_s05_cast"
+  "cdpos0.3_8x8_s05|8x8_sigma0.5_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.3|cdas|cd_8x8_s05_cast"
+  "cdpos1_8x8_s05|8x8_sigma0.5_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cd_8x8_s05_cast"
+  "cdpos3_8x8_s05|8x8_sigma0.5_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cd_8x8_s05_cast"
+  # the test trials of the three configs as they ship
+  "test_pos_8x8_s0625|8x8_sigma0.0625_travel_position||cdas|test_travel_8x8_s0625"
+  "test_pos_1x16_s0625|1x16_sigma0.0625_travel_position||cdas|test_travel_1x16_s0625"
+  "test_pos_8x8_s05|8x8_sigma0.5_travel_position||cdas|eig_bernoulli"
 )
 wanted=("$@")
 TIMED_TAG=steps
