@@ -165,10 +165,16 @@ runs=(
   "cdpos0.3_8x8_s05|8x8_sigma0.5_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.3|cdas|cd_8x8_s05_cast"
   "cdpos1_8x8_s05|8x8_sigma0.5_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cd_8x8_s05_cast"
   "cdpos3_8x8_s05|8x8_sigma0.5_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cd_8x8_s05_cast"
-  # the test trials of the three configs as they ship
+  "cd_J3k4_s0625_cast|8x8_J3k4_sigma0.0625|$TUNE --set eval.policies=[cdas,eig_travel,cast]|cdas|-"
+  "cdpos0.1_J3k4_s0625|8x8_J3k4_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.1|cdas|cd_J3k4_s0625_cast"
+  "cdpos0.3_J3k4_s0625|8x8_J3k4_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=0.3|cdas|cd_J3k4_s0625_cast"
+  "cdpos1_J3k4_s0625|8x8_J3k4_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=1|cdas|cd_J3k4_s0625_cast"
+  "cdpos3_J3k4_s0625|8x8_J3k4_sigma0.0625_travel_position|$TUNE --set eval.policies=[cdas] --set planner.lambda=3|cdas|cd_J3k4_s0625_cast"
+  # the test trials of the four configs as they ship
   "test_pos_8x8_s0625|8x8_sigma0.0625_travel_position||cdas|test_travel_8x8_s0625"
   "test_pos_1x16_s0625|1x16_sigma0.0625_travel_position||cdas|test_travel_1x16_s0625"
   "test_pos_8x8_s05|8x8_sigma0.5_travel_position||cdas|eig_bernoulli"
+  "test_pos_J3k4_s0625|8x8_J3k4_sigma0.0625_travel_position||cdas|eig"
 )
 wanted=("$@")
 TIMED_TAG=steps
