@@ -428,6 +428,7 @@ YAML::Node load_one_document(const std::string& yaml_text, const std::string& so
 }
 
 constexpr size_t kMaxBaseDepth = 16;
+constexpr std::uintmax_t kMaxBaseBytes = std::uintmax_t(16) << 20;
 
 // `base: PATH` reads the config at PATH first (and its own base before it), then this file's keys
 // over it: values and lists replace, sections merge key by key. `chain` holds the files read so far.
@@ -445,6 +446,13 @@ void apply_with_bases(CoreLayerConfig& cfg, YAML::Node root, const std::string& 
       throw ConfigError(source + ": key 'base': more than " + std::to_string(kMaxBaseDepth) + " configs deep (" + trail + path + ")");
     std::string text;
     try {
+      // A config is a small regular file: a device, a pipe or a huge file named here would block or fill memory.
+      std::error_code ec;
+      const bool regular = std::filesystem::is_regular_file(path, ec);
+      if (regular && std::filesystem::file_size(path, ec) > kMaxBaseBytes)
+        throw ConfigError(path + ": over " + std::to_string(kMaxBaseBytes >> 20) + " MiB; expected a YAML config file");
+      if (!regular && std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec))
+        throw ConfigError(path + ": not a regular file; expected a YAML config file");
       text = read_config_file(path);
     } catch (const ConfigError& e) {
       throw ConfigError(source + ": key 'base': " + e.what());

@@ -167,6 +167,8 @@ TEST(Config, ABaseIsReadFirstAndThisFilesKeysOverIt) {
   EXPECT_NE(e.find(b + ": key 'base': '" + a + "' extends itself (" + a + " -> " + b + " -> " + a + ")"), std::string::npos) << e;
   e = error(write("missing.yaml", "base: " + (dir / "nope.yaml").string() + "\n"));
   EXPECT_NE(e.find("missing.yaml: key 'base': " + (dir / "nope.yaml").string() + ": config file not found"), std::string::npos) << e;
+  e = error(write("device.yaml", "base: /dev/zero\n"));
+  EXPECT_NE(e.find("key 'base': /dev/zero: not a regular file"), std::string::npos) << e;
   e = error(write("listed.yaml", "base: [x.yaml]\n"));
   EXPECT_NE(e.find("key 'base': expected the path of a config file to extend"), std::string::npos) << e;
   // A key the base gets wrong is named with the base's path.
