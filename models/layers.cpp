@@ -275,8 +275,7 @@ torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x, const torch::Te
 
 torch::Tensor scaled_belief(const torch::Tensor& state, double sigma) {
   auto s = state.reshape({state.size(0), state.size(1), -1});
-  if (s.size(1) == 2) return torch::cat({s.select(1, 0), s.select(1, 1) / (sigma * sigma)}, 1);
-  return torch::cat({s.select(1, 0), s.select(1, 1) / (sigma * sigma), s.narrow(1, 2, s.size(1) - 2).reshape({s.size(0), -1})}, 1);
+  return torch::cat({s.select(1, 0), s.select(1, 1) / (sigma * sigma), s.narrow(1, 2, s.size(1) - 2).flatten(1)}, 1);
 }
 
 }  // namespace cdas

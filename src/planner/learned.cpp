@@ -31,10 +31,7 @@ torch::Tensor agent_state(const KalmanBelief& b, const Grid& g, int position) {
   if (position < 0 || position >= g.cells())
     throw std::out_of_range("agent_state: cell " + std::to_string(position) + " is outside the " + std::to_string(g.rows) +
                             "x" + std::to_string(g.cols) + " grid");
-  auto state = torch::zeros({3, g.rows, g.cols});
-  state.narrow(0, 0, 2).copy_(belief_state(b, g));
-  state.data_ptr<float>()[2 * g.cells() + position] = 1.0f;
-  return state;
+  return append_position(belief_state(b, g).unsqueeze(0), torch::tensor({position})).squeeze(0);
 }
 
 void check_model_world(const PlannerLayerConfig& c, const PlanModel& m, const std::string& key, const std::string& path) {
