@@ -205,11 +205,11 @@ int run_export(const std::string& checkpoint, const std::string& out) {
 
 struct BenchArgs {
   CommonOptions common;
-  std::string tests = "gemm,decision", policies, grids = "1x16,8x8", samples, steps, rollouts, threads, format = "md",
+  std::string tests = "gemm,decision", policies, grids, samples, steps, rollouts, threads, format = "md",
               out, checkpoints = "checkpoints";
   int reps = 5;
   int gat_radius = -1;
-  bool no_warmup = false;
+  bool no_warmup = false, from_config = false;
 };
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -251,7 +251,9 @@ int run_bench(const BenchArgs& a) {
   cdas::BenchOptions o;
   o.tests = split_list(a.tests);
   o.policies = split_list(a.policies);
-  o.grids = split_list(a.grids);
+  o.from_config = a.from_config;
+  const std::string config_grid = std::to_string(config.grid.rows) + "x" + std::to_string(config.grid.cols);
+  o.grids = split_list(a.grids.empty() ? (a.from_config ? config_grid : "1x16,8x8") : a.grids);
   if (o.grids.empty()) throw cdas::ConfigError("--grid '" + a.grids + "': no grid given; expected ROWSxCOLS[,ROWSxCOLS...]");
   o.samples = split_ints(a.samples, "--samples", 1000000);
   o.steps = split_ints(a.steps, "--steps");
@@ -423,7 +425,8 @@ Command add_bench(CLI::App& app) {
   add_common(cmd, a->common);
   cmd->add_option("--tests", a->tests, "comma-separated: gemm, decision")->capture_default_str();
   cmd->add_option("-p,--policies", a->policies, "comma-separated policies (default: all registered)");
-  cmd->add_option("-g,--grid", a->grids, "comma-separated grids, e.g. 1x16,8x8,16x16,32x32")->capture_default_str();
+  cmd->add_option("-g,--grid", a->grids,
+                  "comma-separated grids, e.g. 1x16,8x8,16x16,32x32 (default: 1x16,8x8; with --from-config the config's)");
   cmd->add_option("-n,--samples", a->samples, "planner N_diff values (default: the paper's per grid)");
   cmd->add_option("--steps", a->steps, "planner sampling steps (default: 32)");
   cmd->add_option("--rollouts", a->rollouts, "CAST rollouts (default: the paper's per grid)");
@@ -432,6 +435,8 @@ Command add_bench(CLI::App& app) {
   cmd->add_flag("--no-warmup", a->no_warmup, "skip the untimed warm-up decision");
   cmd->add_option("-o,--output", a->format, "md, csv or json")->capture_default_str();
   cmd->add_option("--out", a->out, "also write the report to this file");
+  cmd->add_flag("--from-config", a->from_config,
+                "time the -c config's planner and baseline models, N, steps and CAST rollouts (not --checkpoints')");
   cmd->add_option("--checkpoints", a->checkpoints, "folder of <grid>_sigma<sigma>_<family> checkpoints")->capture_default_str();
   cmd->add_option("--gat-radius", a->gat_radius,
                   "attention radius of the untrained return/distance models of grids without checkpoints (-1: dense)")

@@ -177,29 +177,32 @@ struct BenchInstance {
 };
 
 // The sweeps expanded, in report order: grid, then policy, then the policy's own settings.
-std::vector<BenchInstance> expand_instances(const BenchOptions& o, const std::vector<std::string>& policies,
-                                            const std::vector<int>& threads) {
+std::vector<BenchInstance> expand_instances(const Config& config, const BenchOptions& o,
+                                            const std::vector<std::string>& policies, const std::vector<int>& threads) {
   std::vector<BenchInstance> out;
   for (const auto& grid : o.grids) {
     BenchInstance base;
     base.grid = grid;
     parse_grid(grid, base.rows, base.cols);
     const auto paper = paper_setting(base.rows, base.cols);
+    const int samples = o.from_config ? config.planner.samples : paper ? paper->samples : 100;
+    const int rollouts = o.from_config ? config.cast.rollouts : paper ? paper->rollouts : 25000;
     for (const auto& name : policies) {
       BenchInstance in = base;
       in.policy = name;
       in.kind = bench_kind(name);
+      const int steps = o.from_config ? config.planner.steps_for(name == "cdas") : 32;
       switch (in.kind) {
         case BenchKind::kPlanner:
-          for (int n : o.samples.empty() ? std::vector<int>{paper ? paper->samples : 100} : o.samples)
-            for (int k : o.steps.empty() ? std::vector<int>{32} : o.steps)
+          for (int n : o.samples.empty() ? std::vector<int>{samples} : o.samples)
+            for (int k : o.steps.empty() ? std::vector<int>{steps} : o.steps)
               for (int t : threads) {
                 in.samples = n, in.steps = k, in.threads = t;
                 out.push_back(in);
               }
           break;
         case BenchKind::kCast:
-          for (int r : o.rollouts.empty() ? std::vector<int>{paper ? paper->rollouts : 25000} : o.rollouts) {
+          for (int r : o.rollouts.empty() ? std::vector<int>{rollouts} : o.rollouts) {
             in.rollouts = r;
             out.push_back(in);
           }
@@ -284,7 +287,10 @@ InstanceSetup configure(const BenchInstance& in, BenchWorld& world, const BenchO
   Config& pc = u.config;
   switch (in.kind) {
     case BenchKind::kPlanner: {
-      if (!world.planner) world.planner = planner_paths(o.checkpoints, in.rows, in.cols, pc.sensing.sigma, scratch, o.gat_radius);
+      if (!world.planner)
+        world.planner = o.from_config
+                            ? PlannerPaths{pc.planner.trajectory, pc.planner.return_model, pc.planner.distance, true}
+                            : planner_paths(o.checkpoints, in.rows, in.cols, pc.sensing.sigma, scratch, o.gat_radius);
       pc.planner.trajectory = world.planner->trajectory;
       pc.planner.return_model = world.planner->value;
       pc.planner.distance = world.planner->distance;
@@ -298,7 +304,7 @@ InstanceSetup configure(const BenchInstance& in, BenchWorld& world, const BenchO
       pc.planner.workers = in.threads;
       // cdas at lambda 0 would be das: time it with the distance gradient.
       if (in.policy == "cdas" && pc.planner.lambda <= 0) pc.planner.lambda = 0.1;
-      u.weights = world.planner->trained ? "trained" : "untrained";
+      u.weights = o.from_config ? "config" : world.planner->trained ? "trained" : "untrained";
       break;
     }
     case BenchKind::kCast:
@@ -306,7 +312,10 @@ InstanceSetup configure(const BenchInstance& in, BenchWorld& world, const BenchO
       u.setting = fmt::format("depth={} rollouts={}", pc.cast.depth, in.rollouts);
       break;
     case BenchKind::kBaseline:
-      u.weights = baseline_models(pc, in.policy, o.checkpoints, pc.sensing.sigma, scratch) ? "trained" : "untrained";
+      if (o.from_config)
+        u.weights = "config";
+      else
+        u.weights = baseline_models(pc, in.policy, o.checkpoints, pc.sensing.sigma, scratch) ? "trained" : "untrained";
       if (in.policy == "diffusion_policy")
         u.setting = fmt::format("N=1 steps={} n_action_steps=1", pc.diffusion_policy.steps);
       if (in.policy == "diffuser")
@@ -419,7 +428,15 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
     if (!registry.contains(p)) throw std::invalid_argument("--policies: no policy '" + p + "' (see `cdas policies`)");
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::vector<int> threads = o.threads.empty() ? std::vector<int>{cores} : o.threads;
-  const std::vector<BenchInstance> instances = expand_instances(o, policies, threads);
+  if (o.from_config)
+    for (const auto& g : o.grids) {
+      int r = 0, c = 0;
+      parse_grid(g, r, c);
+      if (r != base.grid.rows || c != base.grid.cols)
+        throw std::invalid_argument(fmt::format("--from-config: the config is for a {}x{} grid, --grid names '{}'",
+                                                base.grid.rows, base.grid.cols, g));
+    }
+  const std::vector<BenchInstance> instances = expand_instances(base, o, policies, threads);
 
   BenchReport report;
   report.machine = describe_machine();

@@ -30,6 +30,10 @@ struct BenchOptions {
   // The attention radius of the untrained GAT models (return, distance) of grids without trained
   // ones: -1 keeps the shipped model's (dense), R > 0 attends within Manhattan distance R.
   int gat_radius = -1;
+  // Time the config as `cdas evaluate` runs it: the planners' and learned baselines' models are the
+  // config's keys (planner.trajectory, planner.return, ...), and N, steps and CAST's rollouts
+  // default to the config's; every grid must be the config's.
+  bool from_config = false;
 };
 
 BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const BenchOptions& options);

@@ -75,6 +75,31 @@ TEST(BenchCli, BadArgumentsExitWithTwoAndSayWhich) {
   fs::remove(log);
 }
 
+TEST(BenchCli, FromConfigTimesTheConfigsModelsAndSettingOnItsGrid) {
+  const fs::path out = fs::temp_directory_path() / ("cdas_bench_from_config_" + std::to_string(::getpid()) + ".json");
+  // The config's paths are relative to the repository root, as `cdas evaluate` reads them.
+  const std::string config = "configs/eval/8x8_sigma0.0625_travel_position.yaml";
+  const auto bench = [&](const std::string& args) {
+    const std::string cmd = std::string("cd '") + CDAS_SOURCE_DIR + "' && " + CDAS_BIN + " bench -c " + config + " " +
+                            args + " > '" + out.string() + "' 2>&1";
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  };
+  ASSERT_EQ(bench("-q --from-config --tests decision --policies cdas --threads 1 --reps 1 --no-warmup --steps 2 -o json"), 0)
+      << read_file(out.string());
+  const auto rows = nlohmann::json::parse(read_file(out.string())).at("rows");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.at(0).at("grid"), "8x8");  // the config's grid, not the default 1x16,8x8
+  EXPECT_EQ(rows.at(0).at("weights"), "config");
+  // N is the config's (200, not the paper's 100); --steps still sweeps.
+  EXPECT_EQ(rows.at(0).at("setting").get<std::string>().rfind("N=200 steps=2 ", 0), 0u) << rows.at(0).at("setting");
+  EXPECT_EQ(bench("--from-config --grid 1x16 --tests decision --policies eig"), 2);
+  EXPECT_NE(read_file(out.string()).find("--from-config: the config is for a 8x8 grid, --grid names '1x16'"),
+            std::string::npos)
+      << read_file(out.string());
+  fs::remove(out);
+}
+
 TEST(BenchCli, JsonReportHasTheMachineAndOneRowPerSetting) {
   const fs::path out = fs::temp_directory_path() / ("cdas_bench_json_" + std::to_string(::getpid()) + ".json");
   ASSERT_EQ(run_bench("-q --tests gemm,decision --policies eig,random --grid 1x16,8x8 --threads 1 --reps 2 -o json", out), 0)
