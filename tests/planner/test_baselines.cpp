@@ -165,10 +165,7 @@ TEST(DiffusionPolicy, NoisePredictionLossFallsOnATinyRun) {
   run.config.diffusion.prediction = "epsilon";
   run.config.train.ema_power = 0.75;
   run.config.train.ema_decay = 0.9999;
-  TrainOptions o;
-  o.progress = false;
-  train_model(run.config, o);
-  const auto losses = val_losses(run.config.train.out + "/metrics.jsonl");
+  const auto losses = run.train_for_val_losses();
   ASSERT_GE(losses.size(), 3u);
   EXPECT_LT(losses.back(), losses.front());
   EXPECT_EQ(read_checkpoint_meta(run.config.train.out + "/checkpoint.pt").spec.prediction, "epsilon");

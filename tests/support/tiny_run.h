@@ -22,6 +22,18 @@ namespace cdas::test_util {
 
 namespace fs = std::filesystem;
 
+// The validation losses a training run wrote to its metrics.jsonl, in order (null ones skipped).
+inline std::vector<double> val_losses(const std::string& metrics) {
+  std::vector<double> out;
+  std::ifstream in(metrics);
+  for (std::string line; std::getline(in, line);) {
+    const auto p = line.find("\"val_loss\":");
+    if (p == std::string::npos || line.compare(p + 11, 4, "null") == 0) continue;
+    out.push_back(std::stod(line.substr(p + 11)));
+  }
+  return out;
+}
+
 struct TinyRun {
   fs::path dir;
   Config config;
@@ -62,19 +74,14 @@ struct TinyRun {
     config.train.ema_decay = 0.9;
   }
   ~TinyRun() { fs::remove_all(dir); }
-};
-
-inline std::vector<double> val_losses(const std::string& metrics) {
-  std::vector<double> out;
-  std::ifstream in(metrics);
-  for (std::string line; std::getline(in, line);) {
-    const auto p = line.find("\"val_loss\":");
-    if (p == std::string::npos || line.compare(p + 11, 4, "null") == 0) continue;
-    out.push_back(std::stod(line.substr(p + 11)));
+  // Trains `config` without progress output; the validation losses it logged, in order.
+  std::vector<double> train_for_val_losses() const {
+    TrainOptions o;
+    o.progress = false;
+    train_model(config, o);
+    return val_losses(config.train.out + "/metrics.jsonl");
   }
-  return out;
-}
-
+};
 
 // A tiny IQL setting on the same episodes: transitions (H = 2), one hidden layer of 16, no
 // clipping, EMA = the weights.

@@ -207,10 +207,7 @@ TEST(Training, ABeliefPositionTrajectoryModelTrainsSavesItsStateAndOnlyForTrajec
   TinyRun run("position", "trajectory");
   run.config.model.state = "belief_position";
   run.config.train.steps = 30;
-  TrainOptions o;
-  o.progress = false;
-  train_model(run.config, o);
-  const auto losses = val_losses(run.config.train.out + "/metrics.jsonl");
+  const auto losses = run.train_for_val_losses();
   ASSERT_GE(losses.size(), 2u);
   EXPECT_LT(losses.back(), losses.front());
   PlanModel m = load_model(run.config.train.out, "trajectory");
@@ -224,7 +221,7 @@ TEST(Training, ABeliefPositionTrajectoryModelTrainsSavesItsStateAndOnlyForTrajec
   other.config.model.state = "belief_position";
   other.config.train.steps = 2;
   try {
-    train_model(other.config, o);
+    other.train_for_val_losses();
     FAIL() << "a return model trained with model.state belief_position";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("key 'model.state'"), std::string::npos) << e.what();
