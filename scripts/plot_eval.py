@@ -1,14 +1,19 @@
 #!/usr/bin/python3
-"""Plots of a `cdas evaluate` run: recovery.png (full-recovery rate vs T, +/- SE bands) and
-cost.png (measurements and total cost in seconds to full recovery per policy, +/- SE).
+"""Plots of a `cdas evaluate` run: recovery.png (full-recovery rate vs T, +/- SE bands),
+cost.png (measurements and total cost in seconds to full recovery per policy, +/- SE) and
+recovery_by_cost.png (full-recovery rate within a team-cost budget, scripts/recovery_by_cost.py).
 Usage: /usr/bin/python3 scripts/plot_eval.py runs/x/results.json runs/x"""
 import json
+import os
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import recovery_by_cost  # noqa: E402
 
 
 def title_of(cfg):
@@ -67,6 +72,8 @@ def main(results_path, out_dir):
     fig.tight_layout()
     fig.savefig(f"{out_dir}/cost.png", dpi=120)
     plt.close(fig)
+
+    recovery_by_cost.plot(res, f"{out_dir}/recovery_by_cost.png", title_of(cfg))
 
 
 if __name__ == "__main__":

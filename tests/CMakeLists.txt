@@ -47,7 +47,7 @@ add_test(NAME BundleReadableWithNumpy
 
 add_subdirectory(layers)
 
-# The result scripts (results_table.py, pick_best.py, cost_with_sensing.py) on the output of a tiny `cdas evaluate`.
+# The result scripts (results_table.py, pick_best.py, cost_with_sensing.py, recovery_by_cost.py, plot_eval.py) on the output of a tiny `cdas evaluate`.
 if(TARGET cdas)
   add_test(NAME ResultScriptsReadEvaluateOutput
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_result_scripts.py $<TARGET_FILE:cdas> ${PROJECT_SOURCE_DIR}/scripts)

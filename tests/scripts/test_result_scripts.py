@@ -2,7 +2,8 @@
 """The result scripts on real `cdas evaluate` output: results_table.py lists a policy that two runs
 of the same trials share once and pairs every row with the reference; pick_best.py names the run
 with fewer censored measurements and names a bad argument; cost_with_sensing.py gives what a run at
-that sensing time gives. Usage: test_result_scripts.py CDAS SCRIPTS_DIR"""
+that sensing time gives; recovery_by_cost.py counts a trial only once its recovery's cost is within the
+budget; plot_eval.py draws its three figures. Usage: test_result_scripts.py CDAS SCRIPTS_DIR"""
 import json
 import os
 import subprocess
@@ -66,6 +67,31 @@ class ResultScripts(unittest.TestCase):
                                                              "team.agents=2"), "50", check=False)
         self.assertNotEqual(teams.returncode, 0)
         self.assertIn("2 agents; this holds for one agent only", teams.stderr)
+
+    def test_recovery_by_cost_counts_trials_recovered_within_the_budget(self):
+        with open(self.a) as f:
+            res = json.load(f)
+        trials = res["policies"]["random"]["trials"]
+        recovered = [t for t in trials if t["first_recovery"] is not None]
+        self.assertTrue(recovered)  # the tiny run has something to count
+
+        def rates(budget):
+            lines = self.script("recovery_by_cost.py", self.a, str(budget)).stdout.splitlines()
+            return {l.split(":")[0]: float(l.split(":")[1].split("±")[0]) for l in lines}
+
+        self.assertEqual(rates(1e9)["random"], round(len(recovered) / len(trials), 2))  # every recovery counts
+        self.assertEqual(rates(-1)["random"], 0.0)
+        cheapest = min(t["cost_to_recovery_s"] for t in recovered)
+        at = sum(t["cost_to_recovery_s"] <= cheapest for t in recovered) / len(trials)
+        self.assertEqual(rates(cheapest)["random"], round(at, 2))  # a recovery at exactly B counts
+        bad = self.script("recovery_by_cost.py", self.a, "ten", check=False)
+        self.assertNotEqual(bad.returncode, 0)
+        self.assertIn("BUDGET_S: expected seconds of team cost, got 'ten'", bad.stderr)
+        plots = os.path.join(self.tmp.name, "plots")
+        os.makedirs(plots)
+        self.script("plot_eval.py", self.a, plots)
+        for png in ("recovery.png", "cost.png", "recovery_by_cost.png"):
+            self.assertGreater(os.path.getsize(os.path.join(plots, png)), 1000, png)
 
     def test_pick_best_names_what_is_wrong(self):
         bad = self.script("pick_best.py", "no_equals_sign", check=False)
