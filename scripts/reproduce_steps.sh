@@ -177,6 +177,7 @@ runs=(
   # the test trials of the five configs as they ship (J3 k4 sigma 0.5's ran in stop 36, beside the shipped CD-AS)
   "test_cd_J3k4_s05|8x8_J3k4_sigma0.5|--set eval.policies=[cdas]|cdas|-"
   "test_pos_J3k4_s05|8x8_J3k4_sigma0.5_travel_position||cdas|test_cd_J3k4_s05"
+  "fresh_pos_J3k4_s05|8x8_J3k4_sigma0.5_travel_position|--set seed=2 --set eval.policies=[cdas,eig_bernoulli,eig_travel,cast]|cdas|eig_bernoulli"
   "test_pos_8x8_s0625|8x8_sigma0.0625_travel_position||cdas|test_travel_8x8_s0625"
   "test_pos_1x16_s0625|1x16_sigma0.0625_travel_position||cdas|test_travel_1x16_s0625"
   "test_pos_8x8_s05|8x8_sigma0.5_travel_position||cdas|eig_bernoulli"
