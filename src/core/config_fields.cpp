@@ -316,6 +316,12 @@ Constraint<std::string> one_of_or_empty(std::vector<std::string> choices, const 
           words};
 }
 
+size_t index_of_name(const std::vector<std::string>& names, const std::string& name, const std::string& key) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::invalid_argument(key + ": expected one of " + join(names, ", ") + ", got '" + name + "'");
+  return static_cast<size_t>(it - names.begin());
+}
+
 Constraint<bool> any_bool() {
   return {[](const bool&) { return true; }, "true or false"};
 }

@@ -41,6 +41,9 @@ Constraint<double> real_range(double lo, double hi, bool lo_open = false);
 Constraint<std::string> one_of(std::vector<std::string> choices);
 // One of `choices`, or empty to take another key's value (the words name it: "empty (planner.sampler), a or b").
 Constraint<std::string> one_of_or_empty(std::vector<std::string> choices, const std::string& empty_means);
+// Where `name` stands in `names`: how a key checked with one_of(names) becomes the enum listed in the
+// same order. A name not there is std::invalid_argument naming `key`, the names and the value.
+size_t index_of_name(const std::vector<std::string>& names, const std::string& name, const std::string& key);
 Constraint<bool> any_bool();
 Constraint<std::vector<std::string>> nonempty_list();
 Constraint<std::string> nonempty_string(const std::string& what);

@@ -248,7 +248,7 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
           PlanRanking ranking;
           ranking.return_weight = c.planner.return_weight_for(cost_aware);
           ranking.gain_weight = c.planner.gain_weight_for(cost_aware);
-          ranking.gain_form = c.planner.gain_form == "gaussian" ? EigForm::kGaussian : EigForm::kBernoulli;
+          ranking.gain_form = parse_eig_form(c.planner.gain_form, "planner.gain_form");
           ranking.gain_discount = c.planner.gain_discount_for(cost_aware);
           ranking.vote_top = c.planner.vote_top;
           ranking.rollout_weight = c.planner.rollout_weight_for(cost_aware);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "planner/planner_config.h"
+
 namespace cdas {
 
 GuidanceMode parse_guidance(const std::string& name) {
@@ -18,9 +20,7 @@ GuidanceMode parse_guidance(const std::string& name) {
 }
 
 SamplerKind parse_sampler(const std::string& name) {
-  if (name == "ancestral") return SamplerKind::kAncestral;
-  if (name == "ddim") return SamplerKind::kDdim;
-  throw std::invalid_argument("planner.sampler: expected ancestral or ddim, got '" + name + "'");
+  return static_cast<SamplerKind>(index_of_name(kSamplerNames, name, "planner.sampler"));
 }
 
 GuidedSampler::GuidedSampler(PlanModel trajectory, std::optional<PlanModel> value, std::optional<PlanModel> distance,

@@ -24,7 +24,7 @@ namespace cdas {
 
 enum class GuidanceMode { kPosterior, kDiffuser, kNone };
 GuidanceMode parse_guidance(const std::string& name);
-enum class SamplerKind { kAncestral, kDdim };
+enum class SamplerKind { kAncestral, kDdim };  // named by kSamplerNames (planner_config.h), in this order
 SamplerKind parse_sampler(const std::string& name);
 
 struct SamplerOptions {

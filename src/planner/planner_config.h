@@ -9,6 +9,9 @@
 
 namespace cdas {
 
+// planner.sampler's names, in the order of SamplerKind (planner/guided_sampler.h).
+inline const std::vector<std::string> kSamplerNames{"ancestral", "ddim"};
+
 // planner.das / planner.cdas: one planner's own sampling steps, sampler and guidance scale, where
 // the two were tuned apart (CD-AS kept its quality at 8 steps where D-AS did not). 0 / empty / -1
 // = the shared planner.steps / planner.sampler / planner.alpha.
@@ -25,7 +28,7 @@ struct PlannerPolicyOverrides {
   template <class V>
   void visit(V& v) {
     v.field("steps", steps, int_range(0, 10000));
-    v.field("sampler", sampler, one_of_or_empty({"ancestral", "ddim"}, "planner.sampler"));
+    v.field("sampler", sampler, one_of_or_empty(kSamplerNames, "planner.sampler"));
     v.field("eta", eta, or_shared("planner.eta", 1.0, "1"));
     v.field("alpha", alpha, or_shared("planner.alpha", 1e9, "1e9"));
     v.field("return_weight", return_weight, or_shared("planner.return_weight", 1e9, "1e9"));
@@ -121,7 +124,7 @@ struct PlannerConfig {
     v.field("samples", samples, int_range(1, 10000000));
     v.field("horizon", horizon, int_range(0, 1024));
     v.field("steps", steps, int_range(1, 10000));
-    v.field("sampler", sampler, one_of({"ancestral", "ddim"}));
+    v.field("sampler", sampler, one_of(kSamplerNames));
     v.field("eta", eta, real_range(0.0, 1.0));
     v.field("alpha", alpha, real_range(0.0, 1e9));
     v.field("lambda", lambda, real_range(0.0, 1e9));
@@ -132,7 +135,7 @@ struct PlannerConfig {
     v.field("vote_top", vote_top, int_range(0, 10000000));
     v.field("return_weight", return_weight, real_range(0.0, 1e9));
     v.field("gain_weight", gain_weight, real_range(0.0, 1e9));
-    v.field("gain_form", gain_form, one_of({"bernoulli", "gaussian"}));
+    v.field("gain_form", gain_form, one_of(kEigFormNames));
     v.field("gain_discount", gain_discount, real_range(0.0, 1.0));
     v.field("rollout_weight", rollout_weight, real_range(0.0, 1e9));
     v.section("das", das);

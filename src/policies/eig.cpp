@@ -18,7 +18,6 @@ double binary_entropy_from_log_odds(double z) {
   const double p_small = e / (1.0 + e);  // the smaller of p, 1-p
   return log1pe + p_small * a;
 }
-EigForm eig_form(const std::string& name) { return name == "bernoulli" ? EigForm::kBernoulli : EigForm::kGaussian; }
 }  // namespace
 
 double EigPolicy::bernoulli_cell_gain(double log_odds, double sigma) {
@@ -83,7 +82,7 @@ int EigPolicy::decide(const AgentView& view, Rng& rng) {
 void register_eig_policy(PolicyRegistry& registry) {
   registry.add("eig", "greedy expected information gain (eig.form: gaussian | bernoulli)",
                [](const PolicyContext& ctx) {
-                 return std::make_unique<EigPolicy>(eig_form(ctx.config_as<PolicyLayerConfig>().eig.form));
+                 return std::make_unique<EigPolicy>(parse_eig_form(ctx.config_as<PolicyLayerConfig>().eig.form, "eig.form"));
                });
   // The observation-aware form under its own name, so one table can show both forms.
   registry.add("eig_bernoulli", "greedy expected entropy drop of the per-cell target probabilities (eig.form: bernoulli)",
@@ -91,7 +90,8 @@ void register_eig_policy(PolicyRegistry& registry) {
   registry.add("eig_travel", "greedy expected information gain less eig.travel_weight per second of travel (eig.travel_form, else eig.form)",
                [](const PolicyContext& ctx) {
                  const auto& eig = ctx.config_as<PolicyLayerConfig>().eig;
-                 return std::make_unique<EigPolicy>(eig_form(eig.travel_form.empty() ? eig.form : eig.travel_form),
+                 return std::make_unique<EigPolicy>(eig.travel_form.empty() ? parse_eig_form(eig.form, "eig.form")
+                                                                       : parse_eig_form(eig.travel_form, "eig.travel_form"),
                                                     eig.travel_weight);
                });
 }

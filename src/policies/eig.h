@@ -8,11 +8,10 @@
 
 #include <vector>
 
+#include "policies/policy_config.h"
 #include "sim/policy.h"
 
 namespace cdas {
-
-enum class EigForm { kGaussian, kBernoulli };
 
 class EigPolicy final : public Policy {
  public:

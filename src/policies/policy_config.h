@@ -8,15 +8,22 @@
 
 namespace cdas {
 
+// The forms of the information gain (eig.form, eig.travel_form, planner.gain_form), named in the order of EigForm.
+enum class EigForm { kGaussian, kBernoulli };
+inline const std::vector<std::string> kEigFormNames{"gaussian", "bernoulli"};
+inline EigForm parse_eig_form(const std::string& name, const std::string& key) {
+  return static_cast<EigForm>(index_of_name(kEigFormNames, name, key));
+}
+
 struct EigConfig {
   std::string form = "gaussian";  // gaussian: sum of 1/2 log(1 + var/sigma^2); bernoulli: entropy drop of p_i
   double travel_weight = 0.1;     // eig_travel only: gain (nats) given up per second of travel to the action's cell
   std::string travel_form;        // eig_travel only: its gain's form; empty = eig.form
   template <class V>
   void visit(V& v) {
-    v.field("form", form, one_of({"gaussian", "bernoulli"}));
+    v.field("form", form, one_of(kEigFormNames));
     v.field("travel_weight", travel_weight, real_range(0.0, 1e6));
-    v.field("travel_form", travel_form, one_of_or_empty({"gaussian", "bernoulli"}, "eig.form"));
+    v.field("travel_form", travel_form, one_of_or_empty(kEigFormNames, "eig.form"));
   }
 };
 

@@ -7,6 +7,7 @@
 #include "planner/guided_sampler.h"
 #include "planner/diffusion_planner.h"
 #include "planner/learned.h"
+#include "planner/planner_config.h"
 #include "tiny_models.h"
 
 using namespace cdas;
@@ -154,7 +155,17 @@ TEST(Sampler, DdimAtEtaOneIsAncestralAndAtEtaZeroFollowsTheImpliedNoise) {
   const auto deterministic = draw(SamplerKind::kDdim, 0.0, 0.0);
   EXPECT_TRUE(torch::allclose(deterministic, x, 1e-5, 1e-5)) << (deterministic - x).abs().max().item<float>();
   EXPECT_FALSE(torch::allclose(deterministic, draw(SamplerKind::kAncestral, 0, 0.0), 1e-3, 1e-3));
-  EXPECT_THROW(parse_sampler("ddpm"), std::invalid_argument);
+  // The names the config accepts are the ones the sampler reads, each to its own kind.
+  ASSERT_EQ(kSamplerNames.size(), 2u);
+  EXPECT_EQ(parse_sampler(kSamplerNames[0]), SamplerKind::kAncestral);
+  EXPECT_EQ(parse_sampler(kSamplerNames[1]), SamplerKind::kDdim);
+  try {
+    parse_sampler("ddpm");
+    ADD_FAILURE() << "parsed sampler 'ddpm'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.sampler: expected one of ancestral, ddim, got 'ddpm'"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Sampler, GuidanceMovesPlansTowardTheRewardedCell) {

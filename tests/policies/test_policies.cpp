@@ -102,6 +102,20 @@ TEST(Eig, TravelPolicyTakesItsFormAndWeightFromTheConfig) {
   }
 }
 
+TEST(Eig, TheFormNamesTheConfigTakesAreTheOnesParsed) {
+  ASSERT_EQ(kEigFormNames.size(), 2u);
+  EXPECT_EQ(parse_eig_form(kEigFormNames[0], "eig.form"), EigForm::kGaussian);
+  EXPECT_EQ(parse_eig_form(kEigFormNames[1], "eig.form"), EigForm::kBernoulli);
+  try {
+    parse_eig_form("entropy", "planner.gain_form");
+    ADD_FAILURE() << "parsed form 'entropy'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.gain_form: expected one of gaussian, bernoulli, got 'entropy'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Eig, TiesAreBrokenAtRandom) {
   const ActionTable t(Grid{8, 8}, 3);
   const KalmanBelief b(64, 0.0625);
