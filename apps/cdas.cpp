@@ -72,7 +72,7 @@ void report_evaluation(const cdas::EvalLayerConfig& config, const std::vector<cd
   std::cout << cdas::summary_table(config, summaries);
   spdlog::info("results in {}/ (results.json, curves.csv, config.yaml)", dir);
   if (config.eval.plots && cdas::draw_plots(dir, scripts_dir()))
-    spdlog::info("plots: {0}/recovery.png, {0}/cost.png", dir);
+    spdlog::info("plots: {0}/recovery.png, {0}/cost.png, {0}/recovery_by_cost.png", dir);
 }
 
 int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_config, const std::string& shard) {

@@ -31,7 +31,7 @@ TeamSettings trial_settings(const EvalLayerConfig& config);
 std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, const PolicyRegistry& registry,
                                              const EvaluateOptions& options = {});
 
-// Draws recovery.png and cost.png beside results.json with /usr/bin/python3 and matplotlib.
+// Draws recovery.png, cost.png and recovery_by_cost.png beside results.json with /usr/bin/python3 and matplotlib.
 // Returns false (and logs why) when that is not possible.
 bool draw_plots(const std::string& out_dir, const std::string& scripts_dir);
 
