@@ -434,7 +434,6 @@ YAML::Node load_one_document(const std::string& yaml_text, const std::string& so
 }
 
 constexpr size_t kMaxBaseDepth = 16;
-constexpr std::uintmax_t kMaxBaseBytes = std::uintmax_t(16) << 20;
 
 // `base: PATH` reads the config at PATH first (and its own base before it), then this file's keys
 // over it: values and lists replace, sections merge key by key. `chain` holds the files read so far.
@@ -452,13 +451,6 @@ void apply_with_bases(CoreLayerConfig& cfg, YAML::Node root, const std::string& 
       throw ConfigError(source + ": key 'base': more than " + std::to_string(kMaxBaseDepth) + " configs deep (" + trail + path + ")");
     std::string text;
     try {
-      // A config is a small regular file: a device, a pipe or a huge file named here would block or fill memory.
-      std::error_code ec;
-      const bool regular = std::filesystem::is_regular_file(path, ec);
-      if (regular && std::filesystem::file_size(path, ec) > kMaxBaseBytes)
-        throw ConfigError(path + ": over " + std::to_string(kMaxBaseBytes >> 20) + " MiB; expected a YAML config file");
-      if (!regular && std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec))
-        throw ConfigError(path + ": not a regular file; expected a YAML config file");
       text = read_config_file(path);
     } catch (const ConfigError& e) {
       throw ConfigError(source + ": key 'base': " + e.what());
@@ -489,8 +481,16 @@ void read_config_text(CoreLayerConfig& cfg, const std::string& yaml_text, const 
 }
 
 std::string read_config_file(const std::string& path) {
-  if (std::filesystem::is_directory(path))
+  constexpr std::uintmax_t kMaxConfigBytes = std::uintmax_t(16) << 20;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
     throw ConfigError(path + ": is a folder; expected a YAML config file");
+  // A config is a small regular file: reading a device, a pipe or a huge file would block or fill memory.
+  const bool regular = std::filesystem::is_regular_file(path, ec);
+  if (!regular && std::filesystem::exists(path, ec))
+    throw ConfigError(path + ": not a regular file; expected a YAML config file");
+  if (regular && std::filesystem::file_size(path, ec) > kMaxConfigBytes)
+    throw ConfigError(path + ": over " + std::to_string(kMaxConfigBytes >> 20) + " MiB; expected a YAML config file");
   try {
     return read_file(path);
   } catch (const std::exception&) {

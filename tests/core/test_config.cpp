@@ -111,6 +111,13 @@ TEST(Config, AFolderIsNotAConfig) {
   } catch (const cdas::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos) << e.what();
   }
+  // Nor a device: --config /dev/zero would otherwise read until memory runs out.
+  try {
+    cdas::load_config("/dev/zero");
+    FAIL() << "expected ConfigError";
+  } catch (const cdas::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: not a regular file"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Config, ChecksAcrossKeysNameTheOverrides) {
