@@ -184,6 +184,9 @@ std::vector<BenchInstance> expand_instances(const Config& config, const BenchOpt
     BenchInstance base;
     base.grid = grid;
     parse_grid(grid, base.rows, base.cols);
+    if (o.from_config && (base.rows != config.grid.rows || base.cols != config.grid.cols))
+      throw std::invalid_argument(fmt::format("--from-config: the config is for a {}x{} grid, --grid names '{}'",
+                                              config.grid.rows, config.grid.cols, grid));
     const auto paper = paper_setting(base.rows, base.cols);
     const int samples = o.from_config ? config.planner.samples : paper ? paper->samples : 100;
     const int rollouts = o.from_config ? config.cast.rollouts : paper ? paper->rollouts : 25000;
@@ -428,14 +431,6 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
     if (!registry.contains(p)) throw std::invalid_argument("--policies: no policy '" + p + "' (see `cdas policies`)");
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::vector<int> threads = o.threads.empty() ? std::vector<int>{cores} : o.threads;
-  if (o.from_config)
-    for (const auto& g : o.grids) {
-      int r = 0, c = 0;
-      parse_grid(g, r, c);
-      if (r != base.grid.rows || c != base.grid.cols)
-        throw std::invalid_argument(fmt::format("--from-config: the config is for a {}x{} grid, --grid names '{}'",
-                                                base.grid.rows, base.grid.cols, g));
-    }
   const std::vector<BenchInstance> instances = expand_instances(base, o, policies, threads);
 
   BenchReport report;
