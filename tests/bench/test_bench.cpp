@@ -80,10 +80,7 @@ TEST(BenchCli, FromConfigTimesTheConfigsModelsAndSettingOnItsGrid) {
   // The config's paths are relative to the repository root, as `cdas evaluate` reads them.
   const std::string config = "configs/eval/8x8_sigma0.0625_travel_position.yaml";
   const auto bench = [&](const std::string& args) {
-    const std::string cmd = std::string("cd '") + CDAS_SOURCE_DIR + "' && " + CDAS_BIN + " bench -c " + config + " " +
-                            args + " > '" + out.string() + "' 2>&1";
-    const int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    return test_util::run_cli("bench -c " + config + " " + args, out, CDAS_SOURCE_DIR);
   };
   ASSERT_EQ(bench("-q --from-config --tests decision --policies cdas --threads 1 --reps 1 --no-warmup --steps 2 -o json"), 0)
       << read_file(out.string());
