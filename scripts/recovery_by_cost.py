@@ -16,7 +16,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from results_table import mean_se  # noqa: E402  (one definition of the paired SE)
+from results_table import mean_se, setting_name  # noqa: E402  (one paired SE, one setting label)
 
 
 def within(trials, budget):
@@ -83,9 +83,7 @@ def main(argv):
         dmean, dse = mean_se([a - b for a, b in zip(hit, ref)])
         print(f"{policy}: {mean:.2f} ± {se:.2f} within {budget:g} s; vs {reference} {dmean:+.2f} ± {dse:.2f}")
     if out:
-        from plot_eval import title_of  # the run's setting, as the other figures name it
-
-        plot(res, out, title_of(res["config"]))
+        plot(res, out, setting_name(res))
 
 
 if __name__ == "__main__":
