@@ -210,3 +210,14 @@ for r in "J3k4 σ0.35 c_s=50, D-AS, test|test_J3k4_s035_cs50:eig_bernoulli|test_
   [ -f "$OUT/${base%%:*}/results.json" ] && [ -f "$OUT/${other%%:*}/results.json" ] && rows+=("$label|$OUT/$base|$OUT/$other")
 done
 plot_paired_rows "J3 k4, c_s = 50, against eig_bernoulli" "$OUT/cs50_J3k4_vs_eig_bernoulli.png" "${rows[@]}"
+# The table and figures of docs/results.md § Recovery within a cost budget, at c_s = 0 (stop 36): the test runs of the
+# travel_position configs, at the budgets of that table (CAST's censored cost on those trials, and round numbers).
+for r in "test_pos_1x16_s0625|2 5.03 10 20" "test_pos_8x8_s0625|2.86" "test_pos_8x8_s05|19.14" \
+         "test_pos_J3k4_s0625|3.23 10 20" "test_pos_J3k4_s05|41.76"; do
+  IFS='|' read -r name budgets <<< "$r"
+  [ -f "$OUT/$name/results.json" ] || continue
+  for b in $budgets; do
+    /usr/bin/python3 scripts/recovery_by_cost.py "$OUT/$name/results.json" "$b" cast
+  done
+  /usr/bin/python3 scripts/recovery_by_cost.py "$OUT/$name/results.json" 0 cast --plot "$OUT/$name/recovery_by_cost.png" > /dev/null
+done
