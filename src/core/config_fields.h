@@ -136,7 +136,8 @@ struct CoreLayerConfig {
 // was expected. config/config.h's parse_config and load_config call these for a Config.
 void read_config_text(CoreLayerConfig& cfg, const std::string& yaml_text, const std::string& source_name,
                       const std::vector<std::string>& overrides);
-// The text of a config file; ConfigError when it is a folder or cannot be read.
+// The text of a config file; ConfigError when it is a folder, not a regular file (a device, a
+// pipe), over 16 MiB or unreadable.
 std::string read_config_file(const std::string& path);
 
 // Reads a whole config (every layer's keys) from YAML text. Layers below the one that composes
