@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev libfuzzer-14-dev
   python3 python3-matplotlib python3-h5py python3-numpy
+  python3-torch python3-yaml openmpi-bin
 )
 
 missing=()

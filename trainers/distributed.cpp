@@ -1,5 +1,6 @@
 #include "trainers/distributed.h"
 
+#include <torch/csrc/distributed/c10d/PrefixStore.hpp>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
 #ifdef CDAS_WITH_NCCL
@@ -57,6 +58,13 @@ DistributedEnv DistributedEnv::from_environment() {
   e.local_rank = env(local) ? env_int(local, 0, 65535) : 0;
   if (const char* a = env("MASTER_ADDR")) e.addr = a;
   if (env("MASTER_PORT")) e.port = env_int("MASTER_PORT", 1, 65535);
+  if (e.launcher == "torchrun" && env("TORCHELASTIC_USE_AGENT_STORE") &&
+      std::string(env("TORCHELASTIC_USE_AGENT_STORE")) == "True") {
+    if (!env("TORCHELASTIC_RESTART_COUNT"))
+      throw ConfigError("environment variable TORCHELASTIC_RESTART_COUNT is not set, but TORCHELASTIC_USE_AGENT_STORE is");
+    e.agent_store = true;
+    e.store_prefix = "/worker/attempt_" + std::to_string(env_int("TORCHELASTIC_RESTART_COUNT", 0, 1 << 30));
+  }
   return e;
 }
 
@@ -67,7 +75,7 @@ std::string DistributedEnv::where() const {
 struct ProcessGroup::Impl {
   DistributedEnv env;
   double timeout_s = 0;
-  c10::intrusive_ptr<c10d::TCPStore> store;
+  c10::intrusive_ptr<c10d::Store> store;
   c10::intrusive_ptr<c10d::ProcessGroupGloo> gloo;
 #ifdef CDAS_WITH_NCCL
   c10::intrusive_ptr<c10d::ProcessGroupNCCL> nccl;  // set instead of gloo when training on CUDA
@@ -111,13 +119,19 @@ ProcessGroup::ProcessGroup(const DistributedEnv& env, double timeout_s, torch::D
   const auto timeout = std::chrono::milliseconds(static_cast<std::int64_t>(timeout_s * 1000));
   c10d::TCPStoreOptions opts;
   opts.port = static_cast<std::uint16_t>(env.port);
-  opts.isServer = env.rank == 0;
+  opts.isServer = env.rank == 0 && !env.agent_store;
   opts.numWorkers = static_cast<std::size_t>(env.world);
   opts.waitWorkers = true;
   opts.timeout = timeout;
   try {
-    impl_->store = c10::make_intrusive<c10d::TCPStore>(env.addr, opts);
+    auto tcp = c10::make_intrusive<c10d::TCPStore>(env.addr, opts);
+    if (env.agent_store) impl_->store = c10::make_intrusive<c10d::PrefixStore>(env.store_prefix, tcp);
+    else impl_->store = tcp;
   } catch (const std::exception& e) {
+    if (env.agent_store)
+      throw std::runtime_error("distributed training, " + env.where() +
+                               ": cannot reach torchrun's store at MASTER_ADDR:MASTER_PORT within train.dist_timeout_s (" +
+                               first_line(e.what()) + ")");
     throw std::runtime_error("distributed training, " + env.where() + ": " +
                              (env.rank == 0 ? "cannot listen at MASTER_ADDR:MASTER_PORT, or not every one of WORLD_SIZE = " +
                                                   std::to_string(env.world) + " ranks joined within train.dist_timeout_s"

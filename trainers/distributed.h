@@ -18,10 +18,16 @@ struct DistributedEnv {
   std::string addr = "127.0.0.1";
   int port = 29500;
   std::string launcher;  // torchrun | slurm | openmpi | "" (one process)
+  // Under torchrun's elastic agent (TORCHELASTIC_USE_AGENT_STORE=True) the agent already serves the
+  // TCPStore on MASTER_PORT: every rank connects as a client, under the key prefix PyTorch's env://
+  // rendezvous uses ("/worker/attempt_<TORCHELASTIC_RESTART_COUNT>").
+  bool agent_store = false;
+  std::string store_prefix;
 
   // Reads RANK / WORLD_SIZE / LOCAL_RANK / MASTER_ADDR / MASTER_PORT (torchrun), else
   // SLURM_PROCID / SLURM_NTASKS / SLURM_LOCALID, else OMPI_COMM_WORLD_RANK / _SIZE / _LOCAL_RANK
-  // (MASTER_ADDR and MASTER_PORT default to 127.0.0.1:29500 for the last two). Throws
+  // (MASTER_ADDR and MASTER_PORT default to 127.0.0.1:29500 for the last two), and
+  // TORCHELASTIC_USE_AGENT_STORE / TORCHELASTIC_RESTART_COUNT. Throws
   // ConfigError naming the variable when a value is not an integer or out of range.
   static DistributedEnv from_environment();
   std::string where() const;  // "rank R of W at ADDR:PORT"

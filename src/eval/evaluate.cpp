@@ -11,6 +11,7 @@
 
 #include "core/files.h"
 #include "core/parallel.h"
+#include "core/process.h"
 #include "core/progress.h"
 #include "core/rng.h"
 #include "sim/team.h"
@@ -171,10 +172,10 @@ bool draw_plots(const std::string& out_dir, const std::string& scripts_dir) {
     spdlog::warn("plots skipped: need {} and {}", python, script);
     return false;
   }
-  const std::string cmd = python + " '" + script + "' '" + out_dir + "/results.json' '" + out_dir + "'";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    spdlog::warn("plots skipped: '{}' exited with status {} (is python3-matplotlib installed?)", cmd, rc);
+  const std::vector<std::string> argv = {python, script, out_dir + "/results.json", out_dir};
+  const ProcessResult r = run_process(argv);
+  if (!r.ok()) {
+    spdlog::warn("plots skipped: {} ({}; is python3-matplotlib installed?)", quoted_command_line(argv), r.error);
     return false;
   }
   return true;

@@ -4,11 +4,11 @@
 #include <torch/torch.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "core/files.h"
+#include "core/process.h"
 #include "core/rng.h"
 #include "eval/evaluate.h"
 #include "planner/diffuser.h"
@@ -147,9 +147,10 @@ OptimismBiasSummary explain_optimism_bias(const Config& c, const OptimismBiasOpt
   const std::string python = "/usr/bin/python3", script = scripts_dir + "/plot_optimism_bias.py";
   const std::string png = (std::filesystem::path(dir) / "optimism_bias.png").string();
   if (std::filesystem::exists(python) && std::filesystem::exists(script)) {
-    const std::string cmd = python + " '" + script + "' '" + sum.json + "' '" + png + "'";
-    if (std::system(cmd.c_str()) == 0) sum.png = png;
-    else spdlog::warn("plot skipped: '{}' failed (is python3-matplotlib installed?)", cmd);
+    const std::vector<std::string> argv = {python, script, sum.json, png};
+    const ProcessResult r = run_process(argv);
+    if (r.ok()) sum.png = png;
+    else spdlog::warn("plot skipped: {} ({}; is python3-matplotlib installed?)", quoted_command_line(argv), r.error);
   } else {
     spdlog::warn("plot skipped: need {} and {}", python, script);
   }

@@ -1,5 +1,6 @@
 // Data-parallel training: two processes on localhost (Gloo over loopback, started by the test with
-// torchrun's variables) against one process with the same global batch; a rank killed mid-run.
+// torchrun's variables, by the real torchrun and by Open MPI's mpirun) against one process with the
+// same global batch; a rank killed mid-run.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -28,6 +29,14 @@ std::string rank_env(int rank, int world, int port) {
 }
 
 int exit_status(int rc) { return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1; }
+
+// Debian's torchrun (python3-torch) and Open MPI's mpirun (openmpi-bin), which install-deps.sh installs.
+bool have_torchrun() { return std::system("/usr/bin/python3 -c 'import torch.distributed.run' > /dev/null 2>&1") == 0; }
+bool have_mpirun() { return std::system("command -v mpirun > /dev/null 2>&1") == 0; }
+std::string torchrun(int port, const fs::path& logs) {
+  return "/usr/bin/python3 -m torch.distributed.run --nproc_per_node=2 --master_port=" + std::to_string(port) +
+         " --max_restarts=0 --redirects 1 --tee 1 --log_dir " + logs.string() + " --no_python ";
+}
 
 void expect_close(const PlanModel& a, const PlanModel& b, double rel) {
   auto pa = a.module->named_parameters(true), pb = b.module->named_parameters(true);
@@ -74,6 +83,23 @@ TEST(Distributed, EnvironmentOfEachLauncher) {
   ::unsetenv("OMPI_COMM_WORLD_RANK");
 }
 
+TEST(Distributed, TorchrunsAgentStoreIsJoinedAsAClientUnderItsAttemptPrefix) {
+  ::setenv("RANK", "0", 1);
+  ::setenv("WORLD_SIZE", "2", 1);
+  ::unsetenv("TORCHELASTIC_USE_AGENT_STORE");
+  EXPECT_FALSE(DistributedEnv::from_environment().agent_store);
+  ::setenv("TORCHELASTIC_USE_AGENT_STORE", "True", 1);
+  ::setenv("TORCHELASTIC_RESTART_COUNT", "3", 1);
+  const DistributedEnv e = DistributedEnv::from_environment();
+  EXPECT_TRUE(e.agent_store);
+  EXPECT_EQ(e.store_prefix, "/worker/attempt_3");
+  ::unsetenv("TORCHELASTIC_RESTART_COUNT");
+  EXPECT_THROW(DistributedEnv::from_environment(), ConfigError);
+  ::unsetenv("TORCHELASTIC_USE_AGENT_STORE");
+  ::unsetenv("RANK");
+  ::unsetenv("WORLD_SIZE");
+}
+
 #ifdef CDAS_BIN
 TEST(Distributed, TwoRanksTrainWhatOneProcessTrains) {
   TinyRun run("dist", "trajectory");
@@ -98,6 +124,106 @@ TEST(Distributed, TwoRanksTrainWhatOneProcessTrains) {
   // Only rank 0 wrote: one metrics file, with the world size on its lines.
   const std::string metrics = read_file((run.dir / "two/metrics.jsonl").string());
   EXPECT_NE(metrics.find("\"world\":2"), std::string::npos) << metrics;
+}
+
+// Under the real torchrun the agent hosts the store on MASTER_PORT (TORCHELASTIC_USE_AGENT_STORE);
+// the ranks connect to it as clients and train what one process trains.
+TEST(Distributed, TorchrunTrainsWhatOneProcessTrains) {
+  if (!have_torchrun()) GTEST_SKIP() << "no torch.distributed.run for /usr/bin/python3 (python3-torch)";
+  TinyRun run("dist_torchrun", "trajectory");
+  run.config.train.steps = 8;
+  run.config.train.batch = 16;
+  run.config.train.val_every = 4;
+  run.config.train.checkpoint_every = 4;
+  run.config.train.dist_timeout_s = 60;
+  const fs::path cfg = run.dir / "train.yaml";
+  write_file_atomic(cfg.string(), run.config.to_yaml());
+  const std::string bin = CDAS_BIN;
+  const std::string one = bin + " train -q --config " + cfg.string() + " --set train.out=" + (run.dir / "one").string() +
+                          " > " + (run.dir / "one.log").string() + " 2>&1";
+  ASSERT_EQ(exit_status(std::system(one.c_str())), 0) << read_file((run.dir / "one.log").string());
+  const std::string cmd = torchrun(test_port(3), run.dir / "tr") + bin + " train -q --config " + cfg.string() +
+                          " --set train.out=" + (run.dir / "two").string() + " > " + (run.dir / "tr.log").string() + " 2>&1";
+  ASSERT_EQ(exit_status(std::system(cmd.c_str())), 0) << read_file((run.dir / "tr.log").string());
+  expect_close(load_model((run.dir / "one").string(), "trajectory"), load_model((run.dir / "two").string(), "trajectory"),
+               1e-5);
+  EXPECT_NE(read_file((run.dir / "two/metrics.jsonl").string()).find("\"world\":2"), std::string::npos);
+}
+
+// A worker's error reaches torchrun through TORCHELASTIC_ERROR_FILE: torchrun names it as the root cause.
+TEST(Distributed, TorchrunReportsTheWorkersError) {
+  if (!have_torchrun()) GTEST_SKIP() << "no torch.distributed.run for /usr/bin/python3 (python3-torch)";
+  TinyRun run("dist_torchrun_err", "distance");
+  const fs::path cfg = run.dir / "train.yaml";
+  write_file_atomic(cfg.string(), run.config.to_yaml());
+  const std::string cmd = torchrun(test_port(4), run.dir / "tr") + CDAS_BIN + " train -q --config " + cfg.string() +
+                          " --set train.data=" + (run.dir / "no_such_episodes.h5").string() + " > " +
+                          (run.dir / "tr.log").string() + " 2>&1";
+  EXPECT_NE(exit_status(std::system(cmd.c_str())), 0);
+  const std::string log = read_file((run.dir / "tr.log").string());
+  const auto root = log.find("Root Cause");
+  ASSERT_NE(root, std::string::npos) << log;
+  EXPECT_NE(log.find("no_such_episodes.h5", root), std::string::npos) << log;
+  EXPECT_EQ(log.find("error_file: <N/A>", root), std::string::npos) << log;  // torchrun read the error file
+}
+
+// A rank killed under torchrun fails the job within the timeout, and torchrun names the rank.
+TEST(Distributed, TorchrunNamesAKilledRank) {
+  if (!have_torchrun()) GTEST_SKIP() << "no torch.distributed.run for /usr/bin/python3 (python3-torch)";
+  TinyRun run("dist_torchrun_kill", "distance");
+  run.config.train.steps = 200000;
+  run.config.train.checkpoint_every = 20;
+  run.config.train.val_every = 100000;
+  run.config.train.log_every = 100000;
+  run.config.train.dist_timeout_s = 10;
+  const fs::path cfg = run.dir / "train.yaml";
+  write_file_atomic(cfg.string(), run.config.to_yaml());
+  // Rank 1 kills itself (SIGKILL) once the first checkpoint is in place.
+  const fs::path worker = run.dir / "worker.sh";
+  {
+    std::ofstream w(worker);
+    w << "#!/bin/sh\n"
+      << std::string(CDAS_BIN) << " train -q --config " << cfg.string() << " &\npid=$!\n"
+      << "if [ \"$RANK\" = 1 ]; then for i in $(seq 3000); do [ -f " << run.config.train.out
+      << "/checkpoint.pt ] && break; sleep 0.1; done; kill -9 $pid; kill -9 $$; fi\nwait $pid\n";
+  }
+  fs::permissions(worker, fs::perms::owner_all);
+  const auto start = std::chrono::steady_clock::now();
+  const std::string cmd = torchrun(test_port(5), run.dir / "tr") + worker.string() + " > " + (run.dir / "tr.log").string() + " 2>&1";
+  EXPECT_NE(exit_status(std::system(cmd.c_str())), 0);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string log = read_file((run.dir / "tr.log").string());
+  EXPECT_LT(took, 120) << log;
+  // torchrun's summary lists rank 1 as killed, whichever rank it saw fail first.
+  const auto failures = log.find("Failures:");
+  ASSERT_NE(failures, std::string::npos) << log;
+  const auto rank1 = log.find("rank      : 1 (local_rank: 1)", failures);
+  ASSERT_NE(rank1, std::string::npos) << log;
+  EXPECT_NE(log.find("SIGKILL", rank1), std::string::npos) << log;
+}
+
+// Open MPI's mpirun gives the rank and world; the rendezvous is at MASTER_ADDR:MASTER_PORT.
+TEST(Distributed, MpirunTrainsWhatOneProcessTrains) {
+  if (!have_mpirun()) GTEST_SKIP() << "no mpirun (openmpi-bin)";
+  TinyRun run("dist_mpirun", "trajectory");
+  run.config.train.steps = 8;
+  run.config.train.batch = 16;
+  run.config.train.val_every = 4;
+  run.config.train.checkpoint_every = 4;
+  run.config.train.dist_timeout_s = 60;
+  const fs::path cfg = run.dir / "train.yaml";
+  write_file_atomic(cfg.string(), run.config.to_yaml());
+  const std::string bin = CDAS_BIN;
+  const std::string one = bin + " train -q --config " + cfg.string() + " --set train.out=" + (run.dir / "one").string() +
+                          " > " + (run.dir / "one.log").string() + " 2>&1";
+  ASSERT_EQ(exit_status(std::system(one.c_str())), 0) << read_file((run.dir / "one.log").string());
+  const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -np 2 -x MASTER_ADDR=127.0.0.1 -x MASTER_PORT=" +
+                          std::to_string(test_port(6)) + " " + bin + " train -q --config " + cfg.string() +
+                          " --set train.out=" + (run.dir / "two").string() + " > " + (run.dir / "mpi.log").string() + " 2>&1";
+  ASSERT_EQ(exit_status(std::system(cmd.c_str())), 0) << read_file((run.dir / "mpi.log").string());
+  expect_close(load_model((run.dir / "one").string(), "trajectory"), load_model((run.dir / "two").string(), "trajectory"),
+               1e-5);
+  EXPECT_NE(read_file((run.dir / "two/metrics.jsonl").string()).find("\"world\":2"), std::string::npos);
 }
 
 TEST(Distributed, AKilledRankStopsTheOtherAndTheCheckpointResumes) {
