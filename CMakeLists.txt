@@ -76,7 +76,7 @@ endfunction()
 # core: config fields and their reader/writers, errors, limits, logging, progress, files,
 # statistics (no LibTorch, no Eigen).
 cdas_layer(cdas_core FOLDERS src/core
-  SOURCES src/core/config_fields.cpp src/core/files.cpp src/core/limits.cpp src/core/logging.cpp src/core/progress.cpp
+  SOURCES src/core/build_info.cpp src/core/config_fields.cpp src/core/error_file.cpp src/core/files.cpp src/core/limits.cpp src/core/logging.cpp src/core/process.cpp src/core/progress.cpp
           src/core/stats.cpp
   DEPS yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
 
@@ -100,6 +100,18 @@ cdas_layer(cdas_eval FOLDERS src/eval
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Torch REQUIRED)
 set(CDAS_TORCH ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
+
+# The provenance every output records (core/build_info.h): regenerated at every build, rewritten only
+# when the commit, the dirty flag or the build changed.
+set(CDAS_BUILD_INFO_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(cdas_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${CDAS_BUILD_INFO_DIR}/cdas_build_info_values.h
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE} "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -DTORCH_VERSION=${Torch_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${CDAS_BUILD_INFO_DIR}/cdas_build_info_values.h
+  COMMENT "cdas build info")
+add_dependencies(cdas_core cdas_build_info)
+target_include_directories(cdas_core PRIVATE ${CDAS_BUILD_INFO_DIR})
 cdas_layer(cdas_datasets FOLDERS datasets
   SOURCES datasets/h5.cpp datasets/episodes.cpp datasets/labels.cpp datasets/generate.cpp datasets/select.cpp datasets/windows.cpp
   DEPS cdas_policies hdf5::hdf5 ${CDAS_TORCH})

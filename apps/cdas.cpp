@@ -13,6 +13,7 @@
 
 #include "config/config.h"
 #include "core/limits.h"
+#include "core/error_file.h"
 #include "core/files.h"
 #include "core/logging.h"
 #include "datasets/episodes.h"
@@ -489,13 +490,23 @@ Command add_policies(CLI::App& app) {
 Command add_show_config(CLI::App& app) {
   struct Options {
     CommonOptions common;
-    std::string key;
+    std::string key, describe;
+    bool markdown = false;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("config", "print the resolved config as YAML, or one key's value");
+  auto* cmd = app.add_subcommand("config", "print the resolved config as YAML, one key's value, or what every key means");
   add_common(cmd, o->common);
   cmd->add_option("--key", o->key, "print only this key's value (e.g. data.out), for scripts");
-  return {cmd, [o] {
+  auto* describe = cmd->add_option("--describe", o->describe,
+                                   "describe every key (or those of one SECTION, e.g. planner): type, default, "
+                                   "allowed values and meaning")
+                       ->expected(0, 1);
+  cmd->add_flag("--markdown", o->markdown, "with --describe: a markdown table (docs/configs.md is made of it)");
+  return {cmd, [o, describe] {
+            if (describe->count() > 0) {
+              std::cout << cdas::describe_config(cdas::Config{}, o->describe, o->markdown);
+              return 0;
+            }
             const cdas::Config config = cdas::load_config(o->common.config_path, o->common.overrides);
             if (o->key.empty()) {
               std::cout << config.to_yaml();
@@ -536,9 +547,11 @@ int main(int argc, char** argv) {
       if (*c.app) return c.run();
   } catch (const cdas::InputError& e) {  // a config key, a value or a file's content: exit 2
     spdlog::error("{}", e.what());
+    cdas::write_launcher_error_file(e.what());
     return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
+    cdas::write_launcher_error_file(e.what());
     return 1;
   }
   return 0;

@@ -22,14 +22,21 @@ struct DataConfig {
   int rollin_steps = 0;
   template <class V>
   void visit(V& v) {
-    v.field("episodes", episodes, int_range(1, 100000000));
-    v.field("steps", steps, int_range(1, 100000));
-    v.field("out", out, nonempty_string("a non-empty path"));
-    v.field("label_samples", label_samples, int_range(1, 10000000));
-    v.field("policy", policy, nonempty_string("a policy name"));
+    v.field("episodes", episodes, int_range(1, 100000000),
+            "episodes of the behaviour policy");
+    v.field("steps", steps, int_range(1, 100000),
+            "team measurements per episode");
+    v.field("out", out, nonempty_string("a non-empty path"),
+            "episode file to write (HDF5)");
+    v.field("label_samples", label_samples, int_range(1, 10000000),
+            "Monte Carlo draws per reward label");
+    v.field("policy", policy, nonempty_string("a policy name"),
+            "behaviour policy whose episodes are recorded (a registered name)");
     v.field("rollin_policy", rollin_policy,
-            Constraint<std::string>{[](const std::string&) { return true; }, "a policy name, or empty for none"});
-    v.field("rollin_steps", rollin_steps, int_range(0, 100000));
+            Constraint<std::string>{[](const std::string&) { return true; }, "a policy name, or empty for none"},
+            "roll-in policy acting for the first measurements; empty = none");
+    v.field("rollin_steps", rollin_steps, int_range(0, 100000),
+            "most measurements the roll-in policy takes (uniform in [0, rollin_steps])");
   }
 };
 
@@ -39,7 +46,8 @@ struct LabelConfig {
   std::string sampler = "bernoulli";
   template <class V>
   void visit(V& v) {
-    v.field("sampler", sampler, one_of({"bernoulli", "gaussian"}));
+    v.field("sampler", sampler, one_of({"bernoulli", "gaussian"}),
+            "draw of the reward label: bernoulli, or gaussian (the paper-literal)");
   }
 };
 
@@ -49,9 +57,12 @@ struct WindowsConfig {
   double val_fraction = 0.1;  // share of episodes held out for validation (split by episode)
   template <class V>
   void visit(V& v) {
-    v.field("horizon", horizon, int_range(1, 1024));
-    v.field("gamma", gamma, real_range(0.0, 1.0));
-    v.field("val_fraction", val_fraction, real_range(0.0, 0.9));
+    v.field("horizon", horizon, int_range(1, 1024),
+            "plan length H of a training window");
+    v.field("gamma", gamma, real_range(0.0, 1.0),
+            "discount of the window return R_t");
+    v.field("val_fraction", val_fraction, real_range(0.0, 0.9),
+            "fraction of episodes held out for validation");
   }
 };
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/build_info.h"
 #include "core/errors.h"
 #include "core/limits.h"
 #include "datasets/data_config.h"
@@ -80,6 +81,7 @@ void write_info(h5::File& f, const EpisodeFileInfo& i) {
   f.set_attr("schema", std::string(kEpisodeSchema));
   f.set_attr("schema_version", kEpisodeSchemaVersion);
   f.set_attr("config", i.config_yaml);
+  f.set_attr("provenance", build_info_json());
   f.set_attr("seed", i.seed);
   f.set_attr("grid_rows", std::int64_t(i.shape.rows));
   f.set_attr("grid_cols", std::int64_t(i.shape.cols));

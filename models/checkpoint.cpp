@@ -134,6 +134,8 @@ CheckpointMeta read_meta(torch::serialize::InputArchive& in, const std::string& 
   meta.step = read_int(in, "step", path, 0, INT64_MAX);
   c10::IValue world;
   if (in.try_read("world", world)) meta.world = read_int(in, "world", path, 1, 1 << 20);
+  c10::IValue provenance;
+  if (in.try_read("provenance", provenance)) meta.provenance_json = read_string(in, "provenance", path);
   return meta;
 }
 }  // namespace

@@ -22,6 +22,7 @@ struct CheckpointMeta {
   std::string dataset_json;
   std::int64_t step = 0;
   std::int64_t world = 1;  // processes of the data-parallel run that wrote it (stored when > 1)
+  std::string provenance_json;  // the commit and build that wrote it (core/build_info.h); empty in older checkpoints
 };
 
 CheckpointMeta read_checkpoint_meta(const std::string& path);

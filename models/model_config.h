@@ -17,11 +17,16 @@ struct UNetConfig {
   int groups = 8;                     // GroupNorm groups
   template <class V>
   void visit(V& v) {
-    v.field("width", width, int_range(4, 1024));
-    v.field("multipliers", multipliers, positive_int_list());
-    v.field("time_dim", time_dim, int_range(4, 1024));
-    v.field("state_dim", state_dim, int_range(4, 4096));
-    v.field("groups", groups, int_range(1, 64));
+    v.field("width", width, int_range(4, 1024),
+            "U-Net base channels");
+    v.field("multipliers", multipliers, positive_int_list(),
+            "U-Net channel multiplier per level");
+    v.field("time_dim", time_dim, int_range(4, 1024),
+            "diffusion time embedding size");
+    v.field("state_dim", state_dim, int_range(4, 4096),
+            "encoded state size (FiLM input)");
+    v.field("groups", groups, int_range(1, 64),
+            "GroupNorm groups");
   }
 };
 
@@ -34,10 +39,14 @@ struct GatConfig {
   int radius = 0;
   template <class V>
   void visit(V& v) {
-    v.field("dim", dim, int_range(4, 1024));
-    v.field("heads", heads, int_range(1, 64));
-    v.field("layers", layers, int_range(1, 16));
-    v.field("radius", radius, int_range(0, 2048));
+    v.field("dim", dim, int_range(4, 1024),
+            "graph attention width");
+    v.field("heads", heads, int_range(1, 64),
+            "attention heads");
+    v.field("layers", layers, int_range(1, 16),
+            "attention layers");
+    v.field("radius", radius, int_range(0, 2048),
+            "local attention within this Manhattan radius; 0 = dense");
   }
 };
 
@@ -50,8 +59,10 @@ struct ModelConfig {
   GatConfig gat;
   template <class V>
   void visit(V& v) {
-    v.field("return_arch", return_arch, one_of({"gat", "unet"}));
-    v.field("state", state, one_of({"belief", "belief_position"}));
+    v.field("return_arch", return_arch, one_of({"gat", "unet"}),
+            "return model: gat or unet");
+    v.field("state", state, one_of({"belief", "belief_position"}),
+            "what the trajectory model sees: belief, or belief_position (plus the agent's cell)");
     v.section("unet", unet);
     v.section("gat", gat);
   }
@@ -66,10 +77,14 @@ struct DiffusionConfig {
   std::string prediction = "x0";
   template <class V>
   void visit(V& v) {
-    v.field("steps", steps, int_range(1, 10000));
-    v.field("schedule", schedule, one_of({"cosine", "linear"}));
-    v.field("clip", clip, any_bool());
-    v.field("prediction", prediction, one_of({"x0", "epsilon"}));
+    v.field("steps", steps, int_range(1, 10000),
+            "diffusion steps of training");
+    v.field("schedule", schedule, one_of({"cosine", "linear"}),
+            "noise schedule: cosine or linear");
+    v.field("clip", clip, any_bool(),
+            "clip the predicted x0 to [-1, 1]");
+    v.field("prediction", prediction, one_of({"x0", "epsilon"}),
+            "what a trajectory model predicts: x0 or epsilon");
   }
 };
 
@@ -84,13 +99,20 @@ struct IqlConfig {
   bool sample = false;       // policy: false = argmax of the actor, true = sample from it
   template <class V>
   void visit(V& v) {
-    v.field("checkpoint", checkpoint, nonempty_string("a checkpoint path"));
-    v.field("hidden", hidden, positive_int_list(65536, "[256, 256]"));
-    v.field("expectile", expectile, real_range(0.0, 1.0, /*lo_open=*/true));
-    v.field("temperature", temperature, real_range(0.0, 1e6));
-    v.field("max_weight", max_weight, real_range(0.0, 1e12, /*lo_open=*/true));
-    v.field("polyak", polyak, real_range(0.0, 1.0));
-    v.field("sample", sample, any_bool());
+    v.field("checkpoint", checkpoint, nonempty_string("a checkpoint path"),
+            "IQL: checkpoint to act with");
+    v.field("hidden", hidden, positive_int_list(65536, "[256, 256]"),
+            "IQL: hidden layer sizes");
+    v.field("expectile", expectile, real_range(0.0, 1.0, /*lo_open=*/true),
+            "IQL: value expectile");
+    v.field("temperature", temperature, real_range(0.0, 1e6),
+            "IQL: advantage temperature β");
+    v.field("max_weight", max_weight, real_range(0.0, 1e12, /*lo_open=*/true),
+            "IQL: cap on the advantage weight");
+    v.field("polyak", polyak, real_range(0.0, 1.0),
+            "IQL: target network update rate");
+    v.field("sample", sample, any_bool(),
+            "IQL: sample the actor instead of its argmax");
   }
 };
 

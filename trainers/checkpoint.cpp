@@ -1,5 +1,7 @@
 #include "trainers/checkpoint.h"
 
+#include "core/build_info.h"
+
 #include "core/files.h"
 
 namespace cdas {
@@ -32,6 +34,7 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& meta, const 
   out.write("config", c10::IValue(meta.config_json));
   out.write("dataset", c10::IValue(meta.dataset_json));
   out.write("step", c10::IValue(meta.step));
+  out.write("provenance", c10::IValue(build_info_json()));
   if (meta.world > 1) out.write("world", c10::IValue(meta.world));
   torch::serialize::OutputArchive m, e, o;
   write_state(m, *model.module);

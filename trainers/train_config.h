@@ -39,27 +39,48 @@ struct TrainConfig {
   double dist_timeout_s = 300;
   template <class V>
   void visit(V& v) {
-    v.field("model", model, one_of({"trajectory", "return", "distance", "iql", "diffuser", "diffuser_value"}));
-    v.field("data", data, nonempty_string("a path to an episode file"));
-    v.field("out", out, nonempty_string("a checkpoint folder"));
-    v.field("steps", steps, int_range(1, 100000000));
-    v.field("batch", batch, int_range(1, 1000000));
-    v.field("lr", lr, real_range(0.0, 10.0, /*lo_open=*/true));
-    v.field("weight_decay", weight_decay, real_range(0.0, 10.0));
-    v.field("warmup", warmup, int_range(0, 100000000));
-    v.field("lr_min_ratio", lr_min_ratio, real_range(0.0, 1.0));
-    v.field("grad_clip", grad_clip, real_range(0.0, 1e9));
-    v.field("ema_decay", ema_decay, real_range(0.0, 1.0));
-    v.field("ema_power", ema_power, real_range(0.0, 100.0));
-    v.field("beta1", beta1, real_range(0.0, 1.0));
-    v.field("beta2", beta2, real_range(0.0, 1.0));
-    v.field("log_every", log_every, int_range(1, 100000000));
-    v.field("val_every", val_every, int_range(1, 100000000));
-    v.field("val_windows", val_windows, int_range(1, 100000000));
-    v.field("checkpoint_every", checkpoint_every, int_range(1, 100000000));
-    v.field("noise_return", noise_return, any_bool());
-    v.field("init", init, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint, run folder or bundle path, or empty"});
-    v.field("dist_timeout_s", dist_timeout_s, real_range(1.0, 86400.0));
+    v.field("model", model, one_of({"trajectory", "return", "distance", "iql", "diffuser", "diffuser_value"}),
+            "family to train: trajectory, return, distance, iql, diffuser or diffuser_value");
+    v.field("data", data, nonempty_string("a path to an episode file"),
+            "episode file to train on");
+    v.field("out", out, nonempty_string("a checkpoint folder"),
+            "checkpoint folder to write");
+    v.field("steps", steps, int_range(1, 100000000),
+            "optimiser steps");
+    v.field("batch", batch, int_range(1, 1000000),
+            "global batch (split across ranks)");
+    v.field("lr", lr, real_range(0.0, 10.0, /*lo_open=*/true),
+            "peak learning rate");
+    v.field("weight_decay", weight_decay, real_range(0.0, 10.0),
+            "AdamW weight decay");
+    v.field("warmup", warmup, int_range(0, 100000000),
+            "linear warm-up steps");
+    v.field("lr_min_ratio", lr_min_ratio, real_range(0.0, 1.0),
+            "final learning rate as a fraction of lr (cosine decay)");
+    v.field("grad_clip", grad_clip, real_range(0.0, 1e9),
+            "gradient norm clip; 0 = none");
+    v.field("ema_decay", ema_decay, real_range(0.0, 1.0),
+            "largest EMA decay of the weights");
+    v.field("ema_power", ema_power, real_range(0.0, 100.0),
+            "EMA warm-up power");
+    v.field("beta1", beta1, real_range(0.0, 1.0),
+            "AdamW beta1");
+    v.field("beta2", beta2, real_range(0.0, 1.0),
+            "AdamW beta2");
+    v.field("log_every", log_every, int_range(1, 100000000),
+            "steps between metrics lines");
+    v.field("val_every", val_every, int_range(1, 100000000),
+            "steps between validations");
+    v.field("val_windows", val_windows, int_range(1, 100000000),
+            "validation windows");
+    v.field("checkpoint_every", checkpoint_every, int_range(1, 100000000),
+            "steps between checkpoints");
+    v.field("noise_return", noise_return, any_bool(),
+            "train the return model on noised plans as well");
+    v.field("init", init, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint, run folder or bundle path, or empty"},
+            "checkpoint, run folder or bundle to fine-tune; empty = random weights");
+    v.field("dist_timeout_s", dist_timeout_s, real_range(1.0, 86400.0),
+            "seconds a data-parallel rank waits for the others");
   }
 };
 

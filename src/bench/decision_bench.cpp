@@ -1,5 +1,7 @@
 #include "bench/decision_bench.h"
 
+#include "core/build_info.h"
+
 #include "core/errors.h"
 #include "core/files.h"
 #include "core/limits.h"
@@ -223,11 +225,10 @@ nlohmann::ordered_json describe_machine() {
   m["libtorch"] = TORCH_VERSION;
   m["blas"] = blas_name();
   m["mkldnn"] = at::hasMKLDNN() ? "yes" : "no";
-#ifdef NDEBUG
-  m["build"] = "Release";
-#else
-  m["build"] = "Debug";
-#endif
+  const BuildInfo& b = build_info();
+  m["build"] = b.build_type;
+  m["compiler"] = b.compiler;
+  m["commit"] = b.commit + (b.dirty == "true" ? " (with uncommitted changes)" : "");
   m["cuda"] = torch::cuda::is_available() ? "available" : "not available";
   return m;
 }

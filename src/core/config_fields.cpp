@@ -81,15 +81,15 @@ class Reader final : public ConfigVisitor {
   Reader(YAML::Node node, std::string prefix, const std::string& source)
       : node_(std::move(node)), prefix_(std::move(prefix)), source_(source) {}
 
-  void field(const char* name, int& v, const Constraint<int>& c) override { read(name, v, c); }
-  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>& c) override { read(name, v, c); }
-  void field(const char* name, double& v, const Constraint<double>& c) override { read(name, v, c); }
-  void field(const char* name, bool& v, const Constraint<bool>& c) override { read(name, v, c); }
-  void field(const char* name, std::string& v, const Constraint<std::string>& c) override { read(name, v, c); }
-  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>& c) override {
+  void field(const char* name, int& v, const Constraint<int>& c, const char*) override { read(name, v, c); }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>& c, const char*) override { read(name, v, c); }
+  void field(const char* name, double& v, const Constraint<double>& c, const char*) override { read(name, v, c); }
+  void field(const char* name, bool& v, const Constraint<bool>& c, const char*) override { read(name, v, c); }
+  void field(const char* name, std::string& v, const Constraint<std::string>& c, const char*) override { read(name, v, c); }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>& c, const char*) override {
     read(name, v, c);
   }
-  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>& c) override { read(name, v, c); }
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>& c, const char*) override { read(name, v, c); }
 
   void check_unknown() const {
     for (const auto& kv : node_) {
@@ -191,25 +191,25 @@ void apply_override(CoreLayerConfig& cfg, const std::string& text) {
 class YamlWriter final : public ConfigVisitor {
  public:
   explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
-  void field(const char* name, int& v, const Constraint<int>&) override { out_ << YAML::Key << name << YAML::Value << v; }
-  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&) override {
+  void field(const char* name, int& v, const Constraint<int>&, const char*) override { out_ << YAML::Key << name << YAML::Value << v; }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&, const char*) override {
     out_ << YAML::Key << name << YAML::Value << v;
   }
-  void field(const char* name, double& v, const Constraint<double>&) override {
+  void field(const char* name, double& v, const Constraint<double>&, const char*) override {
     out_ << YAML::Key << name << YAML::Value << format_real(v);
   }
-  void field(const char* name, bool& v, const Constraint<bool>&) override {
+  void field(const char* name, bool& v, const Constraint<bool>&, const char*) override {
     out_ << YAML::Key << name << YAML::Value << (v ? "true" : "false");
   }
-  void field(const char* name, std::string& v, const Constraint<std::string>&) override {
+  void field(const char* name, std::string& v, const Constraint<std::string>&, const char*) override {
     out_ << YAML::Key << name << YAML::Value << YAML::DoubleQuoted << v;
   }
-  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&) override {
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&, const char*) override {
     out_ << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (const auto& s : v) out_ << s;
     out_ << YAML::EndSeq;
   }
-  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&) override {
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&, const char*) override {
     out_ << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (int x : v) out_ << x;
     out_ << YAML::EndSeq;
@@ -230,15 +230,15 @@ class JsonWriter final : public ConfigVisitor {
  public:
   JsonWriter() : out_(nlohmann::json::object()) {}
   const nlohmann::json& json() const { return out_; }
-  void field(const char* name, int& v, const Constraint<int>&) override { out_[name] = v; }
-  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&) override { out_[name] = v; }
-  void field(const char* name, double& v, const Constraint<double>&) override { out_[name] = v; }
-  void field(const char* name, bool& v, const Constraint<bool>&) override { out_[name] = v; }
-  void field(const char* name, std::string& v, const Constraint<std::string>&) override { out_[name] = v; }
-  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&) override {
+  void field(const char* name, int& v, const Constraint<int>&, const char*) override { out_[name] = v; }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&, const char*) override { out_[name] = v; }
+  void field(const char* name, double& v, const Constraint<double>&, const char*) override { out_[name] = v; }
+  void field(const char* name, bool& v, const Constraint<bool>&, const char*) override { out_[name] = v; }
+  void field(const char* name, std::string& v, const Constraint<std::string>&, const char*) override { out_[name] = v; }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&, const char*) override {
     out_[name] = v;
   }
-  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&) override { out_[name] = v; }
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&, const char*) override { out_[name] = v; }
 
  protected:
   std::unique_ptr<ConfigVisitor> open_section(const char*) override { return std::make_unique<JsonWriter>(); }
@@ -253,15 +253,15 @@ class JsonWriter final : public ConfigVisitor {
 class LinePrinter final : public ConfigVisitor {
  public:
   LinePrinter(std::ostringstream& out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
-  void field(const char* name, int& v, const Constraint<int>&) override { line(name) << v << "\n"; }
-  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&) override { line(name) << v << "\n"; }
-  void field(const char* name, double& v, const Constraint<double>&) override { line(name) << format_real(v) << "\n"; }
-  void field(const char* name, bool& v, const Constraint<bool>&) override { line(name) << (v ? "true" : "false") << "\n"; }
-  void field(const char* name, std::string& v, const Constraint<std::string>&) override { line(name) << v << "\n"; }
-  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&) override {
+  void field(const char* name, int& v, const Constraint<int>&, const char*) override { line(name) << v << "\n"; }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&, const char*) override { line(name) << v << "\n"; }
+  void field(const char* name, double& v, const Constraint<double>&, const char*) override { line(name) << format_real(v) << "\n"; }
+  void field(const char* name, bool& v, const Constraint<bool>&, const char*) override { line(name) << (v ? "true" : "false") << "\n"; }
+  void field(const char* name, std::string& v, const Constraint<std::string>&, const char*) override { line(name) << v << "\n"; }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&, const char*) override {
     line(name) << "[" << join(v, ", ") << "]\n";
   }
-  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&) override {
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&, const char*) override {
     line(name) << "[";
     for (size_t i = 0; i < v.size(); ++i) out_ << (i ? ", " : "") << v[i];
     out_ << "]\n";
@@ -279,6 +279,54 @@ class LinePrinter final : public ConfigVisitor {
     return out_;
   }
   std::ostringstream& out_;
+  std::string prefix_;
+};
+
+
+// One row per key for `cdas config --describe`.
+struct KeyDescription {
+  std::string key, type, value, range, help;
+};
+
+class Describer final : public ConfigVisitor {
+ public:
+  Describer(std::vector<KeyDescription>& rows, std::string prefix) : rows_(rows), prefix_(std::move(prefix)) {}
+  void field(const char* name, int& v, const Constraint<int>& c, const char* help) override {
+    add(name, "int", std::to_string(v), c.expected, help);
+  }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>& c, const char* help) override {
+    add(name, "int", std::to_string(v), c.expected, help);
+  }
+  void field(const char* name, double& v, const Constraint<double>& c, const char* help) override {
+    add(name, "real", format_real(v), c.expected, help);
+  }
+  void field(const char* name, bool& v, const Constraint<bool>& c, const char* help) override {
+    add(name, "bool", v ? "true" : "false", c.expected, help);
+  }
+  void field(const char* name, std::string& v, const Constraint<std::string>& c, const char* help) override {
+    add(name, "string", v.empty() ? "\"\"" : v, c.expected, help);
+  }
+  void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>& c,
+             const char* help) override {
+    add(name, "list of strings", "[" + join(v, ", ") + "]", c.expected, help);
+  }
+  void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>& c, const char* help) override {
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+    add(name, "list of ints", s + "]", c.expected, help);
+  }
+
+ protected:
+  std::unique_ptr<ConfigVisitor> open_section(const char* name) override {
+    return std::make_unique<Describer>(rows_, prefix_ + name + ".");
+  }
+  void close_section(const char*, ConfigVisitor&) override {}
+
+ private:
+  void add(const char* name, const char* type, std::string value, const std::string& range, const char* help) {
+    rows_.push_back({prefix_ + name, type, std::move(value), range, help ? help : ""});
+  }
+  std::vector<KeyDescription>& rows_;
   std::string prefix_;
 };
 
@@ -435,6 +483,23 @@ YAML::Node load_one_document(const std::string& yaml_text, const std::string& so
 
 constexpr size_t kMaxBaseDepth = 16;
 
+// A relative base path is taken from the working folder; where nothing is there, from the nearest
+// folder above the including config that holds it, so that a shipped config read from anywhere
+// (an absolute --config from the build folder) still finds configs/base/.
+std::string locate_base(const std::string& path, const std::string& source) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::path(path).is_absolute() || fs::exists(path, ec)) return path;
+  fs::path dir = fs::path(source).parent_path();
+  while (!dir.empty()) {
+    const fs::path candidate = dir / path;
+    if (fs::exists(candidate, ec)) return candidate.string();
+    if (dir == dir.parent_path()) break;
+    dir = dir.parent_path();
+  }
+  return path;
+}
+
 // `base: PATH` reads the config at PATH first (and its own base before it), then this file's keys
 // over it: values and lists replace, sections merge key by key. `chain` holds the files read so far.
 void apply_with_bases(CoreLayerConfig& cfg, YAML::Node root, const std::string& source, std::vector<std::string>& chain) {
@@ -442,7 +507,7 @@ void apply_with_bases(CoreLayerConfig& cfg, YAML::Node root, const std::string& 
     const YAML::Node base = root["base"];
     if (!base.IsScalar() || base.Scalar().empty())
       throw ConfigError(source + ": key 'base': expected the path of a config file to extend, got " + show(base));
-    const std::string path = base.Scalar();
+    const std::string path = locate_base(base.Scalar(), source);
     std::string trail;
     for (const auto& c : chain) trail += c + " -> ";
     if (std::find(chain.begin(), chain.end(), path) != chain.end())
@@ -496,6 +561,49 @@ std::string read_config_file(const std::string& path) {
   } catch (const std::exception&) {
     throw ConfigError(path + ": config file not found or not readable");
   }
+}
+
+}  // namespace cdas
+
+namespace cdas {
+
+std::string describe_config(const CoreLayerConfig& cfg, const std::string& section, bool markdown) {
+  std::vector<KeyDescription> all, rows;
+  Describer d(all, "");
+  const_cast<CoreLayerConfig&>(cfg).visit(d);
+  for (auto& r : all)
+    if (section.empty() || r.key.compare(0, section.size() + 1, section + ".") == 0 || r.key == section)
+      rows.push_back(r);
+  if (rows.empty()) {
+    std::vector<std::string> sections;
+    for (const auto& r : all) {
+      const auto dot = r.key.find('.');
+      const std::string top = dot == std::string::npos ? r.key : r.key.substr(0, dot);
+      if (std::find(sections.begin(), sections.end(), top) == sections.end()) sections.push_back(top);
+    }
+    throw ConfigError("cdas config --describe: no section or key '" + section + "'; known: " + join(sections, ", "));
+  }
+  std::ostringstream out;
+  if (markdown) {
+    auto cell = [](std::string s) {
+      std::string o;
+      for (char c : s) o += c == '|' ? std::string("\\|") : std::string(1, c);
+      return o;
+    };
+    out << "| key | type | default | allowed | description |\n|---|---|---|---|---|\n";
+    for (const auto& r : rows)
+      out << "| `" << r.key << "` | " << r.type << " | `" << cell(r.value) << "` | " << cell(r.range) << " | "
+          << cell(r.help) << " |\n";
+    return out.str();
+  }
+  size_t w = 0;
+  for (const auto& r : rows) w = std::max(w, r.key.size() + r.type.size() + r.value.size() + 5);
+  for (const auto& r : rows) {
+    std::string head = r.key + " (" + r.type + ") = " + r.value;
+    out << head << std::string(w - head.size() + 2, ' ') << r.help << "\n"
+        << std::string(w + 2, ' ') << "allowed: " << r.range << "\n";
+  }
+  return out.str();
 }
 
 }  // namespace cdas

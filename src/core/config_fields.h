@@ -49,17 +49,18 @@ Constraint<std::vector<std::string>> nonempty_list();
 Constraint<std::string> nonempty_string(const std::string& what);
 Constraint<std::vector<int>> positive_int_list(int hi = 64, const std::string& example = "[1, 2]");
 
-// What a section's `visit` calls for each of its fields and subsections.
+// What a section's `visit` calls for each of its fields and subsections. Every field gives its key,
+// its value, its constraint and a one-line description (what `cdas config --describe` prints).
 class ConfigVisitor {
  public:
   virtual ~ConfigVisitor() = default;
-  virtual void field(const char* name, int& v, const Constraint<int>& c) = 0;
-  virtual void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>& c) = 0;
-  virtual void field(const char* name, double& v, const Constraint<double>& c) = 0;
-  virtual void field(const char* name, bool& v, const Constraint<bool>& c) = 0;
-  virtual void field(const char* name, std::string& v, const Constraint<std::string>& c) = 0;
-  virtual void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>& c) = 0;
-  virtual void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>& c) = 0;
+  virtual void field(const char* name, int& v, const Constraint<int>& c, const char* help) = 0;
+  virtual void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>& c, const char* help) = 0;
+  virtual void field(const char* name, double& v, const Constraint<double>& c, const char* help) = 0;
+  virtual void field(const char* name, bool& v, const Constraint<bool>& c, const char* help) = 0;
+  virtual void field(const char* name, std::string& v, const Constraint<std::string>& c, const char* help) = 0;
+  virtual void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>& c, const char* help) = 0;
+  virtual void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>& c, const char* help) = 0;
 
   template <class S>
   void section(const char* name, S& s) {
@@ -79,7 +80,8 @@ struct LimitsConfig {
   std::int64_t max_memory_mb = 8192;  // core/limits.h: kDefaultMaxMemoryMb
   template <class V>
   void visit(V& v) {
-    v.field("max_memory_mb", max_memory_mb, int64_range(16, std::int64_t(1) << 30));
+    v.field("max_memory_mb", max_memory_mb, int64_range(16, std::int64_t(1) << 30),
+            "memory budget in MB, checked before work that grows with the grid, the plans or a file");
   }
 };
 
@@ -124,12 +126,20 @@ struct CoreLayerConfig {
 
  protected:
   void visit_core_keys(ConfigVisitor& v) {  // first in the file
-    v.field("seed", seed, int64_range(0, INT64_MAX));
-    v.field("threads", threads, int_range(0, 4096));
-    v.field("device", device, one_of({"cpu", "cuda", "auto"}));
+    v.field("seed", seed, int64_range(0, INT64_MAX),
+            "master seed; every random stream (trials, data, training) derives from it");
+    v.field("threads", threads, int_range(0, 4096),
+            "worker threads; 0 = all cores");
+    v.field("device", device, one_of({"cpu", "cuda", "auto"}),
+            "where LibTorch runs: cpu, cuda, or auto (CUDA when present)");
   }
   void visit_core_limits(ConfigVisitor& v) { v.section("limits", limits); }  // last
 };
+
+// Every key of `cfg` under `section` (all keys when empty) with its type, value (the default, for a
+// default-constructed config), allowed range and description: a markdown table when `markdown`, else
+// aligned text. ConfigError for a section that does not exist.
+std::string describe_config(const CoreLayerConfig& cfg, const std::string& section, bool markdown);
 
 // Reads YAML text into `cfg` (through its visit), applies `overrides` ("key.path=yaml-value"),
 // validates. Throws ConfigError naming the source or the --set override, the key path and what

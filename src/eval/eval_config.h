@@ -24,14 +24,21 @@ struct EvalConfig {
   bool stop_at_recovery = false;
   template <class V>
   void visit(V& v) {
-    v.field("trials", trials, int_range(1, 1000000));
-    v.field("max_measurements", max_measurements, int_range(1, 1000000));
-    v.field("policies", policies, nonempty_list());
-    v.field("out_dir", out_dir, nonempty_string("a non-empty path"));
-    v.field("plots", plots, any_bool());
-    v.field("stop_at_recovery", stop_at_recovery, any_bool());
+    v.field("trials", trials, int_range(1, 1000000),
+            "trials per policy (the same trials for every policy)");
+    v.field("max_measurements", max_measurements, int_range(1, 1000000),
+            "team measurements per trial; a trial not recovered by then is censored");
+    v.field("policies", policies, nonempty_list(),
+            "policy names to evaluate (cdas policies lists them)");
+    v.field("out_dir", out_dir, nonempty_string("a non-empty path"),
+            "output folder for results.json, curves.csv, config.yaml and plots");
+    v.field("plots", plots, any_bool(),
+            "draw recovery, cost and recovery-by-cost plots with matplotlib");
+    v.field("stop_at_recovery", stop_at_recovery, any_bool(),
+            "end a trial at its first full recovery (censored metrics unchanged)");
     v.field("reference", reference,
-            Constraint<std::string>{[](const std::string&) { return true; }, "a policy name, or empty for none"});
+            Constraint<std::string>{[](const std::string&) { return true; }, "a policy name, or empty for none"},
+            "policy every paired difference is taken against; empty = none");
   }
 };
 

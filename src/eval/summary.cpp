@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/build_info.h"
 #include "core/errors.h"
 #include "core/files.h"
 #include "core/stats.h"
@@ -223,6 +224,7 @@ void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySum
   make_dirs(dir);
   nlohmann::ordered_json j;
   j["schema"] = "cdas.evaluate/2";
+  j["provenance"] = nlohmann::json::parse(build_info_json());
   j["config"] = nlohmann::json::parse(config.to_json());
   j["trials"] = summaries.empty() ? 0 : static_cast<int>(summaries.front().trials.size());
   j["max_measurements"] = config.eval.max_measurements;

@@ -27,14 +27,22 @@ struct PlannerPolicyOverrides {
   double eta = -1.0;
   template <class V>
   void visit(V& v) {
-    v.field("steps", steps, int_range(0, 10000));
-    v.field("sampler", sampler, one_of_or_empty(kSamplerNames, "planner.sampler"));
-    v.field("eta", eta, or_shared("planner.eta", 1.0, "1"));
-    v.field("alpha", alpha, or_shared("planner.alpha", 1e9, "1e9"));
-    v.field("return_weight", return_weight, or_shared("planner.return_weight", 1e9, "1e9"));
-    v.field("gain_weight", gain_weight, or_shared("planner.gain_weight", 1e9, "1e9"));
-    v.field("gain_discount", gain_discount, or_shared("planner.gain_discount", 1.0, "1"));
-    v.field("rollout_weight", rollout_weight, or_shared("planner.rollout_weight", 1e9, "1e9"));
+    v.field("steps", steps, int_range(0, 10000),
+            "this planner's sampling steps; 0 = planner.steps");
+    v.field("sampler", sampler, one_of_or_empty(kSamplerNames, "planner.sampler"),
+            "this planner's sampler; empty = planner.sampler");
+    v.field("eta", eta, or_shared("planner.eta", 1.0, "1"),
+            "this planner's DDIM eta; -1 = planner.eta");
+    v.field("alpha", alpha, or_shared("planner.alpha", 1e9, "1e9"),
+            "this planner's guidance scale; -1 = planner.alpha");
+    v.field("return_weight", return_weight, or_shared("planner.return_weight", 1e9, "1e9"),
+            "this planner's weight of the return model in a plan's score; -1 = shared");
+    v.field("gain_weight", gain_weight, or_shared("planner.gain_weight", 1e9, "1e9"),
+            "this planner's weight of the plan's information gain; -1 = shared");
+    v.field("gain_discount", gain_discount, or_shared("planner.gain_discount", 1.0, "1"),
+            "this planner's discount of the h-th action's gain; -1 = shared");
+    v.field("rollout_weight", rollout_weight, or_shared("planner.rollout_weight", 1e9, "1e9"),
+            "this planner's weight of the rollout value; -1 = shared");
   }
 
  private:
@@ -118,26 +126,46 @@ struct PlannerConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("trajectory", trajectory, nonempty_string("a checkpoint path"));
-    v.field("return", return_model, nonempty_string("a checkpoint path"));
-    v.field("distance", distance, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint path or empty"});
-    v.field("samples", samples, int_range(1, 10000000));
-    v.field("horizon", horizon, int_range(0, 1024));
-    v.field("steps", steps, int_range(1, 10000));
-    v.field("sampler", sampler, one_of(kSamplerNames));
-    v.field("eta", eta, real_range(0.0, 1.0));
-    v.field("alpha", alpha, real_range(0.0, 1e9));
-    v.field("lambda", lambda, real_range(0.0, 1e9));
-    v.field("guidance", guidance, one_of({"posterior", "diffuser", "none"}));
-    v.field("n_guide_steps", n_guide_steps, int_range(1, 100));
-    v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
-    v.field("workers", workers, int_range(1, 256));
-    v.field("vote_top", vote_top, int_range(0, 10000000));
-    v.field("return_weight", return_weight, real_range(0.0, 1e9));
-    v.field("gain_weight", gain_weight, real_range(0.0, 1e9));
-    v.field("gain_form", gain_form, one_of(kEigFormNames));
-    v.field("gain_discount", gain_discount, real_range(0.0, 1.0));
-    v.field("rollout_weight", rollout_weight, real_range(0.0, 1e9));
+    v.field("trajectory", trajectory, nonempty_string("a checkpoint path"),
+            "trajectory model ρθ (checkpoint or bundle)");
+    v.field("return", return_model, nonempty_string("a checkpoint path"),
+            "return model νψ (checkpoint or bundle)");
+    v.field("distance", distance, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint path or empty"},
+            "distance model dφ (checkpoint or bundle); empty = none");
+    v.field("samples", samples, int_range(1, 10000000),
+            "plans sampled per decision N");
+    v.field("horizon", horizon, int_range(0, 1024),
+            "plan length H; 0 = the model's");
+    v.field("steps", steps, int_range(1, 10000),
+            "sampling steps (respaced from the training steps)");
+    v.field("sampler", sampler, one_of(kSamplerNames),
+            "ancestral or ddim");
+    v.field("eta", eta, real_range(0.0, 1.0),
+            "DDIM eta (0 = deterministic)");
+    v.field("alpha", alpha, real_range(0.0, 1e9),
+            "guidance scale α");
+    v.field("lambda", lambda, real_range(0.0, 1e9),
+            "CD-AS: travel weight λ, per metre");
+    v.field("guidance", guidance, one_of({"posterior", "diffuser", "none"}),
+            "posterior (Algorithm 1), diffuser (Diffuser-style) or none");
+    v.field("n_guide_steps", n_guide_steps, int_range(1, 100),
+            "guidance gradient steps per sampling step");
+    v.field("t_stopgrad", t_stopgrad, int_range(0, 10000),
+            "no guidance below this diffusion step");
+    v.field("workers", workers, int_range(1, 256),
+            "threads sharing one decision's plans");
+    v.field("vote_top", vote_top, int_range(0, 10000000),
+            "execute the first action most of the K best plans share; 0 = the best plan's");
+    v.field("return_weight", return_weight, real_range(0.0, 1e9),
+            "weight of the return model νψ in a plan's score");
+    v.field("gain_weight", gain_weight, real_range(0.0, 1e9),
+            "weight of the plan's expected information gain under the belief");
+    v.field("gain_form", gain_form, one_of(kEigFormNames),
+            "gain of the plan score: gaussian or bernoulli");
+    v.field("gain_discount", gain_discount, real_range(0.0, 1.0),
+            "weight gain_discount^h of the h-th action's gain");
+    v.field("rollout_weight", rollout_weight, real_range(0.0, 1e9),
+            "weight of the rollout value of the plan's first action");
     v.section("das", das);
     v.section("cdas", cdas);
   }
@@ -150,9 +178,12 @@ struct DiffusionPolicyConfig {
   int n_action_steps = 1;    // decoded actions executed before the next plan
   template <class V>
   void visit(V& v) {
-    v.field("checkpoint", checkpoint, nonempty_string("a checkpoint path"));
-    v.field("steps", steps, int_range(1, 10000));
-    v.field("n_action_steps", n_action_steps, int_range(1, 1024));
+    v.field("checkpoint", checkpoint, nonempty_string("a checkpoint path"),
+            "Diffusion Policy: checkpoint to act with");
+    v.field("steps", steps, int_range(1, 10000),
+            "Diffusion Policy: sampling steps");
+    v.field("n_action_steps", n_action_steps, int_range(1, 1024),
+            "Diffusion Policy: actions executed per sample");
   }
 };
 
@@ -168,13 +199,20 @@ struct DiffuserConfig {
   int t_stopgrad = 2;        // no guidance below this step
   template <class V>
   void visit(V& v) {
-    v.field("trajectory", trajectory, nonempty_string("a checkpoint path"));
-    v.field("value", value, nonempty_string("a checkpoint path"));
-    v.field("samples", samples, int_range(1, 10000000));
-    v.field("steps", steps, int_range(1, 10000));
-    v.field("scale", scale, real_range(0.0, 1e9));
-    v.field("n_guide_steps", n_guide_steps, int_range(1, 100));
-    v.field("t_stopgrad", t_stopgrad, int_range(0, 10000));
+    v.field("trajectory", trajectory, nonempty_string("a checkpoint path"),
+            "Diffuser: joint state-action model");
+    v.field("value", value, nonempty_string("a checkpoint path"),
+            "Diffuser: value model");
+    v.field("samples", samples, int_range(1, 10000000),
+            "Diffuser: plans per decision");
+    v.field("steps", steps, int_range(1, 10000),
+            "Diffuser: sampling steps");
+    v.field("scale", scale, real_range(0.0, 1e9),
+            "Diffuser: guidance scale");
+    v.field("n_guide_steps", n_guide_steps, int_range(1, 100),
+            "Diffuser: guidance steps per sampling step");
+    v.field("t_stopgrad", t_stopgrad, int_range(0, 10000),
+            "Diffuser: no guidance below this diffusion step");
   }
 };
 

@@ -21,9 +21,12 @@ struct EigConfig {
   std::string travel_form;        // eig_travel only: its gain's form; empty = eig.form
   template <class V>
   void visit(V& v) {
-    v.field("form", form, one_of(kEigFormNames));
-    v.field("travel_weight", travel_weight, real_range(0.0, 1e6));
-    v.field("travel_form", travel_form, one_of_or_empty(kEigFormNames, "eig.form"));
+    v.field("form", form, one_of(kEigFormNames),
+            "EIG score: gaussian (coverage) or bernoulli (expected entropy drop of the p_i)");
+    v.field("travel_weight", travel_weight, real_range(0.0, 1e6),
+            "eig_travel: nats of gain given up per second of travel");
+    v.field("travel_form", travel_form, one_of_or_empty(kEigFormNames, "eig.form"),
+            "eig_travel: the gain it trades against travel; empty = eig.form");
   }
 };
 
@@ -31,7 +34,8 @@ struct TsConfig {
   std::string sampler = "bernoulli";  // bernoulli: per-cell Bernoulli(p_i); gaussian: posterior draw > 1/2
   template <class V>
   void visit(V& v) {
-    v.field("sampler", sampler, one_of({"bernoulli", "gaussian"}));
+    v.field("sampler", sampler, one_of({"bernoulli", "gaussian"}),
+            "Thompson draw: bernoulli (per-cell p_i) or gaussian (posterior draw binarised)");
   }
 };
 
@@ -46,14 +50,22 @@ struct CastConfig {
   bool reuse_tree = false;    // keep the subtree of the action taken for the next decision
   template <class V>
   void visit(V& v) {
-    v.field("depth", depth, int_range(1, 16));
-    v.field("rollouts", rollouts, int_range(1, 100000000));
-    v.field("exploration", exploration, real_range(0.0, 1e6));
-    v.field("reward", reward, one_of({"recovery", "squared_error"}));
-    v.field("rollout_depth", rollout_depth, int_range(0, 64));
-    v.field("root", root, one_of({"uniform", "weighted"}));
-    v.field("root_weight", root_weight, real_range(0.0, 1e9));
-    v.field("reuse_tree", reuse_tree, any_bool());
+    v.field("depth", depth, int_range(1, 16),
+            "CAST: tree depth");
+    v.field("rollouts", rollouts, int_range(1, 100000000),
+            "CAST: simulations per decision");
+    v.field("exploration", exploration, real_range(0.0, 1e6),
+            "CAST: Pareto-UCB exploration weight");
+    v.field("reward", reward, one_of({"recovery", "squared_error"}),
+            "CAST: recovery (±1 indicator) or squared_error");
+    v.field("rollout_depth", rollout_depth, int_range(0, 64),
+            "CAST: random steps past the tree");
+    v.field("root", root, one_of({"uniform", "weighted"}),
+            "CAST: uniform on the Pareto front, or weighted reward - root_weight * cost");
+    v.field("root_weight", root_weight, real_range(0.0, 1e9),
+            "CAST: cost weight of the weighted root choice");
+    v.field("reuse_tree", reuse_tree, any_bool(),
+            "CAST: keep the chosen child's subtree for the next decision");
   }
 };
 
@@ -69,11 +81,16 @@ struct RolloutConfig {
   double margin = 0.0;
   template <class V>
   void visit(V& v) {
-    v.field("samples", samples, int_range(1, 100000));
-    v.field("horizon", horizon, int_range(1, 1000));
-    v.field("candidates", candidates, int_range(1, 1000000));
-    v.field("draws", draws, one_of({"belief", "targets"}));
-    v.field("margin", margin, real_range(0.0, 100.0));
+    v.field("samples", samples, int_range(1, 100000),
+            "eig_rollout and planner rollouts: truths drawn from the belief per decision");
+    v.field("horizon", horizon, int_range(1, 1000),
+            "rollouts: simulated greedy measurements after the first action");
+    v.field("candidates", candidates, int_range(1, 1000000),
+            "eig_rollout: highest-EIG actions rolled out");
+    v.field("draws", draws, one_of({"belief", "targets"}),
+            "rollouts: belief (independent cells) or targets (exactly targets.k)");
+    v.field("margin", margin, real_range(0.0, 100.0),
+            "eig_rollout: paired standard errors a candidate must win by");
   }
 };
 

@@ -14,8 +14,10 @@ struct GridConfig {
   int cols = 16;
   template <class V>
   void visit(V& v) {
-    v.field("rows", rows, int_range(1, 1024));
-    v.field("cols", cols, int_range(1, 1024));
+    v.field("rows", rows, int_range(1, 1024),
+            "grid rows (1 for a 1-D area)");
+    v.field("cols", cols, int_range(1, 1024),
+            "grid columns");
   }
 };
 
@@ -24,8 +26,10 @@ struct SensingConfig {
   int fov_depth = 3;      // wedge depth in cells (2, 4, 6 cells at depths 1, 2, 3)
   template <class V>
   void visit(V& v) {
-    v.field("sigma", sigma, real_range(1e-4, 10.0));  // below 1e-4 the belief's 1/sigma^2 terms lose all precision
-    v.field("fov_depth", fov_depth, int_range(1, 64));
+    v.field("sigma", sigma, real_range(1e-4, 10.0),
+            "observation noise standard deviation σ");  // below 1e-4 the belief's 1/sigma^2 terms lose all precision
+    v.field("fov_depth", fov_depth, int_range(1, 64),
+            "depth of the sensed 90° wedge, in cells");
   }
 };
 
@@ -33,7 +37,8 @@ struct TargetsConfig {
   int k = 1;
   template <class V>
   void visit(V& v) {
-    v.field("k", k, int_range(1, 1 << 20));
+    v.field("k", k, int_range(1, 1 << 20),
+            "number of targets (unknown to the agents)");
   }
 };
 
@@ -43,9 +48,12 @@ struct TeamConfig {
   double delay_s = 0.0;  // communication delay in simulated seconds
   template <class V>
   void visit(V& v) {
-    v.field("agents", agents, int_range(1, 1024));
-    v.field("p_drop", p_drop, real_range(0.0, 1.0));
-    v.field("delay_s", delay_s, real_range(0.0, 1e9));
+    v.field("agents", agents, int_range(1, 1024),
+            "team size J");
+    v.field("p_drop", p_drop, real_range(0.0, 1.0),
+            "probability that a teammate misses a broadcast measurement");
+    v.field("delay_s", delay_s, real_range(0.0, 1e9),
+            "seconds before a broadcast measurement reaches a teammate");
   }
 };
 
@@ -55,9 +63,12 @@ struct CostConfig {
   double sensing_s = 0.0;
   template <class V>
   void visit(V& v) {
-    v.field("speed_mps", speed_mps, real_range(0.0, 1e9, /*lo_open=*/true));
-    v.field("cell_size_m", cell_size_m, real_range(0.0, 1e9, /*lo_open=*/true));
-    v.field("sensing_s", sensing_s, real_range(0.0, 1e9));
+    v.field("speed_mps", speed_mps, real_range(0.0, 1e9, /*lo_open=*/true),
+            "travel speed, metres per second");
+    v.field("cell_size_m", cell_size_m, real_range(0.0, 1e9, /*lo_open=*/true),
+            "side of a grid cell, metres");
+    v.field("sensing_s", sensing_s, real_range(0.0, 1e9),
+            "seconds one measurement takes (c_s)");
   }
 };
 
@@ -65,7 +76,8 @@ struct RecoveryConfig {
   std::string rule = "probability";  // probability: p_i > 1/2; relative: mean > max(mean)/2
   template <class V>
   void visit(V& v) {
-    v.field("rule", rule, one_of({"probability", "relative"}));
+    v.field("rule", rule, one_of({"probability", "relative"}),
+            "estimated support: probability (p_i > 1/2) or relative (mean > max(mean)/2)");
   }
 };
 

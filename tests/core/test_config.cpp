@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "config/config.h"
 #include "core/files.h"
@@ -12,6 +13,7 @@
 using cdas::Config;
 using cdas::ConfigError;
 using cdas::parse_config;
+using cdas::describe_config;
 
 namespace {
 std::string error_of(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
@@ -239,4 +241,48 @@ TEST(Files, AKilledWritersLeftoversAreRemovedByTheNextWrite) {
   EXPECT_EQ(cdas::remove_stale_scratch(dir.string(), "cdas_bench_"), 1);
   EXPECT_TRUE(fs::exists(dir / ("cdas_bench_" + std::to_string(::getppid()))));
   fs::remove_all(dir);
+}
+
+// Every key describes itself: `cdas config --describe` and docs/configs.md are made of this.
+TEST(Config, EveryKeyHasADescriptionTypeDefaultAndRange) {
+  const Config c;
+  const std::string all = describe_config(c, "", /*markdown=*/true);
+  std::istringstream lines(all);
+  std::string line;
+  int keys = 0;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "| key | type | default | allowed | description |");
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    ++keys;
+    // | `key` | type | `default` | allowed | description |: five cells, none empty
+    std::vector<std::string> cells;
+    size_t start = 1;
+    for (size_t i = 1; i < line.size(); ++i)
+      if (line[i] == '|' && line[i - 1] != '\\') {
+        cells.push_back(line.substr(start, i - start));
+        start = i + 1;
+      }
+    ASSERT_EQ(cells.size(), 5u) << line;
+    for (const auto& cell : cells) EXPECT_GT(cell.find_first_not_of(' '), 0u) << line;
+    EXPECT_GT(cells[4].size(), 8u) << "a description of one word: " << line;
+  }
+  EXPECT_GE(keys, 130);
+  EXPECT_NE(all.find("| `grid.rows` | int | `1` | an integer in [1, 1024] | grid rows"), std::string::npos) << all;
+  EXPECT_NE(all.find("| `planner.das.steps` | int |"), std::string::npos);
+}
+
+TEST(Config, DescribeShowsOneSectionAndRefusesAnUnknownOne) {
+  const Config c;
+  const std::string team = describe_config(c, "team", /*markdown=*/false);
+  EXPECT_NE(team.find("team.agents (int) = 1"), std::string::npos) << team;
+  EXPECT_NE(team.find("allowed: an integer in [1, 1024]"), std::string::npos) << team;
+  EXPECT_EQ(team.find("grid.rows"), std::string::npos) << team;
+  try {
+    describe_config(c, "nosuch", false);
+    FAIL() << "an unknown section was described";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'nosuch'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("planner"), std::string::npos) << e.what();
+  }
 }

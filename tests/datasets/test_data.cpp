@@ -11,6 +11,7 @@
 #include "datasets/episodes.h"
 #include "datasets/generate.h"
 #include "datasets/h5.h"
+#include "datasets/h5.h"
 #include "datasets/labels.h"
 #include "policies/builtin.h"
 #include "temp_dir.h"
@@ -155,6 +156,22 @@ TEST(Episodes, SameFileForAnyThreadCount) {
   generate_episodes(tiny(40, 2), r, o);
   const auto a = EpisodeFile::open((dir / "a.h5").string()), b = EpisodeFile::open((dir / "b.h5").string());
   expect_same(a.all(), b.all());
+  fs::remove_all(dir);
+}
+
+// An episode file records the commit and build that wrote it, beside its resolved config.
+TEST(Episodes, FileRecordsItsProvenance) {
+  const fs::path dir = temp_dir("provenance");
+  GenerateOptions o;
+  o.progress = false;
+  o.out = (dir / "p.h5").string();
+  generate_episodes(tiny(3), registry(), o);
+  const auto f = h5::File::open_read(o.out);
+  ASSERT_TRUE(f.has_attr("provenance"));
+  const std::string p = f.attr_string("provenance");
+  EXPECT_NE(p.find("\"commit\""), std::string::npos) << p;
+  EXPECT_NE(p.find("\"build_type\""), std::string::npos) << p;
+  EXPECT_TRUE(f.has_attr("config"));
   fs::remove_all(dir);
 }
 

@@ -12,6 +12,7 @@
 #include "cli.h"
 #include "config/config.h"
 #include "core/files.h"
+#include "core/process.h"
 #include "eval/evaluate.h"
 #include "eval/summary.h"
 #include "policies/builtin.h"
@@ -136,6 +137,11 @@ TEST(Cli, EvaluateWritesResultsConfigAndTrace) {
   const auto results = nlohmann::json::parse(read_file((dir / "out/results.json").string()));
   EXPECT_EQ(results["policies"]["eig"]["recovery"]["mean"].size(), 6u);
   EXPECT_EQ(results["config"]["grid"]["rows"], 4);
+  // What made it: the commit (a hash, or "unknown" outside git), the build and LibTorch.
+  ASSERT_TRUE(results.contains("provenance"));
+  EXPECT_FALSE(results["provenance"]["commit"].get<std::string>().empty());
+  EXPECT_FALSE(results["provenance"]["build_type"].get<std::string>().empty());
+  EXPECT_FALSE(results["provenance"]["libtorch"].get<std::string>().empty());
   const Config back = load_config((dir / "out/config.yaml").string());
   EXPECT_EQ(back.grid.rows, 4);
   EXPECT_EQ(back.eval.trials, 3);
@@ -154,6 +160,24 @@ TEST(Cli, EvaluateWritesResultsConfigAndTrace) {
     EXPECT_EQ(j["t"], lines % 5);
   }
   EXPECT_EQ(lines, 15);
+  fs::remove_all(dir);
+}
+
+// eval.out_dir reaches the plot script as one argument: a config value is never read by a shell, and
+// an apostrophe in the folder's name still gets its plots.
+TEST(Cli, OutDirIsNeverInterpretedByAShell) {
+  const fs::path dir = temp_dir("cli_eval_shell");
+  const fs::path victim = dir / "victim.txt";
+  std::ofstream(victim) << "keep";
+  const fs::path out = dir / ("bob's runs q'$(rm -f " + victim.string() + ")'");
+  const std::string args = "evaluate -q --set grid.rows=4 --set grid.cols=4 --set eval.trials=2 "
+                           "--set eval.max_measurements=4 --set eval.policies=[eig] --set eval.plots=true --set " +
+                           quoted_command_line({"eval.out_dir=" + out.string()});
+  ASSERT_EQ(run_cli(args, dir / "log"), 0) << read_file((dir / "log").string());
+  EXPECT_TRUE(fs::exists(victim));
+  EXPECT_TRUE(fs::exists(out / "results.json"));
+  if (run_process({"/usr/bin/python3", "-c", "import matplotlib"}).ok())
+    EXPECT_TRUE(fs::exists(out / "recovery.png")) << read_file((dir / "log").string());
   fs::remove_all(dir);
 }
 

@@ -100,6 +100,10 @@ TEST(Training, MismatchedCheckpointsGiveNamedErrors) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("holds a 'return' model"), std::string::npos) << e.what();
   }
+  // The checkpoint records the commit and build that wrote it.
+  const std::string provenance = read_checkpoint_meta(ckpt).provenance_json;
+  EXPECT_NE(provenance.find("\"commit\""), std::string::npos) << provenance;
+  EXPECT_NE(provenance.find("\"libtorch\""), std::string::npos) << provenance;
   ModelSpec wider = read_checkpoint_meta(ckpt).spec;
   wider.gat.dim = 16;
   PlanModel m = make_model(wider);
