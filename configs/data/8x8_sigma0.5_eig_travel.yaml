@@ -1,9 +1,7 @@
-# 20,000 episodes of the travel-aware greedy EIG (eig_travel, bernoulli gain, travel_weight 0.02 nats per second of travel)
-# on 8x8, sigma = 0.5 (J = 1, k = 1), for CD-AS models whose proposals travel as little as their teacher. The weight is
-# eig_travel's in configs/eval/8x8_sigma0.5.yaml (chosen on tuning trials in stop 34, docs/results.md).
-# Only the keys below differ from the base config. One command: cdas generate --config configs/data/8x8_sigma0.5_eig_travel.yaml
-base: configs/data/8x8_sigma0.5.yaml
+base: configs/base/data.yaml
+grid: {rows: 8, cols: 8}
+sensing: {sigma: 0.5}
+targets: {k: 1}
+team: {agents: 1}
 eig: {form: bernoulli, travel_weight: 0.02, travel_form: bernoulli}
-data:
-  policy: eig_travel
-  out: datasets/8x8_sigma0.5_eig_travel.h5
+data: {episodes: 20000, steps: 32, out: datasets/8x8_sigma0.5_eig_travel.h5, policy: eig_travel}

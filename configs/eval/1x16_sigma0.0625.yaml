@@ -1,27 +1,22 @@
 # 1x16 grid, sigma = 0.0625, k = 1 target(s), J = 1 agent(s), sensing time c_s = 0 s.
-seed: 0
-threads: 0  # 0 = all cores
+base: configs/base/eval.yaml
 grid: {rows: 1, cols: 16}
-sensing: {sigma: 0.0625, fov_depth: 3}
+sensing: {sigma: 0.0625}
 targets: {k: 1}
-team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
-cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
-recovery: {rule: probability}
-eig: {travel_weight: 0.05}  # eig_travel: the largest weight whose measurements stayed within one paired SE of the greedy EIG it extends, on tuning trials (seed 1, 200: 0.02 / 0.05 / 0.1 read -0.12 / +0.12 / +0.52 ± 0.15-0.21 measurements against eig and 5.1 / 4.9 / 4.1 s, eig 17.3 s)
-cast: {depth: 2, rollouts: 5000, root: uniform}  # the paper's CAST settings
-planner:  # D-AS / CD-AS: shipped checkpoints of this setting
+team: {agents: 1}
+cost: {sensing_s: 0.0}
+eig: {travel_weight: 0.05}
+cast: {rollouts: 5000}  # the paper's CAST settings
+planner:
   trajectory: checkpoints/1x16_sigma0.0625_trajectory
   return: checkpoints/1x16_sigma0.0625_return
   distance: checkpoints/1x16_sigma0.0625_distance
-  samples: 1000  # every N from 100 to 10,000 is within about one SE in 1x16 (README sweep); 100 with 16 steps is the fast one
+  samples: 1000  # every N from 100 to 10,000 is within about one SE in 1x16 (README sweep)
   steps: 16
-  alpha: 10.0  # chosen on tuning trials (seed 1, 200 trials): alpha 3 / 10 gave 3.09 / 3.00 censored measurements (EIG 3.22)
-  lambda: 0.1  # cdas only: return traded per metre of travel
-  guidance: posterior
+  alpha: 10.0  # chosen on tuning trials (seed 1, 200 trials)
+  das: {return_weight: -1.0}  # ranker and steps chosen on tuning trials (docs/experiments/shipped_planners.md)
 eval:
   trials: 200  # test trials (seed 0); choices were made on seed 1
   max_measurements: 12  # good policies recover by T = 6-7; keeps `make demo` short
   policies: [das, cdas, eig, eig_bernoulli, eig_travel, ts, cast, random]
-  reference: eig
-  stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/1x16_sigma0.0625

@@ -1,10 +1,23 @@
 # configs/eval/1x16_sigma0.0625_travel.yaml with a trajectory model that also sees the agent's cell
-# (configs/train/1x16_sigma0.0625_travel_position_trajectory.yaml), so that its plans can learn to start near the agent,
-# as the travel-aware teacher's do (beyond the paper). The return and distance models are the travel config's. Only the
-# keys below differ from the base config.
-base: configs/eval/1x16_sigma0.0625_travel.yaml
+base: configs/base/eval.yaml
+grid: {rows: 1, cols: 16}
+sensing: {sigma: 0.0625}
+targets: {k: 1}
+team: {agents: 1}
+cost: {sensing_s: 0.0}
+eig: {travel_weight: 0.05}
+cast: {rollouts: 5000}
 planner:
   trajectory: checkpoints/1x16_sigma0.0625_travel_position_trajectory  # rho also sees the agent's cell (model.state: belief_position)
-  lambda: 1.0  # cdas only: return traded per metre of travel; chosen on tuning trials (seed 1, 200): lambda 0.3 / 1 / 3 / 10 gave 5.0 / 4.9 / 5.0 / 5.6 s (CAST 5.5, eig_travel 4.9, the travel config's CD-AS 5.7)
+  return: checkpoints/1x16_sigma0.0625_travel_return
+  distance: checkpoints/1x16_sigma0.0625_travel_distance
+  samples: 1000
+  steps: 16
+  alpha: 10.0  # chosen on tuning trials (docs/results.md § Tuning trials)
+  lambda: 1.0
+  das: {return_weight: -1.0}  # ranker and steps chosen on tuning trials (docs/experiments/shipped_planners.md)
 eval:
+  trials: 200
+  max_measurements: 12
+  policies: [cdas, das, eig, eig_travel, cast]
   out_dir: runs/eval/1x16_sigma0.0625_travel_position

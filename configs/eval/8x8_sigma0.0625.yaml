@@ -1,41 +1,18 @@
 # 8x8 grid, sigma = 0.0625, k = 1 target(s), J = 1 agent(s), sensing time c_s = 0 s.
-seed: 0
-threads: 0  # 0 = all cores
+base: configs/base/eval.yaml
 grid: {rows: 8, cols: 8}
-sensing: {sigma: 0.0625, fov_depth: 3}
+sensing: {sigma: 0.0625}
 targets: {k: 1}
-team: {agents: 1, p_drop: 0.0, delay_s: 0.0}
-cost: {speed_mps: 1.0, cell_size_m: 1.0, sensing_s: 0}
-recovery: {rule: probability}
-eig: {travel_weight: 0.3}  # eig_travel: the largest weight whose measurements stayed within one paired SE of the greedy EIG it extends, on tuning trials (seed 1, 100: 0.1 / 0.2 / 0.3 / 0.5 / 1 read -0.24 / -0.08 / +0.20 / +0.43 / +2.66 measurements against eig and 3.7 / 3.1 / 2.6 / 2.3 / 1.9 s, eig 8.1 s)
-cast: {depth: 2, rollouts: 25000, root: uniform}  # the paper's CAST settings
-planner:  # D-AS / CD-AS: shipped checkpoints of this setting
+team: {agents: 1}
+cost: {sensing_s: 0.0}
+eig: {travel_weight: 0.3}
+planner:
   trajectory: checkpoints/8x8_sigma0.0625_trajectory
   return: checkpoints/8x8_sigma0.0625_return
   distance: checkpoints/8x8_sigma0.0625_distance
-  samples: 100
-  steps: 8  # chosen on tuning trials (seed 1; D-AS 50, CD-AS 100): 8 steps within one paired SE of 32 (docs/bigger_areas.md)
-  alpha: 3.0  # chosen on tuning trials (seed 1, 50 trials, 8 steps): alpha 3 / 10 gave 3.56 / 3.72 censored measurements (EIG 3.26)
-  lambda: 0.1  # cdas only: return traded per metre of travel
-  guidance: posterior
-  das: {return_weight: 0, gain_weight: 1}  # D-AS ranks its plans by their information gain: level with nu on tuning trials (seed 1, 50: 3.44 against 3.56) and with the rollout ranker (tuning, and fresh seed-2 trials: 3.13 against 3.23, -0.10 +- 0.22), which costs more; CD-AS keeps nu - lambda * travel. Algorithm 1: --set planner.das.return_weight=1 --set planner.das.gain_weight=0
-# The learned baselines, each trained on this setting's EIG episodes (configs/train/8x8_sigma0.0625_*.yaml).
-iql: {checkpoint: checkpoints/8x8_sigma0.0625_iql, sample: false}
-diffusion_policy: {checkpoint: checkpoints/8x8_sigma0.0625_diffusion_policy, steps: 100, n_action_steps: 1}
-diffuser:
-  trajectory: checkpoints/8x8_sigma0.0625_diffuser
-  value: checkpoints/8x8_sigma0.0625_diffuser_value
-  samples: 64
-  steps: 32
-  scale: 10.0
-  n_guide_steps: 2
-  t_stopgrad: 2
+  steps: 8  # chosen on tuning trials (seed 1
+  das: {gain_weight: 1.0}  # D-AS ranks its plans by their information gain
 eval:
-  trials: 100  # test trials (seed 0); choices were made on seed 1
   max_measurements: 40
-  # The learned baselines' sigma = 1/16 models had 5000 episodes and smaller budgets than rho (the
-  # sigma = 0.2 ones were retrained to match): add them with --set eval.policies=[..., iql, diffusion_policy, diffuser].
   policies: [das, cdas, eig, eig_bernoulli, eig_travel, ts, cast, random]
-  reference: eig
-  stop_at_recovery: true  # censored metrics exact; the curve counts a recovery as kept
   out_dir: runs/eval/8x8_sigma0.0625

@@ -1,10 +1,20 @@
 # configs/eval/8x8_sigma0.0625_travel.yaml with a trajectory model that also sees the agent's cell
-# (configs/train/8x8_sigma0.0625_travel_position_trajectory.yaml), so that its plans can learn to start near the agent,
-# as the travel-aware teacher's do (beyond the paper). The return and distance models are the travel config's. Only the
-# keys below differ from the base config.
-base: configs/eval/8x8_sigma0.0625_travel.yaml
+base: configs/base/eval.yaml
+grid: {rows: 8, cols: 8}
+sensing: {sigma: 0.0625}
+targets: {k: 1}
+team: {agents: 1}
+cost: {sensing_s: 0.0}
+eig: {travel_weight: 0.3}
 planner:
   trajectory: checkpoints/8x8_sigma0.0625_travel_position_trajectory  # rho also sees the agent's cell (model.state: belief_position)
-  lambda: 0.3  # cdas only: return traded per metre of travel; chosen on tuning trials (seed 1, 100; N 200, the travel config's): lambda 0.1 / 0.3 / 1 / 3 gave 2.7 / 2.6 / 2.7 / 2.7 s (CAST 3.0, eig_travel 2.6, the travel config's CD-AS 3.0)
+  return: checkpoints/8x8_sigma0.0625_travel_return
+  distance: checkpoints/8x8_sigma0.0625_travel_distance
+  samples: 200
+  steps: 8
+  lambda: 0.3
+  das: {gain_weight: 1.0}  # ranker and steps chosen on tuning trials (docs/experiments/shipped_planners.md)
 eval:
+  max_measurements: 40
+  policies: [cdas, das, eig, eig_travel, cast]
   out_dir: runs/eval/8x8_sigma0.0625_travel_position

@@ -1,7 +1,8 @@
-# The return model of 1x16 sigma 0.0625 trained on the travel-aware EIG's episodes (configs/data/1x16_sigma0.0625_eig_travel.yaml),
-# with the budget and architecture of configs/train/1x16_sigma0.0625_return.yaml.
-# Only the keys below differ from the base config. One command: cdas train --config configs/train/1x16_sigma0.0625_travel_return.yaml
-base: configs/train/1x16_sigma0.0625_return.yaml
+# Trains checkpoints/1x16_sigma0.0625_travel_return; see checkpoints/README.md
+base: configs/base/train.yaml
+windows: {horizon: 8}
 train:
+  model: return
   data: datasets/1x16_sigma0.0625_eig_travel.h5
   out: checkpoints/1x16_sigma0.0625_travel_return
+  steps: 8000

@@ -1,28 +1,4 @@
-# Shipped checkpoint checkpoints/1x16_sigma0.2_distance (distance model, GAT: 32 wide, 2 heads, 1 layer) trained on configs/data/1x16_sigma0.2.yaml.
-# Reproduce: cdas generate --config configs/data/1x16_sigma0.2.yaml && cdas train --config configs/train/1x16_sigma0.2_distance.yaml
-seed: 1
-threads: 1  # this small model trains 2.5x faster on one thread than on two
-device: cpu
-windows: {horizon: 8, gamma: 0.99, val_fraction: 0.1}
-diffusion: {steps: 64, schedule: cosine, clip: true}
-model:
-  return_arch: gat
-  unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
-  gat: {dim: 32, heads: 2, layers: 1}
-train:
-  model: distance
-  data: datasets/1x16_sigma0.2.h5
-  out: checkpoints/1x16_sigma0.2_distance
-  steps: 6000
-  batch: 128
-  lr: 1.0e-3
-  weight_decay: 1.0e-4
-  warmup: 100
-  lr_min_ratio: 0.05
-  grad_clip: 1.0
-  ema_decay: 0.995
-  log_every: 50
-  val_every: 250
-  val_windows: 2048
-  checkpoint_every: 500
-  noise_return: false
+# Trains checkpoints/1x16_sigma0.2_distance; see checkpoints/README.md
+base: configs/base/train.yaml
+windows: {horizon: 8}
+train: {model: distance, data: datasets/1x16_sigma0.2.h5, out: checkpoints/1x16_sigma0.2_distance, steps: 6000}

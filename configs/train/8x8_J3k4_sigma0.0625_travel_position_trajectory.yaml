@@ -1,9 +1,9 @@
-# The trajectory model of 8x8 J3 k4 sigma 0.0625 trained on the travel-aware EIG's episodes (configs/data/8x8_J3k4_sigma0.0625_eig_travel.yaml), with the acting agent's cell as a third state channel (model.state: belief_position),
-# with the budget and architecture of configs/train/8x8_J3k4_sigma0.0625_trajectory.yaml (beyond the paper).
-# Only the keys below differ from the base config. One command: cdas train --config configs/train/8x8_J3k4_sigma0.0625_travel_position_trajectory.yaml
-base: configs/train/8x8_J3k4_sigma0.0625_trajectory.yaml
+# Trains checkpoints/8x8_J3k4_sigma0.0625_travel_position_trajectory; see checkpoints/README.md
+base: configs/base/train.yaml
 model:
   state: belief_position  # the belief, and the acting agent's cell one-hot
 train:
+  model: trajectory
   data: datasets/8x8_J3k4_sigma0.0625_eig_travel.h5
   out: checkpoints/8x8_J3k4_sigma0.0625_travel_position_trajectory
+  steps: 8000

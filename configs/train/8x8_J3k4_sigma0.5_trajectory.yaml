@@ -1,28 +1,7 @@
-# Shipped checkpoint checkpoints/8x8_J3k4_sigma0.5_trajectory (trajectory model) trained on configs/data/8x8_J3k4_sigma0.5.yaml.
-# Reproduce: cdas generate --config configs/data/8x8_J3k4_sigma0.5.yaml && cdas train --config configs/train/8x8_J3k4_sigma0.5_trajectory.yaml
-seed: 1
-threads: 1
-device: cpu
-windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
-diffusion: {steps: 64, schedule: cosine, clip: true}
-model:
-  return_arch: gat
-  unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
-  gat: {dim: 32, heads: 2, layers: 1}
+# Trains checkpoints/8x8_J3k4_sigma0.5_trajectory; see checkpoints/README.md
+base: configs/base/train.yaml
 train:
   model: trajectory
   data: datasets/8x8_J3k4_sigma0.5.h5
   out: checkpoints/8x8_J3k4_sigma0.5_trajectory
   steps: 8000
-  batch: 128
-  lr: 1.0e-3
-  weight_decay: 1.0e-4
-  warmup: 100
-  lr_min_ratio: 0.05
-  grad_clip: 1.0
-  ema_decay: 0.995
-  log_every: 50
-  val_every: 250
-  val_windows: 2048
-  checkpoint_every: 500
-  noise_return: false

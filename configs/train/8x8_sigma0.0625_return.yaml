@@ -1,28 +1,4 @@
-# Shipped checkpoint checkpoints/8x8_sigma0.0625_return (2 heads, 1 layer: a quarter of the attention work of the first model, _gat4x2; return model, gat) trained on configs/data/8x8_sigma0.0625.yaml.
-# Reproduce: cdas generate --config configs/data/8x8_sigma0.0625.yaml && cdas train --config configs/train/8x8_sigma0.0625_return.yaml
-seed: 1
+# Trains checkpoints/8x8_sigma0.0625_return; see checkpoints/README.md
+base: configs/base/train.yaml
 threads: 0
-device: cpu
-windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
-diffusion: {steps: 64, schedule: cosine, clip: true}
-model:
-  return_arch: gat
-  unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
-  gat: {dim: 32, heads: 2, layers: 1}
-train:
-  model: return
-  data: datasets/8x8_sigma0.0625.h5
-  out: checkpoints/8x8_sigma0.0625_return
-  steps: 2000
-  batch: 128
-  lr: 1.0e-3
-  weight_decay: 1.0e-4
-  warmup: 100
-  lr_min_ratio: 0.05
-  grad_clip: 1.0
-  ema_decay: 0.995
-  log_every: 50
-  val_every: 250
-  val_windows: 2048
-  checkpoint_every: 500
-  noise_return: false
+train: {model: return, data: datasets/8x8_sigma0.0625.h5, out: checkpoints/8x8_sigma0.0625_return}

@@ -1,29 +1,5 @@
-# Shipped checkpoint checkpoints/8x8_sigma0.0625_trajectory (trajectory model rho) trained on configs/data/8x8_sigma0.0625_20k.yaml:
-# 20,000 episodes and 16,000 steps on one thread (the first model, _5k: 5000 episodes, 3000 steps; validation loss 0.162 -> 0.122).
-# Reproduce: cdas generate --config configs/data/8x8_sigma0.0625_20k.yaml && cdas train --config configs/train/8x8_sigma0.0625_trajectory.yaml
-seed: 1
-threads: 1  # one thread trains this model faster than two (2100 against 1640 samples/s)
-device: cpu
-windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
-diffusion: {steps: 64, schedule: cosine, clip: true}
+# Trains checkpoints/8x8_sigma0.0625_trajectory; see checkpoints/README.md
+base: configs/base/train.yaml
 model:
-  return_arch: gat
-  unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
-  gat: {dim: 32, heads: 4, layers: 2}
-train:
-  model: trajectory
-  data: datasets/8x8_sigma0.0625_20k.h5
-  out: checkpoints/8x8_sigma0.0625_trajectory
-  steps: 16000
-  batch: 128
-  lr: 1.0e-3
-  weight_decay: 1.0e-4
-  warmup: 100
-  lr_min_ratio: 0.05
-  grad_clip: 1.0
-  ema_decay: 0.995
-  log_every: 50
-  val_every: 250
-  val_windows: 2048
-  checkpoint_every: 500
-  noise_return: false
+  gat: {heads: 4, layers: 2}
+train: {model: trajectory, data: datasets/8x8_sigma0.0625_20k.h5, out: checkpoints/8x8_sigma0.0625_trajectory, steps: 16000}

@@ -1,8 +1,6 @@
-# The return model of 8x8 sigma 0.0625 trained on the travel-aware EIG's episodes (configs/data/8x8_sigma0.0625_eig_travel.yaml),
-# with the budget and architecture of configs/train/8x8_sigma0.0625_return.yaml.
-# Only the keys below differ from the base config. One command: cdas train --config configs/train/8x8_sigma0.0625_travel_return.yaml
-base: configs/train/8x8_sigma0.0625_return.yaml
-threads: 1
+# Trains checkpoints/8x8_sigma0.0625_travel_return; see checkpoints/README.md
+base: configs/base/train.yaml
 train:
+  model: return
   data: datasets/8x8_sigma0.0625_eig_travel.h5
   out: checkpoints/8x8_sigma0.0625_travel_return

@@ -1,27 +1,5 @@
-# Shipped checkpoint checkpoints/8x8_sigma0.2_diffuser (Diffuser: joint state-action plans) trained on configs/data/8x8_sigma0.2_20k.yaml.
-# Reproduce: cdas generate --config configs/data/8x8_sigma0.2_20k.yaml && cdas train --config configs/train/8x8_sigma0.2_diffuser.yaml
-# Frames of (mean, variance, action) over H = 10, x0 prediction, the belief inpainted into frame 0;
-# the U-Net and schedule of rho (width 16, cosine, 64 steps) so that the two differ only in the states.
-seed: 1
-threads: 1
-device: cpu
-windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
-diffusion: {steps: 64, schedule: cosine, clip: true}
+# Trains checkpoints/8x8_sigma0.2_diffuser; see checkpoints/README.md
+base: configs/base/train.yaml
 model:
-  unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
-train:
-  model: diffuser
-  data: datasets/8x8_sigma0.2_20k.h5
-  out: checkpoints/8x8_sigma0.2_diffuser
-  steps: 8000
-  batch: 128
-  lr: 1.0e-3
-  weight_decay: 1.0e-4
-  warmup: 100
-  lr_min_ratio: 0.05
-  grad_clip: 1.0
-  ema_decay: 0.995
-  log_every: 50
-  val_every: 250
-  val_windows: 2048
-  checkpoint_every: 500
+  gat: {heads: 4, layers: 2}
+train: {model: diffuser, data: datasets/8x8_sigma0.2_20k.h5, out: checkpoints/8x8_sigma0.2_diffuser, steps: 8000}
