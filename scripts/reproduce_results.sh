@@ -23,7 +23,7 @@ TIMED_TAG=reproduce
 # shellcheck source=scripts/common.sh
 source scripts/common.sh
 # The table is Algorithm 1 (D-AS and CD-AS rank their plans by nu, CD-AS less 0.1 * travel), whatever the
-# configs ship beyond it; scripts/reproduce_rankers.sh (D-AS) and reproduce_steps.sh (CD-AS) rerun what they ship.
+# configs ship beyond it; experiments/rankers/reproduce_rankers.sh (D-AS) and reproduce_steps.sh (CD-AS) rerun what they ship.
 source scripts/algorithm1.sh
 ALGORITHM1=("${DAS_ALGORITHM1[@]}" "${CDAS_ALGORITHM1[@]}")
 

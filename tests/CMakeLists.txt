@@ -18,7 +18,7 @@ function(cdas_layer_test layer)
   gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 120)
 endfunction()
 
-cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_stats.cpp)
+cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_process.cpp core/test_shipped_configs.cpp core/test_stats.cpp)
 cdas_layer_test(sim LIBS cdas_sim cdas_policies SOURCES sim/test_actions.cpp sim/test_belief.cpp sim/test_team.cpp)
 cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp policies/test_plan_gain.cpp policies/test_rollout.cpp)
 cdas_layer_test(eval LIBS cdas_eval SOURCES eval/test_evaluate.cpp)
@@ -36,6 +36,7 @@ cdas_layer_test(trainers LIBS cdas_trainers SOURCES trainers/test_training.cpp t
 cdas_layer_test(planner LIBS cdas_planner cdas_trainers SOURCES planner/test_planner.cpp planner/test_baselines.cpp)
 cdas_layer_test(explain LIBS cdas_explain cdas_trainers SOURCES explain/test_coverage_bound.cpp explain/test_optimism_bias.cpp)
 cdas_layer_test(bench LIBS cdas_bench SOURCES bench/test_bench.cpp)
+cdas_layer_test(extending LIBS cdas_eval SOURCES extending/test_extending.cpp)
 
 # numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.
 add_executable(write_bundle_fixture support/write_bundle_fixture.cpp)
@@ -51,4 +52,15 @@ add_subdirectory(layers)
 if(TARGET cdas)
   add_test(NAME ResultScriptsReadEvaluateOutput
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_result_scripts.py $<TARGET_FILE:cdas> ${PROJECT_SOURCE_DIR}/scripts)
+endif()
+
+# The repository stands on its own: no work-log labels, no paths outside it; and every shipped
+# checkpoint is used by an eval config or a test and listed in checkpoints/README.md as it is.
+add_test(NAME RepositoryHasNoWorkLogLabelsOrOutsidePaths
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_repo_guard.py ${PROJECT_SOURCE_DIR})
+add_test(NAME CheckpointsAreUsedAndListed
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/checkpoints_table.py)
+if(TARGET cdas)
+  add_test(NAME ConfigDocsAreWhatTheKeysDescribe
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/config_docs.py $<TARGET_FILE:cdas>)
 endif()

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The bigger-areas results of docs/bigger_areas.md: the 16x16 J = 3, k = 4 data (sigma 1/16 and 0.2), their
+# The bigger-areas results of docs/experiments/bigger_areas.md: the 16x16 J = 3, k = 4 data (sigma 1/16 and 0.2), their
 # models (rho; nu and d with local attention, model.gat.radius 3), their test runs (seed 0, 50
 # trials), the local-attention validation losses on 8x8, and the scaling table of cdas bench.
 # Times on the 2-core development machine, another job sharing the cores (about 4 h in all, most of it
@@ -7,7 +7,7 @@
 #   data: 5000 episodes x 96 team steps, 259 s; rho 4000 steps about 25 min; nu, d a few minutes
 #   test runs: the planners about 0.5 s a decision on one core, CAST about 1 s
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 source scripts/algorithm1.sh
 CDAS=${CDAS:-build/bin/cdas}
 TIMED_TAG=bigger

@@ -1,23 +1,23 @@
 #!/usr/bin/env bash
 # One improvement round of a planner on its own data, for one setting, with one of three recipes:
-#   select (configs/rounds/<setting>_round<r>_*.yaml): D-AS with round r-1's trajectory model
+#   select (experiments/improvement_rounds/configs/<setting>_round<r>_*.yaml): D-AS with round r-1's trajectory model
 #     generates episodes, the behaviour policy (EIG) runs the same scenarios (the same config with
 #     data.policy eig), `cdas select` keeps the D-AS episodes that recovered no later than EIG did
 #     on their scenario and appends the teacher's reference episodes, and rho is fine-tuned on that mix.
-#   rollin (configs/rounds/<setting>_rollin<r>_*.yaml): D-AS with round r-1's model acts for the
+#   rollin (experiments/improvement_rounds/configs/<setting>_rollin<r>_*.yaml): D-AS with round r-1's model acts for the
 #     first m measurements of each episode (data.rollin_policy), then the teacher, whose
 #     measurements alone are recorded; rho is fine-tuned on those.
-#   dagger (configs/rounds/<setting>_dagger<r>_*.yaml): the roll-in episodes of round r-1's model,
+#   dagger (experiments/improvement_rounds/configs/<setting>_dagger<r>_*.yaml): the roll-in episodes of round r-1's model,
 #     aggregated with the data round r-1 trained on (round 0: configs/train/<setting>_trajectory.yaml's
 #     train.data), into this round's train.data; rho is fine-tuned on the aggregate.
 # Then D-AS with the new rho runs the setting's test trials (seed 0; everything else as shipped).
 # Round 0 is the shipped model (trained on the EIG episodes). Usage:
-#   scripts/improvement_round.sh SETTING ROUND [select|rollin|dagger]   e.g. scripts/improvement_round.sh 8x8_sigma0.35 1
+#   experiments/improvement_rounds/improvement_round.sh SETTING ROUND [select|rollin|dagger]   e.g. experiments/improvement_rounds/improvement_round.sh 8x8_sigma0.35 1
 # THREADS=1 runs every step on one thread (the configs say 0: all cores). Steps already done (their
 # output exists) are skipped, so a killed round continues where it stopped.
 # Then: cdas compare runs/rounds/<setting>_round0:das runs/rounds/<setting>_<recipe round>:das
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 source scripts/algorithm1.sh
 CDAS=${CDAS:-build/bin/cdas}
 threads=${THREADS:+--set threads=$THREADS}
@@ -28,9 +28,9 @@ case $recipe in
   rollin | dagger) name=$recipe ;;
   *) echo "improvement_round: RECIPE '$recipe' is not select, rollin or dagger" >&2; exit 2 ;;
 esac
-data_cfg=configs/rounds/${s}_$name${r}_data.yaml train_cfg=configs/rounds/${s}_$name${r}_trajectory.yaml
+data_cfg=experiments/improvement_rounds/configs/${s}_$name${r}_data.yaml train_cfg=experiments/improvement_rounds/configs/${s}_$name${r}_trajectory.yaml
 prev_train_cfg=configs/train/${s}_trajectory.yaml
-[ "$r" -eq 1 ] || prev_train_cfg=configs/rounds/${s}_$name$((r - 1))_trajectory.yaml
+[ "$r" -eq 1 ] || prev_train_cfg=experiments/improvement_rounds/configs/${s}_$name$((r - 1))_trajectory.yaml
 for f in "$data_cfg" "$train_cfg" "$prev_train_cfg" "configs/eval/$s.yaml" "configs/data/$s.yaml"; do
   [ -f "$f" ] || { echo "improvement_round: no $f" >&2; exit 2; }
 done

@@ -1,0 +1,32 @@
+# Roll-in round 1, 8x8 J = 3, k = 4, sigma = 0.35 (DAgger-style): each agent's D-AS with round 0's trajectory model
+# (checkpoints/8x8_J3k4_sigma0.35_trajectory) acts while fewer than m team measurements are complete (m uniform in
+# [0, 16]), then the teacher team (observation-aware EIG) takes over, and only the teacher's 64 measurements are
+# recorded: the teacher's actions in the states the planners reach. D-AS runs its fast setting (N = 32 plans,
+# 4 sampling steps) on scenarios of a fresh data seed (4).
+# experiments/improvement_rounds/configs/8x8_J3k4_sigma0.35_rollin1_trajectory.yaml fine-tunes rho on them.
+# The whole round: experiments/improvement_rounds/improvement_round.sh 8x8_J3k4_sigma0.35 1 rollin
+seed: 4
+threads: 0
+grid: {rows: 8, cols: 8}
+sensing: {sigma: 0.35, fov_depth: 3}
+targets: {k: 4}
+team: {agents: 3}
+recovery: {rule: probability}
+eig: {form: bernoulli}
+planner:
+  trajectory: checkpoints/8x8_J3k4_sigma0.35_trajectory
+  return: checkpoints/8x8_J3k4_sigma0.35_return
+  samples: 32
+  steps: 4
+  alpha: 3.0  # round 0's choice on tuning trials
+  guidance: posterior
+data:
+  episodes: 2000
+  steps: 64
+  label_samples: 64
+  policy: eig
+  rollin_policy: das
+  rollin_steps: 16
+  out: datasets/8x8_J3k4_sigma0.35_rollin1.h5
+label: {sampler: bernoulli}
+windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
