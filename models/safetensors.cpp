@@ -1,5 +1,7 @@
 #include "models/safetensors.h"
 
+#include "core/hash.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -14,15 +16,6 @@
 namespace cdas {
 
 namespace {
-
-std::uint64_t fnv1a64(const char* data, size_t n) {
-  std::uint64_t h = 14695981039346656037ULL;  // the FNV-1a 64-bit offset basis
-  for (size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
 
 const char* dtype_name(torch::ScalarType t) {
   switch (t) {

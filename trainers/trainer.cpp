@@ -38,6 +38,8 @@ namespace {
 
 constexpr std::uint64_t kBatchStream = 0xBA7C4, kNoiseStream = 0x4015E, kValStream = 0x7A1, kInitStream = 0x1417;
 
+// Kept as it was first written (its offset basis lacks the last digit of FNV-1a's, unlike
+// core/hash.h): it makes the dataset identity stored in every shipped checkpoint, which --resume checks.
 std::string fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;

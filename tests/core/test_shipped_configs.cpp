@@ -8,8 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdint>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -17,18 +15,11 @@
 #include <sstream>
 
 #include "config/config.h"
+#include "core/hash.h"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 std::vector<std::string> shipped_configs(const fs::path& root) {
   std::vector<std::string> out;
@@ -54,7 +45,7 @@ TEST(ShippedConfigs, ResolveAsRecorded) {
   std::map<std::string, std::string> now;
   for (const auto& f : shipped_configs(root)) {
     try {
-      now[f] = fnv1a64(cdas::load_config(f).to_yaml());
+      now[f] = cdas::fnv1a64_hex(cdas::load_config(f).to_yaml());
     } catch (const std::exception& e) {
       ADD_FAILURE() << f << ": " << e.what();
     }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include "core/files.h"
@@ -101,36 +102,14 @@ TEST(Distributed, TorchrunsAgentStoreIsJoinedAsAClientUnderItsAttemptPrefix) {
 }
 
 #ifdef CDAS_BIN
-TEST(Distributed, TwoRanksTrainWhatOneProcessTrains) {
-  TinyRun run("dist", "trajectory");
-  run.config.train.steps = 12;
-  run.config.train.batch = 16;
-  run.config.train.val_every = 6;
-  run.config.train.checkpoint_every = 6;
-  const fs::path cfg = run.dir / "train.yaml";
-  write_file_atomic(cfg.string(), run.config.to_yaml());
-  const std::string bin = CDAS_BIN;
-  const std::string one = bin + " train -q --config " + cfg.string() + " --set train.out=" + (run.dir / "one").string() +
-                          " > " + (run.dir / "one.log").string() + " 2>&1";
-  ASSERT_EQ(exit_status(std::system(one.c_str())), 0) << read_file((run.dir / "one.log").string());
-  const int port = test_port(0);
-  const std::string two = bin + " train -q --config " + cfg.string() + " --set train.out=" + (run.dir / "two").string();
-  const std::string cmd = "(" + rank_env(1, 2, port) + two + " > " + (run.dir / "r1.log").string() + " 2>&1 &) ; " +
-                          rank_env(0, 2, port) + two + " > " + (run.dir / "r0.log").string() + " 2>&1";
-  ASSERT_EQ(exit_status(std::system(cmd.c_str())), 0) << read_file((run.dir / "r0.log").string());
-  const PlanModel a = load_model((run.dir / "one").string(), "trajectory");
-  const PlanModel b = load_model((run.dir / "two").string(), "trajectory");
-  expect_close(a, b, 1e-5);
-  // Only rank 0 wrote: one metrics file, with the world size on its lines.
-  const std::string metrics = read_file((run.dir / "two/metrics.jsonl").string());
-  EXPECT_NE(metrics.find("\"world\":2"), std::string::npos) << metrics;
-}
+namespace {
 
-// Under the real torchrun the agent hosts the store on MASTER_PORT (TORCHELASTIC_USE_AGENT_STORE);
-// the ranks connect to it as clients and train what one process trains.
-TEST(Distributed, TorchrunTrainsWhatOneProcessTrains) {
-  if (!have_torchrun()) GTEST_SKIP() << "no torch.distributed.run for /usr/bin/python3 (python3-torch)";
-  TinyRun run("dist_torchrun", "trajectory");
+// A tiny ρθ run trained by one process, then by two ranks that `launch` starts with the command
+// it is given (which writes into two/; the shell's redirect takes the output of the last command
+// the launch line runs): the two give the same weights, and only rank 0 wrote the metrics.
+void expect_two_ranks_train_what_one_trains(const std::string& name,
+                                            const std::function<std::string(const std::string&, const fs::path&)>& launch) {
+  TinyRun run(name, "trajectory");
   run.config.train.steps = 8;
   run.config.train.batch = 16;
   run.config.train.val_every = 4;
@@ -138,16 +117,45 @@ TEST(Distributed, TorchrunTrainsWhatOneProcessTrains) {
   run.config.train.dist_timeout_s = 60;
   const fs::path cfg = run.dir / "train.yaml";
   write_file_atomic(cfg.string(), run.config.to_yaml());
-  const std::string bin = CDAS_BIN;
-  const std::string one = bin + " train -q --config " + cfg.string() + " --set train.out=" + (run.dir / "one").string() +
-                          " > " + (run.dir / "one.log").string() + " 2>&1";
-  ASSERT_EQ(exit_status(std::system(one.c_str())), 0) << read_file((run.dir / "one.log").string());
-  const std::string cmd = torchrun(test_port(3), run.dir / "tr") + bin + " train -q --config " + cfg.string() +
-                          " --set train.out=" + (run.dir / "two").string() + " > " + (run.dir / "tr.log").string() + " 2>&1";
-  ASSERT_EQ(exit_status(std::system(cmd.c_str())), 0) << read_file((run.dir / "tr.log").string());
+  const std::string train = std::string(CDAS_BIN) + " train -q --config " + cfg.string() + " --set train.out=";
+  const fs::path one_log = run.dir / "one.log", two_log = run.dir / "two.log";
+  const std::string one = train + (run.dir / "one").string() + " > " + one_log.string() + " 2>&1";
+  ASSERT_EQ(exit_status(std::system(one.c_str())), 0) << read_file(one_log.string());
+  const std::string two = launch(train + (run.dir / "two").string(), run.dir) + " > " + two_log.string() + " 2>&1";
+  ASSERT_EQ(exit_status(std::system(two.c_str())), 0) << read_file(two_log.string());
   expect_close(load_model((run.dir / "one").string(), "trajectory"), load_model((run.dir / "two").string(), "trajectory"),
                1e-5);
-  EXPECT_NE(read_file((run.dir / "two/metrics.jsonl").string()).find("\"world\":2"), std::string::npos);
+  const std::string metrics = read_file((run.dir / "two/metrics.jsonl").string());
+  EXPECT_NE(metrics.find("\"world\":2"), std::string::npos) << metrics;
+}
+
+}  // namespace
+
+// Two ranks started by hand with torchrun's variables.
+TEST(Distributed, TwoRanksTrainWhatOneProcessTrains) {
+  const int port = test_port(0);
+  expect_two_ranks_train_what_one_trains("dist", [port](const std::string& train, const fs::path& dir) {
+    return "(" + rank_env(1, 2, port) + train + " > " + (dir / "r1.log").string() + " 2>&1 &) ; " + rank_env(0, 2, port) +
+           train;
+  });
+}
+
+// Under the real torchrun the agent hosts the store on MASTER_PORT (TORCHELASTIC_USE_AGENT_STORE);
+// the ranks connect to it as clients and train what one process trains.
+TEST(Distributed, TorchrunTrainsWhatOneProcessTrains) {
+  if (!have_torchrun()) GTEST_SKIP() << "no torch.distributed.run for /usr/bin/python3 (python3-torch)";
+  expect_two_ranks_train_what_one_trains("dist_torchrun", [](const std::string& train, const fs::path& dir) {
+    return torchrun(test_port(3), dir / "tr") + train;
+  });
+}
+
+// Open MPI's mpirun gives the rank and world; the rendezvous is at MASTER_ADDR:MASTER_PORT.
+TEST(Distributed, MpirunTrainsWhatOneProcessTrains) {
+  if (!have_mpirun()) GTEST_SKIP() << "no mpirun (openmpi-bin)";
+  expect_two_ranks_train_what_one_trains("dist_mpirun", [](const std::string& train, const fs::path&) {
+    return "mpirun --allow-run-as-root --oversubscribe -np 2 -x MASTER_ADDR=127.0.0.1 -x MASTER_PORT=" +
+           std::to_string(test_port(6)) + " " + train;
+  });
 }
 
 // A worker's error reaches torchrun through TORCHELASTIC_ERROR_FILE: torchrun names it as the root cause.
@@ -200,30 +208,6 @@ TEST(Distributed, TorchrunNamesAKilledRank) {
   const auto rank1 = log.find("rank      : 1 (local_rank: 1)", failures);
   ASSERT_NE(rank1, std::string::npos) << log;
   EXPECT_NE(log.find("SIGKILL", rank1), std::string::npos) << log;
-}
-
-// Open MPI's mpirun gives the rank and world; the rendezvous is at MASTER_ADDR:MASTER_PORT.
-TEST(Distributed, MpirunTrainsWhatOneProcessTrains) {
-  if (!have_mpirun()) GTEST_SKIP() << "no mpirun (openmpi-bin)";
-  TinyRun run("dist_mpirun", "trajectory");
-  run.config.train.steps = 8;
-  run.config.train.batch = 16;
-  run.config.train.val_every = 4;
-  run.config.train.checkpoint_every = 4;
-  run.config.train.dist_timeout_s = 60;
-  const fs::path cfg = run.dir / "train.yaml";
-  write_file_atomic(cfg.string(), run.config.to_yaml());
-  const std::string bin = CDAS_BIN;
-  const std::string one = bin + " train -q --config " + cfg.string() + " --set train.out=" + (run.dir / "one").string() +
-                          " > " + (run.dir / "one.log").string() + " 2>&1";
-  ASSERT_EQ(exit_status(std::system(one.c_str())), 0) << read_file((run.dir / "one.log").string());
-  const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -np 2 -x MASTER_ADDR=127.0.0.1 -x MASTER_PORT=" +
-                          std::to_string(test_port(6)) + " " + bin + " train -q --config " + cfg.string() +
-                          " --set train.out=" + (run.dir / "two").string() + " > " + (run.dir / "mpi.log").string() + " 2>&1";
-  ASSERT_EQ(exit_status(std::system(cmd.c_str())), 0) << read_file((run.dir / "mpi.log").string());
-  expect_close(load_model((run.dir / "one").string(), "trajectory"), load_model((run.dir / "two").string(), "trajectory"),
-               1e-5);
-  EXPECT_NE(read_file((run.dir / "two/metrics.jsonl").string()).find("\"world\":2"), std::string::npos);
 }
 
 TEST(Distributed, AKilledRankStopsTheOtherAndTheCheckpointResumes) {
