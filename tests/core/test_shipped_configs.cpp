@@ -4,7 +4,9 @@
 // run of it does, so a change of layout (bases, comments, key order) that keeps every fingerprint
 // leaves every result as it was. A config changed on purpose is recorded again with
 //   CDAS_RECORD_CONFIGS=1 build/bin/test_core --gtest_filter='ShippedConfigs.*'
-// and the change shows in the diff of tests/configs/resolved.fnv1a.
+// and the change shows in the diff of tests/configs/resolved.fnv1a. ShippedConfigs.TwoTrialsAsRecorded
+// runs each eval config's search policies on two trials and checks every trial's record against
+// tests/configs/two_trials.txt (recorded the same way).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +18,8 @@
 
 #include "config/config.h"
 #include "core/hash.h"
+#include "eval/evaluate.h"
+#include "policies/builtin.h"
 
 namespace fs = std::filesystem;
 
@@ -68,4 +72,48 @@ TEST(ShippedConfigs, ResolveAsRecorded) {
     else EXPECT_EQ(it->second, h) << f << ": resolves differently than recorded";
   }
   for (const auto& [f, h] : was) EXPECT_TRUE(now.count(f)) << f << ": recorded but gone";
+}
+
+// Each shipped eval config, on its first two trials, with the search policies (EIG in both forms, TS,
+// random): every trial's first recovery and cost as recorded.
+TEST(ShippedConfigs, TwoTrialsAsRecorded) {
+  const fs::path root = CDAS_SOURCE_DIR;
+  const fs::path record = root / "tests/configs/two_trials.txt";
+  cdas::PolicyRegistry registry;
+  cdas::register_search_policies(registry);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(root);
+  std::map<std::string, std::string> now;  // "config policy trial" -> "first_recovery cost"
+  for (const auto& f : shipped_configs(root)) {
+    if (f.rfind("configs/eval/", 0) != 0) continue;
+    cdas::Config c = cdas::load_config(f);
+    c.eval.trials = 2;
+    c.eval.policies = {"eig", "eig_bernoulli", "ts", "random"};
+    c.threads = 1;
+    cdas::EvaluateOptions o;
+    o.progress = false;
+    for (const auto& p : cdas::evaluate_policies(c, registry, o))
+      for (size_t t = 0; t < p.trials.size(); ++t) {
+        char cost[32];
+        std::snprintf(cost, sizeof cost, "%.9g", p.trials[t].cost_to_recovery_s);
+        now[f + " " + p.policy + " " + std::to_string(t)] = std::to_string(p.trials[t].first_recovery) + " " + cost;
+      }
+  }
+  fs::current_path(cwd);
+  ASSERT_GT(now.size(), 100u);
+  const char* write = std::getenv("CDAS_RECORD_CONFIGS");
+  if (write && std::string(write) == "1") {
+    std::ofstream out(record);
+    for (const auto& [k, v] : now) out << k << " " << v << "\n";
+    GTEST_SKIP() << "recorded " << now.size() << " trials in " << record;
+  }
+  std::ifstream in(record);
+  ASSERT_TRUE(in) << record << " is missing; record it with CDAS_RECORD_CONFIGS=1";
+  std::map<std::string, std::string> was;
+  for (std::string f, p, t, first, cost; in >> f >> p >> t >> first >> cost;) was[f + " " + p + " " + t] = first + " " + cost;
+  for (const auto& [k, v] : now) {
+    const auto it = was.find(k);
+    if (it == was.end()) ADD_FAILURE() << k << ": not recorded";
+    else EXPECT_EQ(it->second, v) << k << ": first recovery and cost differ from the record";
+  }
 }
