@@ -5,28 +5,23 @@
 # 4 sampling steps) on scenarios of a fresh data seed (4).
 # experiments/improvement_rounds/configs/8x8_J3k4_sigma0.35_rollin1_trajectory.yaml fine-tunes rho on them.
 # The whole round: experiments/improvement_rounds/improvement_round.sh 8x8_J3k4_sigma0.35 1 rollin
+base: configs/base/data.yaml
 seed: 4
-threads: 0
 grid: {rows: 8, cols: 8}
-sensing: {sigma: 0.35, fov_depth: 3}
+sensing: {sigma: 0.35}
 targets: {k: 4}
 team: {agents: 3}
-recovery: {rule: probability}
 eig: {form: bernoulli}
+data:
+  episodes: 2000
+  steps: 64
+  out: datasets/8x8_J3k4_sigma0.35_rollin1.h5
+  policy: eig
+  rollin_policy: das
+  rollin_steps: 16
 planner:
   trajectory: checkpoints/8x8_J3k4_sigma0.35_trajectory
   return: checkpoints/8x8_J3k4_sigma0.35_return
   samples: 32
   steps: 4
   alpha: 3.0  # round 0's choice on tuning trials
-  guidance: posterior
-data:
-  episodes: 2000
-  steps: 64
-  label_samples: 64
-  policy: eig
-  rollin_policy: das
-  rollin_steps: 16
-  out: datasets/8x8_J3k4_sigma0.35_rollin1.h5
-label: {sampler: bernoulli}
-windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}

@@ -2,30 +2,10 @@
 # aggregate of round 1's data (20,000 teacher episodes and 2000 after a round-0 roll-in) and the 2000 teacher episodes
 # recorded after a round-1 roll-in (experiments/improvement_rounds/configs/8x8_sigma0.35_dagger2_data.yaml): 2000 steps at a third of round 0's
 # learning rate. The whole round: experiments/improvement_rounds/improvement_round.sh 8x8_sigma0.35 2 dagger
-seed: 1
-threads: 1
-device: cpu
-windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
-diffusion: {steps: 64, schedule: cosine, clip: true}
-model:
-  return_arch: gat
-  unet: {width: 16, multipliers: [1, 2], time_dim: 16, state_dim: 32, groups: 8}
-  gat: {dim: 32, heads: 2, layers: 1}
+base: configs/base/train.yaml
 train:
   model: trajectory
   data: datasets/8x8_sigma0.35_dagger2.h5
   out: checkpoints/8x8_sigma0.35_trajectory_dagger2
-  steps: 2000
-  batch: 128
-  lr: 3.0e-4
-  weight_decay: 1.0e-4
-  warmup: 100
-  lr_min_ratio: 0.05
-  grad_clip: 1.0
-  ema_decay: 0.995
-  log_every: 50
-  val_every: 250
-  val_windows: 2048
-  checkpoint_every: 500
-  noise_return: false
+  lr: 3e-04
   init: checkpoints/8x8_sigma0.35_trajectory_dagger1  # fine-tune DAgger round 1's weights

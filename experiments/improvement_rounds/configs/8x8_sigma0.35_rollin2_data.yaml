@@ -4,28 +4,22 @@
 # reaches. D-AS runs its fast setting (N = 32 plans, 4 sampling steps) on scenarios of a fresh data seed (5).
 # experiments/improvement_rounds/configs/8x8_sigma0.35_rollin2_trajectory.yaml fine-tunes rho on them.
 # The whole round: experiments/improvement_rounds/improvement_round.sh 8x8_sigma0.35 2 rollin
+base: configs/base/data.yaml
 seed: 5
-threads: 0
 grid: {rows: 8, cols: 8}
-sensing: {sigma: 0.35, fov_depth: 3}
+sensing: {sigma: 0.35}
 targets: {k: 1}
 team: {agents: 1}
-recovery: {rule: probability}
 eig: {form: bernoulli}
+data:
+  episodes: 2000
+  steps: 32
+  out: datasets/8x8_sigma0.35_rollin2.h5
+  policy: eig
+  rollin_policy: das
+  rollin_steps: 8
 planner:
   trajectory: checkpoints/8x8_sigma0.35_trajectory_rollin1
   return: checkpoints/8x8_sigma0.35_return
   samples: 32
   steps: 4
-  alpha: 10.0  # round 0's choice on tuning trials
-  guidance: posterior
-data:
-  episodes: 2000
-  steps: 32
-  label_samples: 64
-  policy: eig
-  rollin_policy: das
-  rollin_steps: 8
-  out: datasets/8x8_sigma0.35_rollin2.h5
-label: {sampler: bernoulli}
-windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}

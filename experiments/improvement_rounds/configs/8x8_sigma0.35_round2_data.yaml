@@ -3,26 +3,16 @@
 # (N = 32 plans, 4 sampling steps). `cdas select` keeps those that recovered no later than EIG on the same
 # scenario and appends 2000 of the teacher's episodes, and experiments/improvement_rounds/configs/8x8_sigma0.35_round2_trajectory.yaml
 # fine-tunes rho on them. The whole round: experiments/improvement_rounds/improvement_round.sh 8x8_sigma0.35 2
+base: configs/base/data.yaml
 seed: 3
-threads: 0
 grid: {rows: 8, cols: 8}
-sensing: {sigma: 0.35, fov_depth: 3}
+sensing: {sigma: 0.35}
 targets: {k: 1}
 team: {agents: 1}
-recovery: {rule: probability}
 eig: {form: bernoulli}
+data: {episodes: 1200, steps: 32, out: datasets/8x8_sigma0.35_round2.h5, policy: das}
 planner:
   trajectory: checkpoints/8x8_sigma0.35_trajectory_round1
   return: checkpoints/8x8_sigma0.35_return
   samples: 32
   steps: 4
-  alpha: 10.0  # round 0's choice on tuning trials
-  guidance: posterior
-data:
-  episodes: 1200
-  steps: 32
-  label_samples: 64
-  policy: das
-  out: datasets/8x8_sigma0.35_round2.h5
-label: {sampler: bernoulli}
-windows: {horizon: 10, gamma: 0.99, val_fraction: 0.1}
