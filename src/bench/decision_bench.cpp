@@ -1,6 +1,7 @@
 #include "bench/decision_bench.h"
 
 #include "core/build_info.h"
+#include "core/hash.h"
 
 #include "core/errors.h"
 #include "core/files.h"
@@ -436,6 +437,12 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
 
   BenchReport report;
   report.machine = describe_machine();
+  // The config the rows were built from: its source and the fingerprint of its resolved form in every
+  // format, the resolved config itself in JSON.
+  const std::string yaml = base.to_yaml();
+  report.machine["config"] = base.source;
+  report.machine["config_fnv1a"] = fnv1a64_hex(yaml);
+  report.config = nlohmann::ordered_json::parse(base.to_json());
   // The peak is measured for the gemm rows, or for the planner rows' "% GEMM peak".
   const bool planners = std::any_of(instances.begin(), instances.end(),
                                     [](const BenchInstance& in) { return in.kind == BenchKind::kPlanner; });

@@ -94,6 +94,7 @@ std::string render_report(const BenchReport& r, const std::string& format) {
   if (format == "json") {
     nlohmann::ordered_json j;
     j["machine"] = r.machine;
+    if (!r.config.is_null()) j["config"] = r.config;
     j["rows"] = r.rows;
     return j.dump(2) + "\n";
   }

@@ -21,6 +21,7 @@ std::vector<double> time_calls(const std::function<void()>& fn, int warmup, int 
 struct BenchReport {
   nlohmann::ordered_json machine;            // cpu, cores, libtorch, blas, build, ...
   std::vector<nlohmann::ordered_json> rows;  // one object per measured setting
+  nlohmann::ordered_json config;             // the resolved config of the run (JSON output only)
 };
 
 // The CPU model and logical core count from /proc/cpuinfo; the rest is filled by the caller.

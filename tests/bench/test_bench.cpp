@@ -105,6 +105,10 @@ TEST(BenchCli, JsonReportHasTheMachineAndOneRowPerSetting) {
   EXPECT_TRUE(j.at("machine").contains("cpu"));
   EXPECT_TRUE(j.at("machine").contains("libtorch"));
   EXPECT_TRUE(j.at("machine").contains("blas"));
+  // What made it: the commit, build and compiler, and the config the rows were built from.
+  for (const char* k : {"commit", "build", "compiler", "config", "config_fnv1a"})
+    EXPECT_TRUE(j.at("machine").contains(k)) << k;
+  EXPECT_EQ(j.at("config").at("grid").at("rows"), 1);
   const auto& rows = j.at("rows");
   ASSERT_EQ(rows.size(), 1u + 2u * 2u);  // gemm at one thread count; 2 policies x 2 grids
   EXPECT_EQ(rows.at(0).at("test"), "gemm");
