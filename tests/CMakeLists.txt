@@ -36,7 +36,7 @@ cdas_layer_test(trainers LIBS cdas_trainers SOURCES trainers/test_training.cpp t
 cdas_layer_test(planner LIBS cdas_planner cdas_trainers SOURCES planner/test_planner.cpp planner/test_baselines.cpp)
 cdas_layer_test(explain LIBS cdas_explain cdas_trainers SOURCES explain/test_coverage_bound.cpp explain/test_optimism_bias.cpp)
 cdas_layer_test(bench LIBS cdas_bench SOURCES bench/test_bench.cpp)
-cdas_layer_test(extending LIBS cdas_eval SOURCES extending/test_extending.cpp)
+cdas_layer_test(extending LIBS cdas_eval cdas_models SOURCES extending/test_extending.cpp extending/test_extending_model.cpp)
 
 # numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.
 add_executable(write_bundle_fixture support/write_bundle_fixture.cpp)

@@ -67,6 +67,6 @@ TEST(Extending, TheExamplePolicyAvoidsWhatItHasJustSensed) {
 TEST(Extending, TheDocShowsTheseFiles) {
   const fs::path src = CDAS_SOURCE_DIR;
   const std::string doc = slurp(src / "docs/extending.md");
-  for (const char* f : {"tests/extending/max_variance_policy.h", "tests/extending/setting.yaml"})
+  for (const char* f : {"tests/extending/max_variance_policy.h", "tests/extending/setting.yaml", "tests/extending/mean_gain_return.h"})
     EXPECT_NE(doc.find(slurp(src / f)), std::string::npos) << "docs/extending.md does not show " << f << " as it is";
 }
