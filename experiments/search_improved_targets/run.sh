@@ -23,9 +23,9 @@ run() {  # name, then cdas evaluate options
   [ -f "$OUT/$name/results.json" ] || "$CDAS" evaluate -q --config $EVAL --set eval.out_dir="$OUT/$name" --set eval.plots=false "$@"
 }
 run new_models
-run shipped_models "${shipped[@]}" --set "eval.policies=[das]"
-run new_rho_alone "${alone[@]}" --set "eval.policies=[das]"
-run shipped_rho_alone "${alone[@]}" "${shipped[@]}" --set "eval.policies=[das]"
-run teacher --set rollout.samples=64 --set "eval.policies=[eig_rollout]"
+run shipped_models "${shipped[@]}" --set "eval.policies=[das,eig_bernoulli]"
+run new_rho_alone "${alone[@]}" --set "eval.policies=[das,eig_bernoulli]"
+run shipped_rho_alone "${alone[@]}" "${shipped[@]}" --set "eval.policies=[das,eig_bernoulli]"
+run teacher --set rollout.samples=64 --set "eval.policies=[eig_rollout,eig_bernoulli]"
 "$CDAS" compare "$OUT/new_models:eig_bernoulli" "$OUT/new_models:das" "$OUT/shipped_models:das" \
   "$OUT/new_rho_alone:das" "$OUT/shipped_rho_alone:das" "$OUT/new_models:eig_rollout" "$OUT/teacher:eig_rollout"

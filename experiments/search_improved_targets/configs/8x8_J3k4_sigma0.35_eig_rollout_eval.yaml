@@ -8,4 +8,5 @@ planner:
 eval:
   trials: 50
   policies: [das, eig_bernoulli, eig_rollout]
+  reference: eig_bernoulli
   out_dir: runs/lookahead/J3k4_s035_rollout_models_tune
