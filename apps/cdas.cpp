@@ -293,6 +293,12 @@ struct Command {
   std::function<int()> run;
 };
 
+// --shard given with an empty value is refused here (an absent flag means every trial or episode).
+CLI::Validator shard_flag() {
+  return CLI::Validator([](std::string& v) { return v.empty() ? std::string("expected i/N, for example 0/4; got an empty value") : std::string(); },
+                        "i/N");
+}
+
 Command add_evaluate(CLI::App& app) {
   struct Options {
     CommonOptions common;
@@ -305,7 +311,8 @@ Command add_evaluate(CLI::App& app) {
   cmd->add_option("--trace", o->trace, "write one JSON line per executed action (FILE.<policy>.jsonl when several policies)");
   cmd->add_flag("--print-config", o->print_config, "print the resolved config before running");
   cmd->add_option("--shard", o->shard,
-                  "run the i-th of N contiguous parts of the trials, as i/N, into eval.out_dir/shard<i>of<N>");
+                  "run the i-th of N contiguous parts of the trials, as i/N, into eval.out_dir/shard<i>of<N>")
+      ->check(shard_flag());
   return {cmd, [o] { return run_evaluate(o->common, o->trace, o->print_config, o->shard); }};
 }
 
@@ -343,7 +350,7 @@ Command add_generate(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("generate", "simulate behaviour-policy episodes with reward labels into HDF5");
   add_common(cmd, o->common);
-  cmd->add_option("--shard", o->shard, "write the i-th of N disjoint parts, as i/N (e.g. 0/4)");
+  cmd->add_option("--shard", o->shard, "write the i-th of N disjoint parts, as i/N (e.g. 0/4)")->check(shard_flag());
   cmd->add_option("-o,--out", o->out, "output file (default: data.out, with .shard<i>of<N> when sharded)");
   return {cmd, [o] { return run_generate(o->common, o->shard, o->out); }};
 }
@@ -403,7 +410,8 @@ Command add_train(CLI::App& app) {
   add_common(cmd, o->common);
   cmd->add_flag("--resume", o->resume, "continue from train.out/checkpoint.pt");
   cmd->add_flag("--overwrite", o->overwrite, "start again over an existing checkpoint in train.out");
-  cmd->add_option("--stop-after", o->stop_after, "stop at this step (with a checkpoint), keeping the schedule of train.steps");
+  cmd->add_option("--stop-after", o->stop_after, "stop at this step (with a checkpoint), keeping the schedule of train.steps")
+      ->check(CLI::PositiveNumber);
   return {cmd, [o] { return run_train(o->common, o->resume, o->overwrite, o->stop_after); }};
 }
 
@@ -544,7 +552,15 @@ int main(int argc, char** argv) {
   cdas::init_logging(quiet ? -1 : verbose);
   try {
     for (auto& c : commands)
-      if (*c.app) return c.run();
+      if (*c.app) {
+        const int code = c.run();
+        std::cout.flush();
+        if (!std::cout) {  // a full disk or a closed pipe: the output the user asked for is lost
+          spdlog::error("cannot write the output to standard output (disk full, or the reader closed it)");
+          return code == 0 ? 1 : code;
+        }
+        return code;
+      }
   } catch (const cdas::InputError& e) {  // a config key, a value or a file's content: exit 2
     spdlog::error("{}", e.what());
     cdas::write_launcher_error_file(e.what());

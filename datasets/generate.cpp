@@ -1,5 +1,7 @@
 #include "datasets/generate.h"
 
+#include <cctype>
+
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -138,6 +140,9 @@ void parse_shard(const std::string& text, int& index, int& count) {
   const auto slash = text.find('/');
   try {
     if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    // Digits only on each side: std::stoi alone would take "+1", " 1" or "-0".
+    for (size_t i = 0; i < text.size(); ++i)
+      if (i != slash && !std::isdigit(static_cast<unsigned char>(text[i]))) throw std::invalid_argument("not a digit");
     size_t used = 0;
     index = std::stoi(text.substr(0, slash), &used);
     if (used != slash) throw std::invalid_argument("index");

@@ -8,6 +8,11 @@
 
 namespace cdas {
 
+// AdamW's betas: a number in [0, 1); at 1 the moment estimates never move (LibTorch refuses it).
+inline Constraint<double> below_one() {
+  return {[](const double& x) { return x >= 0.0 && x < 1.0; }, "a number in [0.0, 1.0)"};
+}
+
 struct TrainConfig {
   // trajectory (rho; also Diffusion Policy with diffusion.prediction: epsilon) | return (nu) |
   // distance (d) | iql (twin Q, V and a softmax actor on transitions) | diffuser (joint
@@ -63,9 +68,9 @@ struct TrainConfig {
             "largest EMA decay of the weights");
     v.field("ema_power", ema_power, real_range(0.0, 100.0),
             "EMA warm-up power");
-    v.field("beta1", beta1, real_range(0.0, 1.0),
+    v.field("beta1", beta1, below_one(),
             "AdamW beta1");
-    v.field("beta2", beta2, real_range(0.0, 1.0),
+    v.field("beta2", beta2, below_one(),
             "AdamW beta2");
     v.field("log_every", log_every, int_range(1, 100000000),
             "steps between metrics lines");

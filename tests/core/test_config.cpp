@@ -286,3 +286,16 @@ TEST(Config, DescribeShowsOneSectionAndRefusesAnUnknownOne) {
     EXPECT_NE(std::string(e.what()).find("planner"), std::string::npos) << e.what();
   }
 }
+
+// AdamW's betas must stay below 1: LibTorch refuses 1, so the config does, naming the key.
+TEST(Config, AdamBetasBelowOne) {
+  EXPECT_NO_THROW(parse_config("train: {beta2: 0.999}\n", "b.yaml"));
+  try {
+    parse_config("train: {beta2: 1.0}\n", "b.yaml");
+    FAIL() << "beta2 = 1 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("train.beta2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[0.0, 1.0)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_config("train: {beta1: 1.0}\n", "b.yaml"), ConfigError);
+}

@@ -471,4 +471,6 @@ TEST(Episodes, ShardFlagIsValidated) {
   EXPECT_THROW(parse_shard("5/5", i, n), ConfigError);
   EXPECT_THROW(parse_shard("a/5", i, n), ConfigError);
   EXPECT_THROW(parse_shard("3", i, n), ConfigError);
+  for (const char* bad : {"+1/2", " 1/2", "1/ 2", "1/+2", "-0/2", "", "/", "1/2/3"})
+    EXPECT_THROW(parse_shard(bad, i, n), ConfigError) << "'" << bad << "'";
 }

@@ -181,6 +181,29 @@ TEST(Cli, OutDirIsNeverInterpretedByAShell) {
   fs::remove_all(dir);
 }
 
+// Flags that used to be read loosely are refused with exit 2: an empty or signed --shard, a
+// --stop-after that is not a positive step; and lost output is a failure, not a success.
+TEST(Cli, LooseFlagsAreRefusedAndLostOutputFails) {
+  const fs::path dir = temp_dir("cli_flags");
+  const std::string eval = "evaluate -q --set grid.rows=4 --set grid.cols=4 --set eval.trials=2 --set eval.max_measurements=3 "
+                           "--set eval.policies=[eig] --set eval.plots=false --set eval.out_dir=" + (dir / "out").string();
+  EXPECT_EQ(run_cli(eval + " --shard ''", dir / "log1"), 2) << read_file((dir / "log1").string());
+  EXPECT_NE(read_file((dir / "log1").string()).find("empty value"), std::string::npos) << read_file((dir / "log1").string());
+  EXPECT_EQ(run_cli(eval + " --shard +1/2", dir / "log2"), 2) << read_file((dir / "log2").string());
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_EQ(run_cli("train --stop-after -5", dir / "log3"), 2) << read_file((dir / "log3").string());
+  EXPECT_EQ(run_cli("train --stop-after 0", dir / "log4"), 2) << read_file((dir / "log4").string());
+#ifdef CDAS_BIN
+  if (fs::exists("/dev/full")) {
+    const std::string full = std::string(CDAS_BIN) + " config > /dev/full 2> '" + (dir / "log5").string() + "'";
+    const int rc = std::system(full.c_str());
+    EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 1) << read_file((dir / "log5").string());
+    EXPECT_NE(read_file((dir / "log5").string()).find("cannot write the output"), std::string::npos);
+  }
+#endif
+  fs::remove_all(dir);
+}
+
 TEST(Cli, ThreeShardsMergeIntoTheOneGoResults) {
   const fs::path dir = temp_dir("cli_shards");
   const std::string common = "evaluate -q --set grid.rows=5 --set grid.cols=5 --set eval.trials=8 "
