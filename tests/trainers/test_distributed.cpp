@@ -129,6 +129,19 @@ void expect_two_ranks_train_what_one_trains(const std::string& name,
   EXPECT_NE(metrics.find("\"world\":2"), std::string::npos) << metrics;
 }
 
+// A run long enough to be killed mid-way (a checkpoint every 20 steps, a 10 s timeout for the
+// survivors); returns the config file it wrote.
+fs::path write_run_to_kill(TinyRun& run) {
+  run.config.train.steps = 200000;
+  run.config.train.checkpoint_every = 20;
+  run.config.train.val_every = 100000;
+  run.config.train.log_every = 100000;
+  run.config.train.dist_timeout_s = 10;
+  const fs::path cfg = run.dir / "train.yaml";
+  write_file_atomic(cfg.string(), run.config.to_yaml());
+  return cfg;
+}
+
 }  // namespace
 
 // Two ranks started by hand with torchrun's variables.
@@ -179,13 +192,7 @@ TEST(Distributed, TorchrunReportsTheWorkersError) {
 TEST(Distributed, TorchrunNamesAKilledRank) {
   if (!have_torchrun()) GTEST_SKIP() << "no torch.distributed.run for /usr/bin/python3 (python3-torch)";
   TinyRun run("dist_torchrun_kill", "distance");
-  run.config.train.steps = 200000;
-  run.config.train.checkpoint_every = 20;
-  run.config.train.val_every = 100000;
-  run.config.train.log_every = 100000;
-  run.config.train.dist_timeout_s = 10;
-  const fs::path cfg = run.dir / "train.yaml";
-  write_file_atomic(cfg.string(), run.config.to_yaml());
+  const fs::path cfg = write_run_to_kill(run);
   // Rank 1 kills itself (SIGKILL) once the first checkpoint is in place.
   const fs::path worker = run.dir / "worker.sh";
   {
@@ -212,13 +219,7 @@ TEST(Distributed, TorchrunNamesAKilledRank) {
 
 TEST(Distributed, AKilledRankStopsTheOtherAndTheCheckpointResumes) {
   TinyRun run("dist_kill", "distance");
-  run.config.train.steps = 200000;
-  run.config.train.checkpoint_every = 20;
-  run.config.train.val_every = 100000;
-  run.config.train.log_every = 100000;
-  run.config.train.dist_timeout_s = 10;
-  const fs::path cfg = run.dir / "train.yaml";
-  write_file_atomic(cfg.string(), run.config.to_yaml());
+  const fs::path cfg = write_run_to_kill(run);
   const std::string bin = CDAS_BIN;
   const int port = test_port(1);
   const std::string train = bin + " train -q --config " + cfg.string();
