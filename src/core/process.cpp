@@ -3,7 +3,10 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <spdlog/spdlog.h>
+
 #include <cerrno>
+#include <filesystem>
 #include <cstring>
 #include <stdexcept>
 
@@ -55,6 +58,19 @@ std::string quoted_command_line(const std::vector<std::string>& argv) {
     out += '\'';
   }
   return out;
+}
+
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args, const std::string& what) {
+  const std::string python = "/usr/bin/python3";
+  if (!std::filesystem::exists(python) || !std::filesystem::exists(script)) {
+    spdlog::warn("{} skipped: need {} and {}", what, python, script);
+    return false;
+  }
+  std::vector<std::string> argv = {python, script};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const ProcessResult r = run_process(argv);
+  if (!r.ok()) spdlog::warn("{} skipped: {} ({}; is python3-matplotlib installed?)", what, quoted_command_line(argv), r.error);
+  return r.ok();
 }
 
 }  // namespace cdas

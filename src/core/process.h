@@ -22,4 +22,9 @@ ProcessResult run_process(const std::vector<std::string>& argv);
 // The command line a user could paste into a shell to repeat the run (each argument single-quoted).
 std::string quoted_command_line(const std::vector<std::string>& argv);
 
+// Runs a plot script with Debian's /usr/bin/python3 (the one that sees python3-matplotlib): true
+// when it exited 0. Otherwise warns "<what> skipped: ..." with the command line and the reason (a
+// missing interpreter or script, or how it ended) and returns false.
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args, const std::string& what);
+
 }  // namespace cdas

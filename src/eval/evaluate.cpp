@@ -166,19 +166,7 @@ std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, cons
 }
 
 bool draw_plots(const std::string& out_dir, const std::string& scripts_dir) {
-  const std::string python = "/usr/bin/python3";
-  const std::string script = scripts_dir + "/plot_eval.py";
-  if (!std::filesystem::exists(python) || !std::filesystem::exists(script)) {
-    spdlog::warn("plots skipped: need {} and {}", python, script);
-    return false;
-  }
-  const std::vector<std::string> argv = {python, script, out_dir + "/results.json", out_dir};
-  const ProcessResult r = run_process(argv);
-  if (!r.ok()) {
-    spdlog::warn("plots skipped: {} ({}; is python3-matplotlib installed?)", quoted_command_line(argv), r.error);
-    return false;
-  }
-  return true;
+  return run_plot_script(scripts_dir + "/plot_eval.py", {out_dir + "/results.json", out_dir}, "plots");
 }
 
 }  // namespace cdas

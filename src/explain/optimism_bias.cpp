@@ -144,16 +144,8 @@ OptimismBiasSummary explain_optimism_bias(const Config& c, const OptimismBiasOpt
   make_dirs(dir);
   sum.json = (std::filesystem::path(dir) / "optimism_bias.json").string();
   write_file_atomic(sum.json, j.dump(1));
-  const std::string python = "/usr/bin/python3", script = scripts_dir + "/plot_optimism_bias.py";
   const std::string png = (std::filesystem::path(dir) / "optimism_bias.png").string();
-  if (std::filesystem::exists(python) && std::filesystem::exists(script)) {
-    const std::vector<std::string> argv = {python, script, sum.json, png};
-    const ProcessResult r = run_process(argv);
-    if (r.ok()) sum.png = png;
-    else spdlog::warn("plot skipped: {} ({}; is python3-matplotlib installed?)", quoted_command_line(argv), r.error);
-  } else {
-    spdlog::warn("plot skipped: need {} and {}", python, script);
-  }
+  if (run_plot_script(scripts_dir + "/plot_optimism_bias.py", {sum.json, png}, "plot")) sum.png = png;
   return sum;
 }
 
