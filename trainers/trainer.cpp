@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/files.h"
+#include "core/hash.h"
 #include "core/progress.h"
 #include "core/rng.h"
 #include "datasets/windows.h"
@@ -38,15 +39,9 @@ namespace {
 
 constexpr std::uint64_t kBatchStream = 0xBA7C4, kNoiseStream = 0x4015E, kValStream = 0x7A1, kInitStream = 0x1417;
 
-// Kept as it was first written (its offset basis lacks the last digit of FNV-1a's, unlike
-// core/hash.h): it makes the dataset identity stored in every shipped checkpoint, which --resume checks.
-std::string fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
+// The dataset identity stored in every shipped checkpoint (and checked by --resume) was first made
+// with an offset basis that lacks the last digit of FNV-1a's; it stays so that they still resume.
+std::string fnv1a(const std::string& s) { return fnv1a64_hex(s, 1469598103934665603ULL); }
 
 PlanWindow to_device(PlanWindow b, torch::Device d) {
   for (torch::Tensor* t : {&b.state, &b.plan, &b.rewards, &b.ret, &b.distance, &b.first_leg, &b.position, &b.actions})
@@ -379,7 +374,7 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   torch::optim::AdamW optimizer(family->param_groups(model), torch::optim::AdamWOptions(c.train.lr)
                                                                  .weight_decay(c.train.weight_decay)
                                                                  .betas({c.train.beta1, c.train.beta2}));
-  CheckpointMeta meta{spec, c.to_json(), dataset_json(c, *data.file), 0, dist.world};
+  CheckpointMeta meta{spec, c.to_json(), dataset_json(c, *data.file), 0, dist.world, {}};
 
   if (writer) make_dirs(c.train.out);
   std::int64_t step = 0;

@@ -9,8 +9,11 @@
 
 namespace cdas {
 
-inline std::uint64_t fnv1a64(const char* data, std::size_t n) {
-  std::uint64_t h = 14695981039346656037ULL;  // the FNV-1a 64-bit offset basis
+constexpr std::uint64_t kFnv1aOffsetBasis = 14695981039346656037ULL;
+
+// `basis` other than FNV-1a's own is for hashes that were first stored with another one.
+inline std::uint64_t fnv1a64(const char* data, std::size_t n, std::uint64_t basis = kFnv1aOffsetBasis) {
+  std::uint64_t h = basis;
   for (std::size_t i = 0; i < n; ++i) {
     h ^= static_cast<unsigned char>(data[i]);
     h *= 1099511628211ULL;
@@ -19,9 +22,9 @@ inline std::uint64_t fnv1a64(const char* data, std::size_t n) {
 }
 
 // The hash as 16 hex digits.
-inline std::string fnv1a64_hex(const std::string& s) {
+inline std::string fnv1a64_hex(const std::string& s, std::uint64_t basis = kFnv1aOffsetBasis) {
   char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(s.data(), s.size())));
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(s.data(), s.size(), basis)));
   return buf;
 }
 
