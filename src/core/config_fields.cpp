@@ -250,21 +250,32 @@ class JsonWriter final : public ConfigVisitor {
   nlohmann::json out_;
 };
 
+// A value as `cdas config` prints it (LinePrinter) and `--describe` shows it.
+std::string text_of(int v) { return std::to_string(v); }
+std::string text_of(std::int64_t v) { return std::to_string(v); }
+std::string text_of(double v) { return format_real(v); }
+std::string text_of(bool v) { return v ? "true" : "false"; }
+const std::string& text_of(const std::string& v) { return v; }
+std::string text_of(const std::vector<std::string>& v) { return "[" + join(v, ", ") + "]"; }
+std::string text_of(const std::vector<int>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
 class LinePrinter final : public ConfigVisitor {
  public:
   LinePrinter(std::ostringstream& out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
-  void field(const char* name, int& v, const Constraint<int>&, const char*) override { line(name) << v << "\n"; }
-  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&, const char*) override { line(name) << v << "\n"; }
-  void field(const char* name, double& v, const Constraint<double>&, const char*) override { line(name) << format_real(v) << "\n"; }
-  void field(const char* name, bool& v, const Constraint<bool>&, const char*) override { line(name) << (v ? "true" : "false") << "\n"; }
-  void field(const char* name, std::string& v, const Constraint<std::string>&, const char*) override { line(name) << v << "\n"; }
+  void field(const char* name, int& v, const Constraint<int>&, const char*) override { line(name, text_of(v)); }
+  void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>&, const char*) override { line(name, text_of(v)); }
+  void field(const char* name, double& v, const Constraint<double>&, const char*) override { line(name, text_of(v)); }
+  void field(const char* name, bool& v, const Constraint<bool>&, const char*) override { line(name, text_of(v)); }
+  void field(const char* name, std::string& v, const Constraint<std::string>&, const char*) override { line(name, v); }
   void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>&, const char*) override {
-    line(name) << "[" << join(v, ", ") << "]\n";
+    line(name, text_of(v));
   }
   void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>&, const char*) override {
-    line(name) << "[";
-    for (size_t i = 0; i < v.size(); ++i) out_ << (i ? ", " : "") << v[i];
-    out_ << "]\n";
+    line(name, text_of(v));
   }
 
  protected:
@@ -274,10 +285,7 @@ class LinePrinter final : public ConfigVisitor {
   void close_section(const char*, ConfigVisitor&) override {}
 
  private:
-  std::ostringstream& line(const char* name) {
-    out_ << prefix_ << name << " = ";
-    return out_;
-  }
+  void line(const char* name, const std::string& value) { out_ << prefix_ << name << " = " << value << "\n"; }
   std::ostringstream& out_;
   std::string prefix_;
 };
@@ -291,29 +299,21 @@ struct KeyDescription {
 class Describer final : public ConfigVisitor {
  public:
   Describer(std::vector<KeyDescription>& rows, std::string prefix) : rows_(rows), prefix_(std::move(prefix)) {}
-  void field(const char* name, int& v, const Constraint<int>& c, const char* help) override {
-    add(name, "int", std::to_string(v), c.expected, help);
-  }
+  void field(const char* name, int& v, const Constraint<int>& c, const char* help) override { add(name, "int", v, c, help); }
   void field(const char* name, std::int64_t& v, const Constraint<std::int64_t>& c, const char* help) override {
-    add(name, "int", std::to_string(v), c.expected, help);
+    add(name, "int", v, c, help);
   }
-  void field(const char* name, double& v, const Constraint<double>& c, const char* help) override {
-    add(name, "real", format_real(v), c.expected, help);
-  }
-  void field(const char* name, bool& v, const Constraint<bool>& c, const char* help) override {
-    add(name, "bool", v ? "true" : "false", c.expected, help);
-  }
+  void field(const char* name, double& v, const Constraint<double>& c, const char* help) override { add(name, "real", v, c, help); }
+  void field(const char* name, bool& v, const Constraint<bool>& c, const char* help) override { add(name, "bool", v, c, help); }
   void field(const char* name, std::string& v, const Constraint<std::string>& c, const char* help) override {
-    add(name, "string", v.empty() ? "\"\"" : v, c.expected, help);
+    add(name, "string", v, c, help);
   }
   void field(const char* name, std::vector<std::string>& v, const Constraint<std::vector<std::string>>& c,
              const char* help) override {
-    add(name, "list of strings", "[" + join(v, ", ") + "]", c.expected, help);
+    add(name, "list of strings", v, c, help);
   }
   void field(const char* name, std::vector<int>& v, const Constraint<std::vector<int>>& c, const char* help) override {
-    std::string s = "[";
-    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
-    add(name, "list of ints", s + "]", c.expected, help);
+    add(name, "list of ints", v, c, help);
   }
 
  protected:
@@ -323,8 +323,10 @@ class Describer final : public ConfigVisitor {
   void close_section(const char*, ConfigVisitor&) override {}
 
  private:
-  void add(const char* name, const char* type, std::string value, const std::string& range, const char* help) {
-    rows_.push_back({prefix_ + name, type, std::move(value), range, help ? help : ""});
+  template <class T>
+  void add(const char* name, const char* type, const T& v, const Constraint<T>& c, const char* help) {
+    std::string value = text_of(v);
+    rows_.push_back({prefix_ + name, type, value.empty() ? "\"\"" : value, c.expected, help ? help : ""});
   }
   std::vector<KeyDescription>& rows_;
   std::string prefix_;
@@ -562,10 +564,6 @@ std::string read_config_file(const std::string& path) {
     throw ConfigError(path + ": config file not found or not readable");
   }
 }
-
-}  // namespace cdas
-
-namespace cdas {
 
 std::string describe_config(const CoreLayerConfig& cfg, const std::string& section, bool markdown) {
   std::vector<KeyDescription> all, rows;
