@@ -4,12 +4,13 @@
 // run of it does, so a change of layout (bases, comments, key order) that keeps every fingerprint
 // leaves every result as it was. A config changed on purpose is recorded again with
 //   CDAS_RECORD_CONFIGS=1 build/bin/test_core --gtest_filter='ShippedConfigs.*'
-// and the change shows in the diff of tests/configs/resolved.fnv1a. ShippedConfigs.TwoTrialsAsRecorded
+// and the change shows in the diff of tests/configs/resolved.fnv1a (a "<config> = <hash>" line each). ShippedConfigs.TwoTrialsAsRecorded
 // runs each eval config's search policies on two trials and checks every trial's record against
 // tests/configs/two_trials.txt (recorded the same way).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -39,54 +40,56 @@ std::vector<std::string> shipped_configs(const fs::path& root) {
   return out;
 }
 
+// Compares `now` with the record at `path` (a "<key> = <value>" line each), or writes the record
+// when CDAS_RECORD_CONFIGS=1 (and skips).
+void check_against_record(const fs::path& path, const std::map<std::string, std::string>& now) {
+  const char* write = std::getenv("CDAS_RECORD_CONFIGS");
+  if (write && std::string(write) == "1") {
+    std::ofstream out(path);
+    for (const auto& [k, v] : now) out << k << " = " << v << "\n";
+    GTEST_SKIP() << "recorded " << now.size() << " entries in " << path;
+  }
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path << " is missing; record it with CDAS_RECORD_CONFIGS=1";
+  std::map<std::string, std::string> was;
+  for (std::string line; std::getline(in, line);) {
+    const auto eq = line.find(" = ");
+    if (eq != std::string::npos) was[line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  for (const auto& [k, v] : now) {
+    const auto it = was.find(k);
+    if (it == was.end()) ADD_FAILURE() << k << ": not recorded (new? record it with CDAS_RECORD_CONFIGS=1)";
+    else EXPECT_EQ(it->second, v) << k << ": differs from the record";
+  }
+  for (const auto& [k, v] : was) EXPECT_TRUE(now.count(k)) << k << ": recorded but gone";
+}
+
 }  // namespace
 
 TEST(ShippedConfigs, ResolveAsRecorded) {
   const fs::path root = CDAS_SOURCE_DIR;
-  const fs::path record = root / "tests/configs/resolved.fnv1a";
-  const fs::path cwd = fs::current_path();
-  fs::current_path(root);  // a config's paths are read from the repository root
   std::map<std::string, std::string> now;
   for (const auto& f : shipped_configs(root)) {
     try {
-      now[f] = cdas::fnv1a64_hex(cdas::load_config(f).to_yaml());
+      now[f] = cdas::fnv1a64_hex(cdas::load_config((root / f).string()).to_yaml());
     } catch (const std::exception& e) {
       ADD_FAILURE() << f << ": " << e.what();
     }
   }
-  fs::current_path(cwd);
   ASSERT_GT(now.size(), 50u);
-  const char* write = std::getenv("CDAS_RECORD_CONFIGS");
-  if (write && std::string(write) == "1") {
-    std::ofstream out(record);
-    for (const auto& [f, h] : now) out << h << "  " << f << "\n";
-    GTEST_SKIP() << "recorded " << now.size() << " configs in " << record;
-  }
-  std::map<std::string, std::string> was;
-  std::ifstream in(record);
-  ASSERT_TRUE(in) << record << " is missing; record it with CDAS_RECORD_CONFIGS=1";
-  for (std::string h, f; in >> h >> f;) was[f] = h;
-  for (const auto& [f, h] : now) {
-    const auto it = was.find(f);
-    if (it == was.end()) ADD_FAILURE() << f << ": not recorded (a new config? record it with CDAS_RECORD_CONFIGS=1)";
-    else EXPECT_EQ(it->second, h) << f << ": resolves differently than recorded";
-  }
-  for (const auto& [f, h] : was) EXPECT_TRUE(now.count(f)) << f << ": recorded but gone";
+  check_against_record(root / "tests/configs/resolved.fnv1a", now);
 }
 
 // Each shipped eval config, on its first two trials, with the search policies (EIG in both forms, TS,
 // random): every trial's first recovery and cost as recorded.
 TEST(ShippedConfigs, TwoTrialsAsRecorded) {
   const fs::path root = CDAS_SOURCE_DIR;
-  const fs::path record = root / "tests/configs/two_trials.txt";
   cdas::PolicyRegistry registry;
   cdas::register_search_policies(registry);
-  const fs::path cwd = fs::current_path();
-  fs::current_path(root);
   std::map<std::string, std::string> now;  // "config policy trial" -> "first_recovery cost"
   for (const auto& f : shipped_configs(root)) {
     if (f.rfind("configs/eval/", 0) != 0) continue;
-    cdas::Config c = cdas::load_config(f);
+    cdas::Config c = cdas::load_config((root / f).string());
     c.eval.trials = 2;
     c.eval.policies = {"eig", "eig_bernoulli", "ts", "random"};
     c.threads = 1;
@@ -99,21 +102,6 @@ TEST(ShippedConfigs, TwoTrialsAsRecorded) {
         now[f + " " + p.policy + " " + std::to_string(t)] = std::to_string(p.trials[t].first_recovery) + " " + cost;
       }
   }
-  fs::current_path(cwd);
   ASSERT_GT(now.size(), 100u);
-  const char* write = std::getenv("CDAS_RECORD_CONFIGS");
-  if (write && std::string(write) == "1") {
-    std::ofstream out(record);
-    for (const auto& [k, v] : now) out << k << " " << v << "\n";
-    GTEST_SKIP() << "recorded " << now.size() << " trials in " << record;
-  }
-  std::ifstream in(record);
-  ASSERT_TRUE(in) << record << " is missing; record it with CDAS_RECORD_CONFIGS=1";
-  std::map<std::string, std::string> was;
-  for (std::string f, p, t, first, cost; in >> f >> p >> t >> first >> cost;) was[f + " " + p + " " + t] = first + " " + cost;
-  for (const auto& [k, v] : now) {
-    const auto it = was.find(k);
-    if (it == was.end()) ADD_FAILURE() << k << ": not recorded";
-    else EXPECT_EQ(it->second, v) << k << ": first recovery and cost differ from the record";
-  }
+  check_against_record(root / "tests/configs/two_trials.txt", now);
 }

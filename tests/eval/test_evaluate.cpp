@@ -176,8 +176,9 @@ TEST(Cli, OutDirIsNeverInterpretedByAShell) {
   ASSERT_EQ(run_cli(args, dir / "log"), 0) << read_file((dir / "log").string());
   EXPECT_TRUE(fs::exists(victim));
   EXPECT_TRUE(fs::exists(out / "results.json"));
-  if (run_process({"/usr/bin/python3", "-c", "import matplotlib"}).ok())
+  if (run_process({"/usr/bin/python3", "-c", "import matplotlib"}).ok()) {
     EXPECT_TRUE(fs::exists(out / "recovery.png")) << read_file((dir / "log").string());
+  }
   fs::remove_all(dir);
 }
 

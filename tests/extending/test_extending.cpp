@@ -27,11 +27,7 @@ TEST(Extending, TheExamplePolicyRunsOnTheExampleSetting) {
   PolicyRegistry registry;
   register_search_policies(registry);
   register_max_variance_policy(registry);
-  const fs::path src = CDAS_SOURCE_DIR;
-  const fs::path cwd = fs::current_path();
-  fs::current_path(src);  // a config's base path is read from the working folder
-  const Config c = load_config("tests/extending/setting.yaml");
-  fs::current_path(cwd);
+  const Config c = load_config((fs::path(CDAS_SOURCE_DIR) / "tests/extending/setting.yaml").string());
   EXPECT_EQ(c.grid.rows, 6);
   EXPECT_EQ(c.team.agents, 2);
   EXPECT_EQ(c.sensing.sigma, 0.0625);  // from the base
