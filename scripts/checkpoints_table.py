@@ -17,24 +17,25 @@ import sys
 
 import yaml
 
+from generated_section import update
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BEGIN, END = "<!-- model table: scripts/checkpoints_table.py --write -->", "<!-- end of model table -->"
+
+
+def merged(under, over):
+    """Sections merge key by key, at every depth; values and lists replace (as cdas reads a base)."""
+    out = dict(under)
+    for k, v in over.items():
+        out[k] = merged(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
 
 
 def resolved(path, depth=0):
     with open(os.path.join(ROOT, path)) as f:
         data = yaml.safe_load(f) or {}
     base = data.pop("base", None)
-    if base and depth < 16:
-        merged = resolved(base, depth + 1)
-        for k, v in data.items():
-            if isinstance(v, dict) and isinstance(merged.get(k), dict):
-                merged[k] = {**merged[k], **v}
-            else:
-                merged[k] = v
-        return merged
-    return data
-
+    return merged(resolved(base, depth + 1), data) if base and depth < 16 else data
 
 def files_under(*folders, pattern=r"\.(ya?ml|cpp|h|py|sh|txt)$"):
     for folder in folders:
@@ -95,13 +96,9 @@ def table(rs):
 
 def main():
     readme_path = os.path.join(ROOT, "checkpoints", "README.md")
-    readme = open(readme_path).read()
-    if BEGIN not in readme or END not in readme:
-        sys.exit(f"{readme_path}: the markers of the model table are missing ({BEGIN} ... {END})")
     rs = rows()
-    new = readme[:readme.index(BEGIN) + len(BEGIN)] + "\n" + table(rs) + readme[readme.index(END):]
     if "--write" in sys.argv[1:]:
-        open(readme_path, "w").write(new)
+        update(readme_path, BEGIN, END, table(rs), write=True)
         print(f"{readme_path}: {len(rs)} models")
         return
     problems = []
@@ -110,8 +107,7 @@ def main():
             problems.append(f"checkpoints/{r['name']}: used by no eval config, test or code default; remove it (git history keeps it)")
         if not r["train_config"]:
             problems.append(f"checkpoints/{r['name']}: no configs/train/*.yaml writes it (train.out)")
-    if new != readme:
-        problems.append(f"{readme_path}: the model table is stale; run scripts/checkpoints_table.py --write")
+    problems += [p + "; run scripts/checkpoints_table.py --write" for p in update(readme_path, BEGIN, END, table(rs), write=False)]
     for p in problems:
         print(p, file=sys.stderr)
     sys.exit(1 if problems else 0)
