@@ -113,8 +113,11 @@ add_custom_target(cdas_build_info
 add_dependencies(cdas_core cdas_build_info)
 target_include_directories(cdas_core PRIVATE ${CDAS_BUILD_INFO_DIR})
 cdas_layer(cdas_datasets FOLDERS datasets
-  SOURCES datasets/h5.cpp datasets/episodes.cpp datasets/labels.cpp datasets/generate.cpp datasets/select.cpp datasets/windows.cpp
-  DEPS cdas_policies hdf5::hdf5 ${CDAS_TORCH})
+  SOURCES datasets/h5.cpp datasets/episodes.cpp datasets/labels.cpp datasets/generate.cpp datasets/select.cpp
+  DEPS cdas_policies hdf5::hdf5)
+# The training windows (LibTorch datasets over episode files): the only part of datasets/ that
+# needs LibTorch, so that cdas's LibTorch-free commands can read and write episode files.
+cdas_layer(cdas_windows FOLDERS datasets SOURCES datasets/windows.cpp DEPS cdas_datasets ${CDAS_TORCH})
 
 # models: layers, U-Net, GAT, IQL nets, noise schedule, specs, and every way a trained model is
 # read (checkpoints, bundles, safetensors).
@@ -122,7 +125,7 @@ cdas_layer(cdas_models FOLDERS models
   SOURCES models/layers.cpp models/unet.cpp models/gat.cpp models/iql.cpp models/schedule.cpp models/spec.cpp
           models/factory.cpp models/compute.cpp models/flops.cpp models/safetensors.cpp models/bundle.cpp
           models/checkpoint.cpp models/joint_frames.cpp
-  DEPS cdas_datasets)
+  DEPS cdas_windows)
 
 # trainers: one per model family, the training loop, checkpoint writing, data parallelism.
 cdas_layer(cdas_trainers FOLDERS trainers
@@ -142,24 +145,28 @@ endif()
 
 # planner: the guided sampler, plan decoding, and the policies that run trained models (D-AS,
 # CD-AS, IQL, Diffusion Policy, Diffuser). It loads models; it never sees the trainers.
+# The planner's policy names and summaries, without LibTorch (planner/catalog.h).
+cdas_layer(cdas_planner_catalog FOLDERS src/planner SOURCES src/planner/catalog.cpp DEPS cdas_sim)
 cdas_layer(cdas_planner FOLDERS src/planner
   SOURCES src/planner/decode.cpp src/planner/guided_sampler.cpp src/planner/learned.cpp
           src/planner/diffusion_planner.cpp src/planner/iql.cpp src/planner/diffusion_policy.cpp
           src/planner/diffuser.cpp
-  DEPS cdas_models)
+  DEPS cdas_models cdas_planner_catalog)
 
-# config: the whole configuration, composed of every layer's sections (config/config.h).
-cdas_layer(cdas_config FOLDERS src/config
+# config: the whole configuration, composed of every layer's sections (config/config.h). The
+# sections of models, trainers and the planner are plain headers, so config sees those folders
+# without linking their libraries: it, and everything cdas does without a model, needs no LibTorch.
+cdas_layer(cdas_config FOLDERS src/config models trainers
   SOURCES src/config/config.cpp
-  DEPS cdas_trainers cdas_planner cdas_eval)
+  DEPS cdas_eval cdas_datasets cdas_planner_catalog)
 
 # explain and bench: analyses and decision benchmarks over everything below.
 cdas_layer(cdas_explain FOLDERS src/explain
   SOURCES src/explain/coverage_bound.cpp src/explain/optimism_bias.cpp
-  DEPS cdas_config)
+  DEPS cdas_config cdas_trainers cdas_planner)
 cdas_layer(cdas_bench FOLDERS src/bench
   SOURCES src/bench/report.cpp src/bench/decision_bench.cpp
-  DEPS cdas_config)
+  DEPS cdas_config cdas_planner)
 
 # The fused CPU loops (graph attention, group norm + Mish; models/vectorize.h) carry "omp simd"
 # reductions, vectorised without -ffast-math.
@@ -167,9 +174,16 @@ set_source_files_properties(models/gat.cpp models/layers.cpp PROPERTIES COMPILE_
 
 if(CDAS_BUILD_APPS)
   find_package(CLI11 REQUIRED)
+  # Two programs from one source (apps/README.md): cdas, without LibTorch, runs what needs no
+  # model and hands every other command to cdas-torch, which runs them all.
   add_executable(cdas apps/cdas.cpp)
   target_compile_definitions(cdas PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(cdas PRIVATE cdas_explain cdas_bench CLI11::CLI11)
+  target_link_libraries(cdas PRIVATE cdas_config CLI11::CLI11)
+  add_executable(cdas-torch apps/cdas.cpp)
+  target_compile_definitions(cdas-torch PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CDAS_WITH_TORCH)
+  target_link_libraries(cdas-torch PRIVATE cdas_explain cdas_bench CLI11::CLI11)
+  add_dependencies(cdas cdas-torch)
+  install(TARGETS cdas cdas-torch RUNTIME DESTINATION bin)
 endif()
 
 if(CDAS_BUILD_TESTS)

@@ -8,7 +8,7 @@ CDAS := $(BUILD_DIR)/bin/cdas
 DEMO_1D := configs/eval/1x16_sigma0.0625.yaml
 DEMO_2D := configs/eval/8x8_sigma0.0625.yaml
 
-.PHONY: deps configure build test test-all test-sanitize test-tsan fuzz fuzz-build fuzz-ci fuzz-long fuzz-long-build demo bench clean
+.PHONY: deps configure build test test-all test-sanitize test-tsan fuzz fuzz-build fuzz-ci fuzz-long fuzz-long-build demo bench install clean
 
 deps:
 	./scripts/install-deps.sh
@@ -20,6 +20,11 @@ configure: deps $(BUILD_DIR)/build.ninja
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# cdas and cdas-torch into $(PREFIX)/bin.
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 # Default suite: everything not labelled slow.
 test: build

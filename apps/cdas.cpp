@@ -1,10 +1,17 @@
-// The cdas command-line app: parses arguments, loads the config and calls the library.
+// The cdas command-line app: parses arguments, loads the config and calls the library. Built twice
+// (apps/README.md): as cdas, without LibTorch, which runs every command that needs no model and
+// hands the others to cdas-torch in the same process (execv); and, with CDAS_WITH_TORCH, as
+// cdas-torch, which runs them all.
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -21,22 +28,52 @@
 #include "datasets/select.h"
 #include "eval/evaluate.h"
 #include "eval/summary.h"
+#include "sim/policy.h"
+#include "planner/catalog.h"
+#include "policies/builtin.h"
+#include "eval/eval_config.h"
+#ifdef CDAS_WITH_TORCH
 #include "trainers/trainer.h"
 #include "bench/decision_bench.h"
 #include "explain/coverage_bound.h"
 #include "explain/optimism_bias.h"
 #include "models/bundle.h"
 #include "models/checkpoint.h"
-#include "sim/policy.h"
 #include "planner/learned.h"
-#include "policies/builtin.h"
-#include "eval/eval_config.h"
+#endif
 
 #ifndef CDAS_SOURCE_DIR
 #define CDAS_SOURCE_DIR "."
 #endif
 
 namespace {
+
+char** command_line = nullptr;  // main's argv, handed on unchanged to cdas-torch
+
+// Runs cdas-torch (beside this program) in this process with the same arguments; returns only
+// when it cannot be started. The process keeps its id, so launchers (torchrun, mpirun) and
+// signals see one program.
+[[maybe_unused]] int run_in_torch_part(const std::string& what) {
+  std::string path = "cdas-torch";
+  char self[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n > 0) {
+    self[n] = '\0';
+    const std::string exe(self);
+    path = exe.substr(0, exe.rfind('/') + 1) + "cdas-torch";
+  }
+  spdlog::debug("{} needs LibTorch: running {}", what, path);
+  execv(path.c_str(), command_line);
+  spdlog::error("cannot start {}, which runs {}: {}", path, what, std::strerror(errno));
+  return 1;
+}
+
+// The same, from a command whose options this program parsed but does not use: the caller's run
+// function holds them (CLI11 writes into them while parsing), as in cdas-torch.
+template <class Options>
+[[maybe_unused]] int run_in_torch_part(const std::string& what, const std::shared_ptr<Options>&) {
+  return run_in_torch_part(what);
+}
 
 // Every command's config: read, validated, and its memory budget (limits.max_memory_mb) in force.
 cdas::Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
@@ -64,8 +101,19 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
 cdas::PolicyRegistry make_registry() {
   cdas::PolicyRegistry registry;
   cdas::register_search_policies(registry);
+#ifdef CDAS_WITH_TORCH
   cdas::register_learned_policies(registry);
+#else
+  cdas::name_learned_policies(registry);
+#endif
   return registry;
+}
+
+// The first of `names` that this program names but cannot run (a learned policy in cdas), or "".
+std::string first_not_runnable(const cdas::PolicyRegistry& registry, const std::vector<std::string>& names) {
+  for (const auto& n : names)
+    if (registry.contains(n) && !registry.runnable(n)) return n;
+  return "";
 }
 
 void report_evaluation(const cdas::EvalLayerConfig& config, const std::vector<cdas::PolicySummary>& summaries,
@@ -78,6 +126,9 @@ void report_evaluation(const cdas::EvalLayerConfig& config, const std::vector<cd
 
 int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_config, const std::string& shard) {
   const cdas::Config config = load_config(o.config_path, o.overrides);
+  const auto registry = make_registry();
+  const std::string learned = first_not_runnable(registry, config.eval.policies);
+  if (!learned.empty()) return run_in_torch_part("policy '" + learned + "'");
   if (print_config) std::cout << config.to_string();
   cdas::EvaluateOptions options;
   options.trace_path = trace;
@@ -89,7 +140,6 @@ int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_co
                policies, config.grid.rows, config.grid.cols, config.sensing.sigma, config.targets.k,
                config.team.agents, part.first_trial, part.first_trial + part.trials - 1, config.eval.trials,
                config.eval.max_measurements, config.resolved_threads());
-  const auto registry = make_registry();
   const auto summaries = cdas::evaluate_policies(config, registry, options);
   const std::string dir = part.count == 1 ? config.eval.out_dir
                                           : config.eval.out_dir + "/shard" + std::to_string(part.index) + "of" +
@@ -114,6 +164,7 @@ int run_compare(const std::vector<std::string>& args, const std::string& format)
   return 0;
 }
 
+#ifdef CDAS_WITH_TORCH
 int run_coverage_bound(const CommonOptions& o) {
   const cdas::Config config = load_config(o.config_path, o.overrides);
   const auto b = cdas::coverage_bound(config);
@@ -131,9 +182,13 @@ int run_coverage_bound(const CommonOptions& o) {
     std::printf("  exact optimum: not computed (more than 20 cells)\n");
   return 0;
 }
+#endif
 
 int run_generate(const CommonOptions& o, const std::string& shard, const std::string& out) {
   const cdas::Config config = load_config(o.config_path, o.overrides);
+  const auto registry = make_registry();
+  const std::string learned = first_not_runnable(registry, {config.data.policy, config.data.rollin_policy});
+  if (!learned.empty()) return run_in_torch_part("data policy '" + learned + "'");
   cdas::GenerateOptions options;
   if (!shard.empty()) cdas::parse_shard(shard, options.shard_index, options.shard_count);
   options.out = out;
@@ -141,7 +196,6 @@ int run_generate(const CommonOptions& o, const std::string& shard, const std::st
                config.data.episodes, config.data.steps, config.data.policy, config.grid.rows, config.grid.cols,
                config.sensing.sigma, config.data.label_samples, options.shard_index, options.shard_count,
                config.resolved_threads());
-  const auto registry = make_registry();
   const auto s = cdas::generate_episodes(config, registry, options);
   spdlog::info("wrote {} (episodes {}..{}) in {:.1f} s ({:.0f} episodes/s); mean reward label {:.3f}, recovered at "
                "the end {:.1f}%",
@@ -151,6 +205,7 @@ int run_generate(const CommonOptions& o, const std::string& shard, const std::st
   return 0;
 }
 
+#ifdef CDAS_WITH_TORCH
 int run_train(const CommonOptions& o, bool resume, bool overwrite, long long stop_after) {
   const cdas::Config config = load_config(o.config_path, o.overrides);
   spdlog::info("train {} on {} -> {}: {} steps, batch {}, lr {}, {} threads, device {}", config.train.model,
@@ -169,6 +224,7 @@ int run_train(const CommonOptions& o, bool resume, bool overwrite, long long sto
   spdlog::info("checkpoint: {}", s.checkpoint);
   return 0;
 }
+#endif
 
 int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
   cdas::merge_episode_files(inputs, out, cdas::config_parser());
@@ -190,6 +246,7 @@ int run_select(const std::string& in, const std::string& out, const cdas::Episod
   return 0;
 }
 
+#ifdef CDAS_WITH_TORCH
 int run_export(const std::string& checkpoint, const std::string& out) {
   cdas::export_bundle(checkpoint, out);
   const double err = cdas::bundle_reference_error(out);
@@ -203,6 +260,7 @@ int run_export(const std::string& checkpoint, const std::string& out) {
                checkpoint, out, err);
   return 0;
 }
+#endif
 
 struct BenchArgs {
   CommonOptions common;
@@ -213,6 +271,7 @@ struct BenchArgs {
   bool no_warmup = false, from_config = false;
 };
 
+#ifdef CDAS_WITH_TORCH
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
   std::string cur;
@@ -283,6 +342,7 @@ int run_bench(const BenchArgs& a) {
   }
   return 0;
 }
+#endif
 
 }  // namespace
 
@@ -412,7 +472,11 @@ Command add_train(CLI::App& app) {
   cmd->add_flag("--overwrite", o->overwrite, "start again over an existing checkpoint in train.out");
   cmd->add_option("--stop-after", o->stop_after, "stop at this step (with a checkpoint), keeping the schedule of train.steps")
       ->check(CLI::PositiveNumber);
+#ifdef CDAS_WITH_TORCH
   return {cmd, [o] { return run_train(o->common, o->resume, o->overwrite, o->stop_after); }};
+#else
+  return {cmd, [o] { return run_in_torch_part("cdas train", o); }};
+#endif
 }
 
 Command add_export(CLI::App& app) {
@@ -424,7 +488,11 @@ Command add_export(CLI::App& app) {
       app.add_subcommand("export", "write a checkpoint's model as a self-contained inference bundle (safetensors + JSON)");
   cmd->add_option("--checkpoint", o->checkpoint, "checkpoint file or run folder")->required();
   cmd->add_option("-o,--out", o->out, "bundle folder to write")->required();
+#ifdef CDAS_WITH_TORCH
   return {cmd, [o] { return run_export(o->checkpoint, o->out); }};
+#else
+  return {cmd, [o] { return run_in_torch_part("cdas export", o); }};
+#endif
 }
 
 Command add_bench(CLI::App& app) {
@@ -451,11 +519,25 @@ Command add_bench(CLI::App& app) {
                   "attention radius of the untrained return/distance models of grids without checkpoints (-1: dense)")
       ->capture_default_str()
       ->check(CLI::Range(-1, 2048));
+#ifdef CDAS_WITH_TORCH
   return {cmd, [a] { return run_bench(*a); }};
+#else
+  return {cmd, [a] { return run_in_torch_part("cdas bench", a); }};
+#endif
 }
 
-int run_optimism_bias(const CommonOptions& o, const cdas::OptimismBiasOptions& bias) {
+struct OptimismBiasArgs {
+  int trial = 0, decisions = 4;
+  std::string out_dir;
+};
+
+#ifdef CDAS_WITH_TORCH
+int run_optimism_bias(const CommonOptions& o, const OptimismBiasArgs& args) {
   const cdas::Config config = load_config(o.config_path, o.overrides);
+  cdas::OptimismBiasOptions bias;
+  bias.trial = args.trial;
+  bias.decisions = args.decisions;
+  bias.out_dir = args.out_dir;
   const auto s = cdas::explain_optimism_bias(config, bias, scripts_dir());
   std::printf("optimism bias over %d frames of %d decisions: belief mean at the target generated %.3f, real %.3f; "
               "peak mean generated %.3f, real %.3f\n",
@@ -463,12 +545,13 @@ int run_optimism_bias(const CommonOptions& o, const cdas::OptimismBiasOptions& b
   spdlog::info("wrote {}{}", s.json, s.png.empty() ? std::string() : " and " + s.png);
   return 0;
 }
+#endif
 
 // explain optimism-bias and explain coverage-bound.
 std::vector<Command> add_explain(CLI::App& app) {
   struct Options {
     CommonOptions bias_common, coverage_common;
-    cdas::OptimismBiasOptions bias;
+    OptimismBiasArgs bias;
   };
   auto o = std::make_shared<Options>();
   auto* explain = app.add_subcommand("explain", "figures that explain a policy's behaviour");
@@ -482,8 +565,13 @@ std::vector<Command> add_explain(CLI::App& app) {
   auto* coverage = explain->add_subcommand(
       "coverage-bound", "fewest expected measurements any policy needs to recover one uniformly placed target (k = 1)");
   add_common(coverage, o->coverage_common);
+#ifdef CDAS_WITH_TORCH
   return {{bias, [o] { return run_optimism_bias(o->bias_common, o->bias); }},
           {coverage, [o] { return run_coverage_bound(o->coverage_common); }}};
+#else
+  return {{bias, [o] { return run_in_torch_part("cdas explain optimism-bias", o); }},
+          {coverage, [o] { return run_in_torch_part("cdas explain coverage-bound", o); }}};
+#endif
 }
 
 Command add_policies(CLI::App& app) {
@@ -526,6 +614,7 @@ Command add_show_config(CLI::App& app) {
 }
 
 int main(int argc, char** argv) {
+  command_line = argv;
   CLI::App app{"cdas: cost-aware diffusion active search"};
   app.require_subcommand(1);
   int verbose = 0;

@@ -1,7 +1,7 @@
 # One test executable per layer, from the folder of the layer it tests (tests/<layer>/), linked to
 # that layer's library and what its fixtures need: every test builds its configs with
-# parse_config (config/config.h), the team tests drive search policies, the planner and explain
-# tests train tiny models. Shared helpers are in support/.
+# parse_config (config/config.h), which needs no LibTorch, the team tests drive search policies,
+# the planner and explain tests train tiny models. Shared helpers are in support/.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -22,7 +22,15 @@ cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_proce
 cdas_layer_test(sim LIBS cdas_sim cdas_policies SOURCES sim/test_actions.cpp sim/test_belief.cpp sim/test_team.cpp)
 cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp policies/test_plan_gain.cpp policies/test_rollout.cpp)
 cdas_layer_test(eval LIBS cdas_eval SOURCES eval/test_evaluate.cpp)
-cdas_layer_test(datasets LIBS cdas_datasets SOURCES datasets/test_data.cpp datasets/test_select.cpp datasets/test_windows.cpp)
+cdas_layer_test(datasets LIBS cdas_datasets cdas_windows SOURCES datasets/test_data.cpp datasets/test_select.cpp datasets/test_windows.cpp)
+
+# cdas itself loads no LibTorch (it starts in milliseconds: scripts/bench_startup.py); cdas-torch,
+# beside it, runs what needs a model.
+if(TARGET cdas)
+  add_test(NAME CdasLinksNoLibTorch
+           COMMAND sh -c "ldd $<TARGET_FILE:cdas> > cdas_ldd.txt && grep -q libyaml-cpp cdas_ldd.txt && ! grep -E 'libtorch|libc10' cdas_ldd.txt && ldd $<TARGET_FILE:cdas-torch> | grep -q libtorch"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
 
 # h5py (Debian's /usr/bin/python3) reads a generated file: shapes and a few values.
 if(TARGET cdas)

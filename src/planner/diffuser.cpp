@@ -67,8 +67,7 @@ SamplerOptions diffuser_sampler_options(const PlannerLayerConfig& c, const PlanM
 
 void register_diffuser_policy(PolicyRegistry& registry) {
   auto store = std::make_shared<SharedModels>();
-  registry.add("diffuser",
-               "Diffuser: joint state-action plans, belief inpainted, value-guided steps on x_t (diffuser.*)",
+  registry.add("diffuser", learned_policy_summary("diffuser"),
                [store](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
                  set_compute_threads(1);
                  const auto& c = ctx.config_as<PlannerLayerConfig>();

@@ -234,9 +234,7 @@ void register_diffusion_planner_policies(PolicyRegistry& registry) {
   auto cache = std::make_shared<ModelCache>();
   for (bool cost_aware : {false, true}) {
     registry.add(
-        cost_aware ? "cdas" : "das",
-        cost_aware ? "cost-aware diffusion active search: guided plans, score nu - lambda * travel (planner.*)"
-                   : "diffusion active search: guided plans scored by nu (planner.*, lambda = 0)",
+        cost_aware ? "cdas" : "das", learned_policy_summary(cost_aware ? "cdas" : "das"),
         [cache, cost_aware](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
           // One LibTorch thread per trial, trials in parallel on `threads` workers: the networks
           // are small, and on 2 cores two intra-op threads ran the U-Net 3.5x slower than one.

@@ -46,9 +46,7 @@ int DiffusionPolicy::decide(const AgentView& view, Rng& rng) {
 
 void register_diffusion_policy_policy(PolicyRegistry& registry) {
   auto store = std::make_shared<SharedModels>();
-  registry.add("diffusion_policy",
-               "Diffusion Policy: an unguided plan denoiser cloned from the data, first n_action_steps executed "
-               "(diffusion_policy.*)",
+  registry.add("diffusion_policy", learned_policy_summary("diffusion_policy"),
                [store](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
                  set_compute_threads(1);
                  const auto& c = ctx.config_as<PlannerLayerConfig>();

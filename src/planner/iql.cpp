@@ -38,7 +38,7 @@ int IqlPolicy::decide(const AgentView& view, Rng& rng) {
 
 void register_iql_policy(PolicyRegistry& registry) {
   auto store = std::make_shared<SharedModels>();
-  registry.add("iql", "IQL's advantage-weighted softmax actor on the belief (iql.checkpoint, iql.sample)",
+  registry.add("iql", learned_policy_summary("iql"),
                [store](const PolicyContext& ctx) -> std::unique_ptr<Policy> {
                  set_compute_threads(1);
                  auto model = store->get(ctx.config_as<PlannerLayerConfig>(), "iql.checkpoint", ctx.config_as<PlannerLayerConfig>().iql.checkpoint, "iql");

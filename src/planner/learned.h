@@ -12,6 +12,7 @@
 
 #include "models/factory.h"
 #include "sim/policy.h"
+#include "planner/catalog.h"
 #include "planner/planner_config.h"
 
 namespace cdas {

@@ -26,7 +26,13 @@ std::unique_ptr<Policy> PolicyRegistry::create(const std::string& name, const Po
   if (it == entries_.end()) {
     throw std::invalid_argument("unknown policy '" + name + "'; known policies: " + names_joined());
   }
+  if (!it->second.factory) throw std::logic_error("policy '" + name + "' is named here but not built into this program");
   return it->second.factory(ctx);
+}
+
+bool PolicyRegistry::runnable(const std::string& name) const {
+  auto it = entries_.find(name);
+  return it != entries_.end() && static_cast<bool>(it->second.factory);
 }
 
 std::vector<std::string> PolicyRegistry::names() const {

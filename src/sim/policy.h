@@ -54,8 +54,11 @@ using PolicyFactory = std::function<std::unique_ptr<Policy>(const PolicyContext&
 // Policies by name. Registration is explicit (no static initialisers): see register_*_policies.
 class PolicyRegistry {
  public:
+  // An empty factory names a policy that another part of the program runs: the LibTorch-free cdas
+  // lists the learned policies this way, and hands a run that uses one to cdas-torch.
   void add(const std::string& name, std::string summary, PolicyFactory factory);
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
+  bool runnable(const std::string& name) const;
   std::unique_ptr<Policy> create(const std::string& name, const PolicyContext& ctx) const;
   std::vector<std::string> names() const;
   std::string names_joined() const;  // "eig, random, ...", for the errors that name an unknown policy

@@ -69,6 +69,32 @@ TEST(Evaluate, LowNoiseOneDimensionRecoversOnceTheTargetIsSeen) {
 #ifdef CDAS_BIN
 using test_util::run_cli;
 
+// cdas runs no model itself: an evaluation with a learned policy is handed to cdas-torch (execv,
+// same arguments), and gives the trials that cdas-torch gives when started directly.
+TEST(Cli, LearnedPoliciesRunThroughTheTorchPartWithTheSameTrials) {
+  const fs::path dir = temp_dir("cli_torch_part");
+  const std::string bin = CDAS_BIN;
+  const std::string torch_bin = bin.substr(0, bin.rfind('/') + 1) + "cdas-torch";
+  ASSERT_TRUE(fs::exists(torch_bin)) << torch_bin;
+  const std::string args = " evaluate -q --set eval.trials=2 --set eval.max_measurements=4 --set eval.plots=false "
+                           "--set 'eval.policies=[eig,das]' --set planner.samples=16 --set threads=1 --set eval.out_dir=";
+  const std::string src = CDAS_SOURCE_DIR;  // the default config's checkpoints are relative to it
+  ASSERT_EQ(run_cli(args + (dir / "light").string(), dir / "log1", src), 0) << read_file((dir / "log1").string());
+  const std::string cmd = "cd '" + src + "' && " + torch_bin + args + (dir / "torch").string() + " > '" +
+                          (dir / "log2").string() + "' 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file((dir / "log2").string());
+  const auto light = nlohmann::json::parse(read_file((dir / "light" / "results.json").string()));
+  const auto torch = nlohmann::json::parse(read_file((dir / "torch" / "results.json").string()));
+  for (const char* policy : {"eig", "das"}) {
+    auto light_trials = light["policies"][policy]["trials"], torch_trials = torch["policies"][policy]["trials"];
+    for (auto* trials : {&light_trials, &torch_trials})
+      for (auto& t : *trials) t.erase("decision_s");  // timings
+    EXPECT_EQ(light_trials, torch_trials) << policy;
+    EXPECT_EQ(light["policies"][policy]["recovery"], torch["policies"][policy]["recovery"]) << policy;
+  }
+  EXPECT_EQ(light["provenance"], torch["provenance"]);
+}
+
 TEST(Cli, ConfigErrorsExitWithTwoAndNameTheKey) {
   const fs::path dir = temp_dir("cli_err");
   const fs::path cfg = dir / "bad.yaml";
