@@ -1,16 +1,24 @@
 #include "datasets/h5.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
 #include "core/errors.h"
+#include "core/files.h"
 
 namespace cdas::h5 {
 
 namespace {
 struct Quiet {
-  Quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }  // errors are reported by exceptions
+  Quiet() {
+    // HDF5's exit handler closes what is still open, and crashes (1.10) on a file whose close
+    // failed, after a full disk: an output's temporary file is removed, not closed, instead.
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions
+  }
 };
 void quiet() { static Quiet q; }
 
@@ -36,6 +44,19 @@ hid_t File::dataset(const std::string& name) const {
 
 void File::fail(const std::string& what) const { throw InputError("HDF5 file '" + path_ + "': " + what); }
 
+void File::fail_write(const std::string& what, int error) const {
+  const std::string reason = error != 0 ? std::strerror(error) : "the HDF5 library reported an error";
+  throw std::runtime_error("HDF5 file '" + path_ + "': " + what + ": " + reason);
+}
+
+// HDF5 may write a dataset's chunks or the file's metadata at any call: the errno of a failed
+// write is taken from errno as it stands right after that call.
+#define CDAS_H5_WRITE(call, what)      \
+  do {                                 \
+    errno = 0;                         \
+    if ((call) < 0) fail_write(what, errno); \
+  } while (0)
+
 File File::create(const std::string& path) {
   quiet();
   File f;
@@ -47,16 +68,23 @@ File File::create(const std::string& path) {
   return f;
 }
 
-File File::open_read(const std::string& path) { return open_existing(path, H5F_ACC_RDONLY); }
+// quiet() comes first: the H5F_ACC_* macros start the library, and H5dont_atexit must precede that.
+File File::open_read(const std::string& path) {
+  quiet();
+  return open_existing(path, H5F_ACC_RDONLY);
+}
 
-File File::open_write(const std::string& path) { return open_existing(path, H5F_ACC_RDWR); }
+File File::open_write(const std::string& path) {
+  quiet();
+  return open_existing(path, H5F_ACC_RDWR);
+}
 
 File File::open_existing(const std::string& path, unsigned flags) {
   quiet();
   File f;
   f.path_ = path;
   f.open_ = std::make_shared<std::map<std::string, Handle>>();
-  if (!std::filesystem::exists(path)) f.fail("no such file");
+  require_regular_file(path, "HDF5 file");
   if (H5Fis_hdf5(path.c_str()) <= 0) f.fail("not an HDF5 file (corrupt or truncated)");
   const hid_t id = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
   if (id < 0) f.fail("cannot be opened: the file is truncated or corrupt");
@@ -100,7 +128,7 @@ void File::write_rows_raw(const std::string& name, hsize_t first, hsize_t rows, 
   count[0] = rows;
   H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
   Handle mem = check(H5Screate_simple(rank, count.data(), nullptr), H5Sclose, "H5Screate failed");
-  if (H5Dwrite(ds, type, mem.id(), space.id(), H5P_DEFAULT, data) < 0) fail("write failed for '" + name + "'");
+  CDAS_H5_WRITE(H5Dwrite(ds, type, mem.id(), space.id(), H5P_DEFAULT, data), "cannot write '" + name + "'");
 }
 
 void File::read_rows_raw(const std::string& name, hsize_t first, hsize_t rows, hid_t type, void* data) const {
@@ -167,9 +195,18 @@ void File::set_attr(const std::string& name, double value) {
   H5Awrite(a.id(), H5T_NATIVE_DOUBLE, &value);
 }
 
-std::string File::attr_string(const std::string& name) const {
+Handle File::open_scalar_attr(const std::string& name) const {
   if (!has_attr(name)) fail("missing attribute '" + name + "'");
   Handle a = check(H5Aopen(file_.id(), name.c_str(), H5P_DEFAULT), H5Aclose, "cannot open attribute " + name);
+  Handle space = check(H5Aget_space(a.id()), H5Sclose, "cannot read the shape of attribute '" + name + "'");
+  if (H5Sget_simple_extent_npoints(space.id()) != 1)
+    fail("attribute '" + name + "' is not a single value (it holds " +
+         std::to_string(H5Sget_simple_extent_npoints(space.id())) + ")");
+  return a;
+}
+
+std::string File::attr_string(const std::string& name) const {
+  Handle a = open_scalar_attr(name);
   Handle type = check(H5Aget_type(a.id()), H5Tclose, "H5Aget_type failed");
   if (H5Tget_class(type.id()) != H5T_STRING) fail("attribute '" + name + "' is not a string");
   if (H5Tis_variable_str(type.id()) > 0) {
@@ -190,26 +227,30 @@ std::string File::attr_string(const std::string& name) const {
 }
 
 std::int64_t File::attr_int(const std::string& name) const {
-  if (!has_attr(name)) fail("missing attribute '" + name + "'");
-  Handle a = check(H5Aopen(file_.id(), name.c_str(), H5P_DEFAULT), H5Aclose, "cannot open attribute " + name);
+  Handle a = open_scalar_attr(name);
   std::int64_t v = 0;
   if (H5Aread(a.id(), H5T_NATIVE_INT64, &v) < 0) fail("attribute '" + name + "' is not an integer");
   return v;
 }
 
 double File::attr_double(const std::string& name) const {
-  if (!has_attr(name)) fail("missing attribute '" + name + "'");
-  Handle a = check(H5Aopen(file_.id(), name.c_str(), H5P_DEFAULT), H5Aclose, "cannot open attribute " + name);
+  Handle a = open_scalar_attr(name);
   double v = 0;
   if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v) < 0) fail("attribute '" + name + "' is not a number");
   return v;
 }
 
-void File::flush() { H5Fflush(file_.id(), H5F_SCOPE_GLOBAL); }
+void File::flush() { CDAS_H5_WRITE(H5Fflush(file_.id(), H5F_SCOPE_GLOBAL), "cannot write to the file"); }
 
 void File::close() {
-  if (open_) open_->clear();  // datasets before the file
-  file_.reset();
+  if (open_) {  // datasets before the file
+    for (auto& kv : *open_) {
+      const hid_t id = kv.second.release();
+      CDAS_H5_WRITE(H5Dclose(id), "cannot write '" + kv.first + "'");
+    }
+    open_->clear();
+  }
+  if (file_.valid()) CDAS_H5_WRITE(H5Fclose(file_.release()), "cannot write to the file");
 }
 
 }  // namespace cdas::h5

@@ -36,6 +36,11 @@ class Handle {
     if (id_ >= 0 && close_) close_(id_);
     id_ = -1;
   }
+  hid_t release() {  // the caller closes it
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
 
  private:
   hid_t id_ = -1;
@@ -106,7 +111,10 @@ class File {
   void write_rows_raw(const std::string& name, hsize_t first, hsize_t rows, hid_t type, const void* data);
   static File open_existing(const std::string& path, unsigned flags);
   void read_rows_raw(const std::string& name, hsize_t first, hsize_t rows, hid_t type, void* data) const;
-  [[noreturn]] void fail(const std::string& what) const;
+  [[noreturn]] void fail(const std::string& what) const;  // bad content: InputError (exit 2)
+  // A failed write (full disk, quota, I/O error): std::runtime_error (exit 1) with strerror(error).
+  [[noreturn]] void fail_write(const std::string& what, int error) const;
+  Handle open_scalar_attr(const std::string& name) const;
   hid_t dataset(const std::string& name) const;  // opened once and kept: the chunk cache survives
   Handle file_;
   std::shared_ptr<std::map<std::string, Handle>> open_;  // declared after file_: closed first

@@ -92,7 +92,7 @@ std::string read_string(torch::serialize::InputArchive& in, const std::string& k
 }
 
 void open_archive(torch::serialize::InputArchive& in, const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError("checkpoint '" + path + "': no such file");
+  require_regular_file(path, "checkpoint");
   try {
     in.load_from(path);
   } catch (const c10::Error& e) {

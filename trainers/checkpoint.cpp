@@ -1,5 +1,7 @@
 #include "trainers/checkpoint.h"
 
+#include <sstream>
+
 #include "core/build_info.h"
 
 #include "core/files.h"
@@ -43,9 +45,11 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& meta, const 
   out.write("model", m);
   out.write("ema", e);
   out.write("optimizer", o);
-  AtomicPath target(path);
-  out.save_to(target.tmp());
-  target.commit();
+  // Serialised in memory, then written with checked writes: LibTorch's file writer reports a full
+  // disk by throwing from its destructor, which ends the process.
+  std::ostringstream bytes;
+  out.save_to(bytes);
+  write_file_atomic(path, bytes.str());
 }
 
 }  // namespace cdas

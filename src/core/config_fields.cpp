@@ -544,6 +544,11 @@ void read_config_text(CoreLayerConfig& cfg, const std::string& yaml_text, const 
     cfg.source = source_name + " with " + sets;
   }
   cfg.validate();
+  // More workers than this cannot help, and thousands of threads fail to start on a small machine.
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  if (cfg.threads > static_cast<int>(4 * hw))
+    throw ConfigError(cfg.source + ": key 'threads': " + std::to_string(cfg.threads) + " is more than 4 x the " +
+                      std::to_string(hw) + " hardware threads of this machine; 0 uses all of them");
   cfg.source = source_name;
 }
 

@@ -1,10 +1,12 @@
 #include "core/files.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
+#include <cstring>
 
 #include <filesystem>
 #include <fstream>
@@ -113,17 +115,41 @@ void AtomicPath::commit() {
 
 void write_file_atomic(const std::string& path, const std::string& content) {
   AtomicPath out(path);
-  {
-    std::ofstream f(out.tmp(), std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write '" + out.tmp() + "'");
-    f.write(content.data(), static_cast<std::streamsize>(content.size()));
-    f.flush();
-    if (!f) throw std::runtime_error("write failed for '" + out.tmp() + "'");
+  // POSIX calls, for the errno of a failure: a full disk may show only at write or at close.
+  const int fd = ::open(out.tmp().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+  const char* p = content.data();
+  size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw std::runtime_error("cannot write '" + path + "': " + std::strerror(error) + " (nothing was replaced)");
+    }
+    p += n;
+    left -= static_cast<size_t>(n);
   }
+  if (::close(fd) != 0)
+    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno) + " (nothing was replaced)");
   out.commit();
 }
 
+void require_regular_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw InputError(what + " '" + path + "': no such file");
+  if (std::filesystem::is_regular_file(st)) return;
+  const char* kind = std::filesystem::is_directory(st) ? "a folder"
+                     : std::filesystem::is_fifo(st)    ? "a FIFO"
+                     : std::filesystem::is_socket(st)  ? "a socket"
+                                                       : "a device";
+  throw InputError(what + " '" + path + "': is " + kind + ", not a regular file");
+}
+
 std::string read_file(const std::string& path) {
+  require_regular_file(path, "file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError("cannot read '" + path + "': no such file or not readable");
   std::ostringstream ss;

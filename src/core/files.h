@@ -10,8 +10,14 @@ namespace cdas {
 // Throws std::runtime_error naming the path on failure.
 void write_file_atomic(const std::string& path, const std::string& content);
 
-// Reads a whole file; throws std::runtime_error naming the path when it cannot be read.
+// Reads a whole file; throws InputError naming the path when it cannot be read or is not a
+// regular file.
 std::string read_file(const std::string& path);
+
+// Throws InputError "<what> '<path>': ..." unless `path` is a regular file (after symlinks): a
+// FIFO, socket or device would block or never end when read, and a folder is not a file. Called
+// before an input is opened.
+void require_regular_file(const std::string& path, const std::string& what);
 
 // A temporary path next to `path` ("<path>.tmp.<pid>") for writers that need a file name
 // (HDF5, torch::save); call commit() to rename it into place. The destructor removes an

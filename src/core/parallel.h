@@ -6,6 +6,9 @@
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <stdexcept>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -36,7 +39,16 @@ inline void parallel_for(std::int64_t begin, std::int64_t end, int threads,
   };
   const std::int64_t workers = std::max<std::int64_t>(1, std::min<std::int64_t>(threads, end - begin));
   std::vector<std::thread> pool;
-  for (std::int64_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  for (std::int64_t t = 1; t < workers; ++t) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error& e) {  // the system's thread limit: stop, and say so
+      failed = true;
+      for (auto& started : pool) started.join();
+      throw std::runtime_error("cannot start worker thread " + std::to_string(t + 1) + " of " +
+                               std::to_string(workers) + " (" + e.what() + "); use fewer threads");
+    }
+  }
   work();
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);

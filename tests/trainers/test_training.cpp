@@ -2,9 +2,13 @@
 // runs that would overwrite or mismatch are refused by name.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 
 #include "config/config.h"
+#include "core/files.h"
 #include "models/checkpoint.h"
 #include "tiny_models.h"
 #include "tiny_run.h"
@@ -86,6 +90,36 @@ TEST(Training, AnExistingRunNeedsResumeOrOverwrite) {
   again.overwrite = true;
   EXPECT_EQ(train_model(run.config, again).start_step, 0);
 }
+
+#if defined(CDAS_BIN) && defined(CDAS_SOURCE_DIR)
+// A disk that fills up while the checkpoint is written: exit 1 naming it and the reason, the
+// earlier checkpoint byte for byte as it was, no temporary file left (tests/support/full_disk.sh).
+TEST(Training, AFullDiskLeavesThePreviousCheckpointAndNoTemporary) {
+  TinyRun run("full_disk", "trajectory");
+  run.config.train.steps = 4;
+  run.config.train.checkpoint_every = 2;
+  const fs::path cfg = run.dir / "train.yaml";
+  write_file_atomic(cfg.string(), run.config.to_yaml());
+  TrainOptions o;
+  o.progress = false;
+  train_model(run.config, o);
+  const fs::path ckpt = fs::path(run.config.train.out) / "checkpoint.pt";
+  const std::string before = read_file(ckpt.string());
+  const fs::path log = run.dir.string() + ".log";
+  const std::string cmd = std::string(CDAS_SOURCE_DIR) + "/tests/support/full_disk.sh 8 '" + run.dir.string() + "' " +
+                          CDAS_BIN + " train -q --overwrite --config " + cfg.string() + " > '" + log.string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string said = read_file(log.string());
+  fs::remove(log);
+  ASSERT_TRUE(WIFEXITED(rc)) << said;
+  EXPECT_EQ(WEXITSTATUS(rc), 1) << said;
+  EXPECT_NE(said.find("cannot write '" + ckpt.string() + "'"), std::string::npos) << said;
+  EXPECT_EQ(said.find("terminate"), std::string::npos) << said;
+  EXPECT_EQ(read_file(ckpt.string()), before);
+  for (const auto& e : fs::directory_iterator(ckpt.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+#endif
 
 TEST(Training, MismatchedCheckpointsGiveNamedErrors) {
   TinyRun run("mismatch", "return");
