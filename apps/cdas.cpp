@@ -140,10 +140,11 @@ int run_evaluate(const CommonOptions& o, const std::string& trace, bool print_co
                policies, config.grid.rows, config.grid.cols, config.sensing.sigma, config.targets.k,
                config.team.agents, part.first_trial, part.first_trial + part.trials - 1, config.eval.trials,
                config.eval.max_measurements, config.resolved_threads());
-  const auto summaries = cdas::evaluate_policies(config, registry, options);
   const std::string dir = part.count == 1 ? config.eval.out_dir
                                           : config.eval.out_dir + "/shard" + std::to_string(part.index) + "of" +
                                                 std::to_string(part.count);
+  cdas::check_results_output("evaluate", dir);  // before the trials, not after
+  const auto summaries = cdas::evaluate_policies(config, registry, options);
   cdas::write_evaluation(config, summaries, dir, part);
   report_evaluation(config, summaries, dir);
   return 0;
@@ -184,7 +185,7 @@ int run_coverage_bound(const CommonOptions& o) {
 }
 #endif
 
-int run_generate(const CommonOptions& o, const std::string& shard, const std::string& out) {
+int run_generate(const CommonOptions& o, const std::string& shard, const std::string& out, bool overwrite) {
   const cdas::Config config = load_config(o.config_path, o.overrides);
   const auto registry = make_registry();
   const std::string learned = first_not_runnable(registry, {config.data.policy, config.data.rollin_policy});
@@ -192,6 +193,7 @@ int run_generate(const CommonOptions& o, const std::string& shard, const std::st
   cdas::GenerateOptions options;
   if (!shard.empty()) cdas::parse_shard(shard, options.shard_index, options.shard_count);
   options.out = out;
+  options.overwrite = overwrite;
   spdlog::info("generate: {} episodes x {} steps of '{}' on {}x{}, sigma {}, {} label samples, shard {}/{}, {} threads",
                config.data.episodes, config.data.steps, config.data.policy, config.grid.rows, config.grid.cols,
                config.sensing.sigma, config.data.label_samples, options.shard_index, options.shard_count,
@@ -406,13 +408,15 @@ Command add_generate(CLI::App& app) {
   struct Options {
     CommonOptions common;
     std::string shard, out;
+    bool overwrite = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("generate", "simulate behaviour-policy episodes with reward labels into HDF5");
   add_common(cmd, o->common);
   cmd->add_option("--shard", o->shard, "write the i-th of N disjoint parts, as i/N (e.g. 0/4)")->check(shard_flag());
   cmd->add_option("-o,--out", o->out, "output file (default: data.out, with .shard<i>of<N> when sharded)");
-  return {cmd, [o] { return run_generate(o->common, o->shard, o->out); }};
+  cmd->add_flag("--overwrite", o->overwrite, "replace an existing output that is not a cdas episode file");
+  return {cmd, [o] { return run_generate(o->common, o->shard, o->out, o->overwrite); }};
 }
 
 Command add_merge(CLI::App& app) {

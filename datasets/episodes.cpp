@@ -340,8 +340,33 @@ std::string shard_identity(const std::string& yaml, const std::string& path, con
 }
 }  // namespace
 
+void check_episode_output(const std::string& command, const std::string& out, const std::vector<std::string>& inputs,
+                          bool overwrite) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto st = fs::status(out, ec);
+  if (ec || !fs::exists(st)) return;
+  if (!fs::is_regular_file(st))
+    throw InputError(command + " -o '" + out + "': " + (fs::is_directory(st) ? "is a folder" : "is not a regular file") +
+                     "; cdas writes an episode file only as a new or a regular file");
+  for (const auto& in : inputs)
+    if (fs::equivalent(in, out, ec))
+      throw InputError(command + " -o '" + out + "': is one of its inputs ('" + in + "'); write to a new file");
+  if (overwrite) return;
+  bool episodes = false;
+  try {
+    const h5::File f = h5::File::open_read(out);
+    episodes = f.has_attr("schema") && f.attr_string("schema") == kEpisodeSchema;
+  } catch (const std::exception&) {
+  }
+  if (!episodes)
+    throw InputError(command + " -o '" + out + "': exists and is not a cdas episode file; choose a new file or pass "
+                     "--overwrite");
+}
+
 void merge_episode_files(const std::vector<std::string>& inputs, const std::string& out, const ConfigParser& parse) {
   if (inputs.empty()) throw InputError("merge: no input files");
+  check_episode_output("merge", out, inputs, false);
   std::vector<EpisodeFile> files;
   for (const auto& p : inputs) files.push_back(EpisodeFile::open(p));
   std::sort(files.begin(), files.end(),

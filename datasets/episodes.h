@@ -98,6 +98,12 @@ class EpisodeFile {
   EpisodeRecord data_;
 };
 
+// Refuses `out` as the file `command` writes (InputError naming both): a path that exists and is
+// not a regular file (a device, a FIFO, a folder), one of `inputs`, or, unless `overwrite`, an
+// existing file that is not a cdas episode file. An earlier episode file may be replaced.
+void check_episode_output(const std::string& command, const std::string& out, const std::vector<std::string>& inputs,
+                          bool overwrite);
+
 // Joins shards of one dataset into `out`; they must share their config and together cover
 // every episode exactly once. The result equals the file generated in one go.
 void merge_episode_files(const std::vector<std::string>& inputs, const std::string& out, const ConfigParser& parse);

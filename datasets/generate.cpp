@@ -214,6 +214,7 @@ GenerateSummary generate_episodes(const DataLayerConfig& c, const PolicyRegistry
   const std::int64_t last = E * (o.shard_index + 1) / o.shard_count;
   GenerateSummary summary;
   summary.path = o.out.empty() ? shard_path(c.data.out, o.shard_index, o.shard_count) : o.out;
+  check_episode_output("generate", summary.path, {}, o.overwrite);
   summary.first_episode = first;
   summary.episodes = last - first;
 

@@ -17,6 +17,7 @@ struct GenerateOptions {
   int shard_count = 1;
   std::string out;  // empty: data.out (with ".shard<i>of<N>" before the extension when sharded)
   bool progress = true;
+  bool overwrite = false;  // replace an existing file that is not a cdas episode file
 };
 
 struct GenerateSummary {

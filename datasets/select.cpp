@@ -84,6 +84,7 @@ SelectSummary select_episodes(const std::string& in, const std::string& out, con
     throw InputError("select: the output '" + out + "' is the appended file; write to a new file");
   if (!sel.overwrite && std::filesystem::exists(out))
     throw InputError("select: '" + out + "' exists; choose a new file or pass --overwrite");
+  check_episode_output("select", out, {in, sel.append, sel.median_of, sel.paired_with}, true);
   const int rules = (sel.recovered_within > 0) + !sel.median_of.empty() + !sel.paired_with.empty();
   if (rules != 1)
     throw InputError(std::string("select: give exactly one of --recovered-within N (N >= 1), --median-of FILE and "

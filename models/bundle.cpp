@@ -4,6 +4,7 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -119,7 +120,15 @@ void check_bundle_target(const std::string& dir) {
   if (!fs::exists(target, ec)) return;
   if (!fs::is_directory(target, ec))
     throw InputError("export -o '" + dir + "': is a file, not a folder; give a new folder or an existing bundle");
-  if (is_bundle(dir)) return;  // an earlier export: replaced as a whole
+  if (is_bundle(dir)) {  // an earlier export: replaced as a whole, unless it holds something else too
+    static const std::set<std::string> bundle_files = {"model.json", "model.safetensors", "tables.safetensors",
+                                                       "reference.safetensors"};
+    for (const auto& e : fs::directory_iterator(target, ec))
+      if (!bundle_files.count(e.path().filename().string()))
+        throw InputError("export -o '" + dir + "': the bundle folder also holds '" + e.path().filename().string() +
+                         "', which is not part of a bundle; nothing was written. Give a new folder, or move it out");
+    return;
+  }
   if (fs::is_empty(target, ec)) return;
   throw InputError("export -o '" + dir + "': the folder exists and is not a bundle (no model.json); "
                            "nothing was written. Give a new folder or an existing bundle");

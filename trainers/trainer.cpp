@@ -154,6 +154,17 @@ void check_run_folder(const TrainLayerConfig& c, const TrainOptions& o, const st
                       "' already holds a checkpoint; pass --resume to continue it or --overwrite to start again");
   if (o.resume && !std::filesystem::exists(ckpt))
     throw ConfigError("--resume: no checkpoint '" + ckpt + "' to continue (key 'train.out')");
+  // A folder with files but no trace of a cdas run (config.json is written first) is someone else's.
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path out(c.train.out);
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    throw ConfigError(c.source + ": key 'train.out': '" + c.train.out + "' is a file, not a folder");
+  if (!o.overwrite && fs::is_directory(out, ec) && !fs::is_empty(out, ec) && !fs::exists(ckpt) &&
+      !fs::exists(out / "config.json"))
+    throw ConfigError(c.source + ": key 'train.out': '" + c.train.out +
+                      "' holds files and no cdas run (no config.json or checkpoint); choose a new folder, or pass "
+                      "--overwrite to train into it");
 }
 
 // The process group of a data-parallel run (null for one process).

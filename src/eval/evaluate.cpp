@@ -57,6 +57,23 @@ std::string trace_path_for(const std::string& path, const std::string& policy, b
   return (p.parent_path() / (p.stem().string() + "." + policy + p.extension().string())).string();
 }
 
+// A trace replaces only a file that is empty or a cdas trace (its first line a trial's JSON record).
+void check_trace_output(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) return;
+  if (!fs::is_regular_file(st))
+    throw InputError("--trace '" + path + "': exists and is not a regular file; choose a new file");
+  std::ifstream in(path);
+  std::string first;
+  std::getline(in, first);
+  if (first.empty()) return;
+  const auto j = nlohmann::json::parse(first, nullptr, false);
+  if (!(j.is_object() && j.contains("trial") && j.contains("t") && j.contains("action")))
+    throw InputError("--trace '" + path + "': exists and is not a cdas trace; choose a new file");
+}
+
 }  // namespace
 
 ShardInfo shard_trials(int trials, int shard_index, int shard_count) {
@@ -118,6 +135,9 @@ std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, cons
   const auto seed = static_cast<std::uint64_t>(config.seed);
 
   std::vector<EpisodeResult> episodes(static_cast<size_t>(P) * static_cast<size_t>(N));
+  if (!options.trace_path.empty())
+    for (const auto& name : config.eval.policies)
+      check_trace_output(trace_path_for(options.trace_path, name, config.eval.policies.size() > 1));
   std::vector<std::string> traces(options.trace_path.empty() ? 0 : episodes.size());
   Progress progress("evaluate", static_cast<std::int64_t>(episodes.size()), "trials");
   if (!options.progress) progress.finish();

@@ -219,6 +219,29 @@ nlohmann::ordered_json policy_json(const PolicySummary& s) {
 
 }  // namespace
 
+void check_results_output(const std::string& command, const std::string& dir, const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto st = fs::status(dir, ec);
+  if (ec || !fs::exists(st)) return;
+  if (!fs::is_directory(st))
+    throw InputError(command + ": the results folder '" + dir + "' exists and is not a folder; choose a new one");
+  for (const auto& in : inputs)
+    if (fs::equivalent(in, dir, ec))
+      throw InputError(command + ": the results folder '" + dir + "' is one of its shard folders ('" + in +
+                       "'); choose a new one");
+  if (fs::is_empty(dir, ec)) return;
+  const fs::path results = fs::path(dir) / "results.json";
+  if (fs::is_regular_file(results, ec)) {
+    const auto j = nlohmann::json::parse(read_file(results.string()), nullptr, false);
+    if (j.is_object() && j.contains("schema") && j["schema"].is_string() &&
+        j["schema"].get<std::string>().rfind("cdas.evaluate/", 0) == 0)
+      return;
+  }
+  throw InputError(command + ": the results folder '" + dir + "' holds files and no cdas results.json (someone "
+                   "else's folder?); choose a new one");
+}
+
 void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
                       const ShardInfo& shard) {
   make_dirs(dir);
@@ -321,6 +344,7 @@ nlohmann::json read_results(const std::string& path, const std::string& expected
 MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
                                    const ConfigParser& parse) {
   if (shard_dirs.empty()) throw InputError("merge-eval: no shard folders given");
+  check_results_output("merge-eval", out_dir, shard_dirs);
   MergedEvaluation merged;
   std::string identity;
   std::map<int, std::pair<std::string, ShardInfo>> by_first;

@@ -77,6 +77,11 @@ struct ShardInfo {
   int first_trial = 0, trials = 0;  // this shard's trial range
 };
 
+// Refuses `dir` as the results folder `command` writes (InputError naming it): a path that is not
+// a folder, one of `inputs` (shard folders), or a folder that holds files but no cdas
+// results.json (someone else's). A folder with cdas results is rewritten: a rerun replaces them.
+void check_results_output(const std::string& command, const std::string& dir, const std::vector<std::string>& inputs = {});
+
 // Writes results.json, curves.csv and config.yaml to `dir` (atomically).
 void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
                       const ShardInfo& shard);

@@ -95,6 +95,55 @@ TEST(Cli, LearnedPoliciesRunThroughTheTorchPartWithTheSameTrials) {
   EXPECT_EQ(light["provenance"], torch["provenance"]);
 }
 
+// No command replaces a file or folder that cdas did not write (without --overwrite where there is
+// one), writes over its own input, or writes into a device: exit 2, the path named, nothing changed.
+TEST(Cli, NoOutputReplacesWhatCdasDidNotWrite) {
+  const fs::path dir = temp_dir("cli_outputs");
+  const std::string d = dir.string() + "/";
+  auto expect_refused = [&](const std::string& args, const std::string& said) {
+    const fs::path log = dir / "log";
+    EXPECT_EQ(run_cli(args, log, dir), 2) << args << "\n" << read_file(log.string());
+    EXPECT_NE(read_file(log.string()).find(said), std::string::npos) << args << "\n" << read_file(log.string());
+  };
+  std::ofstream(dir / "notes.txt") << "the user's notes\n";
+  fs::create_directories(dir / "user");
+  std::ofstream(dir / "user" / "mine.txt") << "the user's file\n";
+  const std::string gen = "generate -q --set data.episodes=4 --set data.steps=4 ";
+  expect_refused(gen + "-o notes.txt", "generate -o 'notes.txt': exists and is not a cdas episode file");
+  expect_refused(gen + "-o /dev/null", "generate -o '/dev/null': is not a regular file");
+  expect_refused(gen + "-o user", "generate -o 'user': is a folder");
+  ASSERT_EQ(run_cli(gen + "--shard 0/2 -o a.h5", dir / "log", dir), 0);
+  ASSERT_EQ(run_cli(gen + "--shard 1/2 -o b.h5", dir / "log", dir), 0);
+  ASSERT_EQ(run_cli(gen + "--shard 1/2 -o b.h5", dir / "log", dir), 0) << "an episode file of cdas is replaced";
+  expect_refused("merge a.h5 b.h5 -o a.h5", "merge -o 'a.h5': is one of its inputs");
+  expect_refused("merge a.h5 b.h5 -o notes.txt", "exists and is not a cdas episode file");
+  const std::string ev = "evaluate -q --set eval.trials=2 --set eval.max_measurements=3 --set eval.policies=[eig] "
+                         "--set eval.plots=false ";
+  expect_refused(ev + "--set eval.out_dir=user", "the results folder 'user' holds files and no cdas results.json");
+  expect_refused(ev + "--set eval.out_dir=notes.txt", "the results folder 'notes.txt' exists and is not a folder");
+  expect_refused(ev + "--set eval.out_dir=ev --trace notes.txt", "--trace 'notes.txt': exists and is not a cdas trace");
+  ASSERT_EQ(run_cli(ev + "--set eval.out_dir=ev --shard 0/2 --trace t.jsonl", dir / "log", dir), 0);
+  ASSERT_EQ(run_cli(ev + "--set eval.out_dir=ev --shard 1/2 --trace t.jsonl", dir / "log", dir), 0)
+      << "a trace and results of cdas are replaced";
+  expect_refused("merge-eval ev/shard0of2 ev/shard1of2 -o ev/shard1of2", "is one of its shard folders");
+  expect_refused("merge-eval ev/shard0of2 ev/shard1of2 -o user", "holds files and no cdas results.json");
+  fs::create_directories(dir / "run");
+  std::ofstream(dir / "run" / "metrics.jsonl") << "{\"step\": 1}\n";
+  expect_refused("train -q --set train.data=a.h5 --set train.out=run --set train.steps=2",
+                 "'run' holds files and no cdas run");
+#ifdef CDAS_SOURCE_DIR
+  const std::string ckpt = std::string(CDAS_SOURCE_DIR) + "/checkpoints/1x16_sigma0.0625_return";
+  ASSERT_EQ(run_cli("export -q --checkpoint " + ckpt + " -o bundle", dir / "log", dir), 0) << read_file((dir / "log").string());
+  std::ofstream(dir / "bundle" / "README.txt") << "the user's notes on this bundle\n";
+  expect_refused("export -q --checkpoint " + ckpt + " -o bundle", "also holds 'README.txt'");
+  EXPECT_TRUE(fs::exists(dir / "bundle" / "README.txt"));
+#endif
+  EXPECT_EQ(read_file((dir / "notes.txt").string()), "the user's notes\n");
+  EXPECT_EQ(read_file((dir / "user" / "mine.txt").string()), "the user's file\n");
+  EXPECT_EQ(read_file((dir / "run" / "metrics.jsonl").string()), "{\"step\": 1}\n");
+  fs::remove_all(dir);
+}
+
 TEST(Cli, ConfigErrorsExitWithTwoAndNameTheKey) {
   const fs::path dir = temp_dir("cli_err");
   const fs::path cfg = dir / "bad.yaml";
