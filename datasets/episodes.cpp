@@ -209,6 +209,7 @@ void check_contents(const EpisodeFile& ef, const ActionTable& actions, Bad bad) 
   finite("obs", d.obs, T * size_t(s.max_cells), false);
   finite("travel_s", d.travel_s, T, true);
   finite("sensing_s", d.sensing_s, T, true);
+  finite("time_s", d.time_s, T, true);
 }
 
 }  // namespace

@@ -133,6 +133,19 @@ void File::write_rows_raw(const std::string& name, hsize_t first, hsize_t rows, 
 
 void File::read_rows_raw(const std::string& name, hsize_t first, hsize_t rows, hid_t type, void* data) const {
   const hid_t ds = dataset(name);
+  // HDF5 would convert any number type to any other (float64 ids truncated, int32 rewards widened):
+  // a dataset is read only as the kind and size of number it was written as.
+  {
+    Handle stored = check(H5Dget_type(ds), H5Tclose, "H5Dget_type failed");
+    const H5T_class_t have = H5Tget_class(stored.id()), want = H5Tget_class(type);
+    const size_t have_size = H5Tget_size(stored.id()), want_size = H5Tget_size(type);
+    auto kind = [](H5T_class_t c, size_t bytes) {
+      const std::string k = c == H5T_INTEGER ? "integer" : c == H5T_FLOAT ? "float" : "non-numeric";
+      return k + " (" + std::to_string(bytes) + " bytes)";
+    };
+    if (have != want || have_size != want_size)
+      fail("dataset '" + name + "' is stored as " + kind(have, have_size) + " numbers; expected " + kind(want, want_size));
+  }
   Handle space = check(H5Dget_space(ds), H5Sclose, "H5Dget_space failed");
   const int rank = H5Sget_simple_extent_ndims(space.id());
   Dims d(static_cast<size_t>(rank));

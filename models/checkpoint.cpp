@@ -1,6 +1,7 @@
 #include "models/checkpoint.h"
 
 #include <climits>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -136,6 +137,13 @@ CheckpointMeta read_meta(torch::serialize::InputArchive& in, const std::string& 
   if (in.try_read("world", world)) meta.world = read_int(in, "world", path, 1, 1 << 20);
   c10::IValue provenance;
   if (in.try_read("provenance", provenance)) meta.provenance_json = read_string(in, "provenance", path);
+  c10::IValue window_sum;
+  if (in.try_read("window_loss_sum", window_sum)) {
+    if (!window_sum.isDouble() || !std::isfinite(window_sum.toDouble()))
+      throw InputError("checkpoint '" + path + "': 'window_loss_sum' is not a finite number");
+    meta.window_loss_sum = window_sum.toDouble();
+    meta.window_loss_count = read_int(in, "window_loss_count", path, 1, INT64_MAX);
+  }
   return meta;
 }
 }  // namespace

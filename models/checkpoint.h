@@ -23,6 +23,10 @@ struct CheckpointMeta {
   std::int64_t step = 0;
   std::int64_t world = 1;  // processes of the data-parallel run that wrote it (stored when > 1)
   std::string provenance_json;  // the commit and build that wrote it (core/build_info.h); empty in older checkpoints
+  // The training losses since the last metrics line (stored when there are any), so that a resumed
+  // run logs the same train_loss as an uninterrupted one.
+  double window_loss_sum = 0;
+  std::int64_t window_loss_count = 0;
 };
 
 CheckpointMeta read_checkpoint_meta(const std::string& path);

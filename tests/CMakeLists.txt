@@ -32,6 +32,13 @@ if(TARGET cdas)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
+# Every subcommand against hostile inputs and outputs, each with the outcome it must have
+# (scripts/hostile_inputs.py; its counts are in docs/hardening.md).
+if(TARGET cdas)
+  add_test(NAME HostileInputsHaveTheirExpectedOutcomes
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/hostile_inputs.py --cdas $<TARGET_FILE:cdas>)
+endif()
+
 # h5py (Debian's /usr/bin/python3) reads a generated file: shapes and a few values.
 if(TARGET cdas)
   add_test(NAME EpisodesReadableWithH5py

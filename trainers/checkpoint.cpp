@@ -38,6 +38,10 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& meta, const 
   out.write("step", c10::IValue(meta.step));
   out.write("provenance", c10::IValue(build_info_json()));
   if (meta.world > 1) out.write("world", c10::IValue(meta.world));
+  if (meta.window_loss_count > 0) {
+    out.write("window_loss_sum", c10::IValue(meta.window_loss_sum));
+    out.write("window_loss_count", c10::IValue(meta.window_loss_count));
+  }
   torch::serialize::OutputArchive m, e, o;
   write_state(m, *model.module);
   write_state(e, *ema.module);

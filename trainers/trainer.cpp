@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/files.h"
+#include "core/limits.h"
 #include "core/hash.h"
 #include "core/progress.h"
 #include "core/rng.h"
@@ -252,8 +253,9 @@ std::unique_ptr<PlanModel> starting_weights(const TrainLayerConfig& c, const Mod
 }
 
 // --resume: checks that the checkpoint is this run's (architecture, config, data) and loads it;
-// returns its step. The metrics past that step are dropped (by the writer).
-std::int64_t resume_run(const TrainLayerConfig& c, const std::string& ckpt, const CheckpointMeta& meta, PlanModel& model,
+// returns what it stores (its step, the losses since its last metrics line). The metrics past that
+// step are dropped (by the writer).
+CheckpointMeta resume_run(const TrainLayerConfig& c, const std::string& ckpt, const CheckpointMeta& meta, PlanModel& model,
                         PlanModel& ema, torch::optim::Optimizer& optimizer, const DistributedEnv& dist,
                         const std::string& metrics_path) {
   const CheckpointMeta old = read_checkpoint_meta(ckpt);
@@ -270,7 +272,7 @@ std::int64_t resume_run(const TrainLayerConfig& c, const std::string& ckpt, cons
   if (old.world != dist.world)
     spdlog::info("resume: the run was trained by {} process(es), it continues on {} with the same global batch {}",
                  old.world, dist.world, c.train.batch);
-  return old.step;
+  return old;
 }
 
 // The validation loss of the EMA model on a fixed, seeded subset of the validation windows with
@@ -389,8 +391,12 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
 
   if (writer) make_dirs(c.train.out);
   std::int64_t step = 0;
+  MetricsWindow window;
   if (o.resume) {
-    step = resume_run(c, ckpt, meta, model, ema, optimizer, dist, metrics_path);
+    const CheckpointMeta resumed = resume_run(c, ckpt, meta, model, ema, optimizer, dist, metrics_path);
+    step = resumed.step;
+    window.loss_sum = resumed.window_loss_sum;
+    window.loss_count = static_cast<int>(resumed.window_loss_count);
   } else if (writer && std::filesystem::exists(metrics_path)) {
     std::filesystem::remove(metrics_path);
   }
@@ -402,12 +408,20 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   TrainSummary summary = start_summary(ckpt, step, model, data);
   const Validator validator(c, data.val, seed, device);
 
+  if (data.train->size() > 0) {  // a lower bound of a step's memory: the batch's tensors, and as much again for their gradients
+    const PlanWindow one = data.train->window(0, family->with_states());
+    double bytes = 0;
+    for (const auto* t : {&one.state, &one.plan, &one.rewards, &one.ret, &one.distance, &one.first_leg, &one.position,
+                          &one.actions, &one.states})
+      if (t->defined()) bytes += static_cast<double>(t->nbytes());
+    check_memory(2.0 * bytes * c.train.batch / dist.world,
+                 "a training batch of train.batch = " + std::to_string(c.train.batch) + " windows", "a smaller train.batch");
+  }
   BatchOrder order(data.train->size(), seed);
   const std::int64_t end = o.stop_after >= 0 ? std::min<std::int64_t>(o.stop_after, c.train.steps) : c.train.steps;
   Progress progress("train " + spec.family, std::max<std::int64_t>(0, end - step), "steps");
   std::ofstream metrics;
   if (writer) metrics.open(metrics_path, std::ios::app);
-  MetricsWindow window;
   const ModelFamily::GradientSync sync = [&](torch::optim::Optimizer& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     average_gradients(group.get(), opt);
@@ -430,8 +444,12 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
     window.samples += c.train.batch;
     if (o.progress) progress.advance();
     const bool last = step == end;
-    const bool do_val = step % c.train.val_every == 0 || last;
-    if (step % c.train.log_every == 0 || do_val || last) {
+    // Metrics lines follow the schedule of train.steps: a run stopped early (--stop-after) writes
+    // none off it, and its checkpoint keeps the losses since the last line, so that the resumed run
+    // logs what an uninterrupted one does.
+    const bool finished = step == c.train.steps;
+    const bool do_val = step % c.train.val_every == 0 || finished;
+    if (step % c.train.log_every == 0 || do_val) {
       const double vl = do_val && writer ? validator.loss(ema, *family) : -1;
       if (writer) metrics << window.line(step, vl, lr, dist, group != nullptr, c.train.batch).dump() << "\n" << std::flush;
       summary.train_loss = window.train_loss();
@@ -441,11 +459,14 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
     }
     if (step % c.train.checkpoint_every == 0 || last) {
       meta.step = step;
+      meta.window_loss_sum = window.loss_sum;
+      meta.window_loss_count = window.loss_count;
       if (writer) save_checkpoint(ckpt, meta, model, ema, optimizer);
       if (group) group->barrier();  // the others wait until the checkpoint is in place
     }
   }
   progress.finish();
+  if (window.loss_count > 0) summary.train_loss = window.train_loss();  // stopped between two lines
   summary.steps = step;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   summary.samples_per_s =

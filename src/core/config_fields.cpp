@@ -18,6 +18,8 @@ namespace cdas {
 
 namespace {
 
+int yaml_documents(const std::string& text);  // below, with the reader of a whole file
+
 std::string format_real(double x) {
   char buf[64];
   auto res = std::to_chars(buf, buf + sizeof buf, x);
@@ -167,6 +169,10 @@ void apply_override(CoreLayerConfig& cfg, const std::string& text) {
     throw ConfigError(source + ": expected key=value, for example --set grid.rows=8");
   const std::string key = text.substr(0, eq);
   YAML::Node value;
+  const int docs = yaml_documents(text.substr(eq + 1));
+  if (docs > 1)
+    throw ConfigError(source + ": the value holds " + std::to_string(docs) +
+                      " YAML documents (a '---' or '...' line inside it); expected one value");
   try {
     value = YAML::Load(text.substr(eq + 1));
   } catch (const YAML::Exception& e) {
@@ -450,22 +456,36 @@ std::string CoreLayerConfig::value_of(const std::string& key) const {
 }
 
 namespace {
-// Documents in a YAML stream: a line that starts with "---" opens one, and content before the
-// first such line is one more. (yaml-cpp 0.7's LoadAll loops forever on some inputs, such as a
+// Documents in a YAML stream: a line that starts with "---" opens one, content before the first
+// such line is one more, and so is content after a "..." (end of document) line, which
+// YAML::Load would drop. (yaml-cpp 0.7's LoadAll loops forever on some inputs, such as a
 // leading ",", so the stream is not split by it; fuzz_config found this.)
 int yaml_documents(const std::string& text) {
-  int markers = 0;
-  bool content_before = false;
+  auto is_marker = [](const std::string& line, const char* m) {
+    return line.rfind(m, 0) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+  };
+  int markers = 0, after_end = 0;
+  bool content_before = false, ended = false;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("---", 0) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r')) {
+    if (is_marker(line, "---")) {
       ++markers;
+      ended = false;
+      continue;
+    }
+    if (is_marker(line, "...")) {
+      ended = true;
       continue;
     }
     const auto first = line.find_first_not_of(" \t\r");
-    if (markers == 0 && first != std::string::npos && line[first] != '#' && line.rfind("%", 0) != 0) content_before = true;
+    const bool content = first != std::string::npos && line[first] != '#' && line.rfind("%", 0) != 0;
+    if (content && ended) {
+      ++after_end;
+      ended = false;
+    }
+    if (markers == 0 && content) content_before = true;
   }
-  return markers + (content_before ? 1 : 0);
+  return markers + (content_before ? 1 : 0) + after_end;
 }
 }  // namespace
 
@@ -474,7 +494,7 @@ namespace {
 YAML::Node load_one_document(const std::string& yaml_text, const std::string& source_name) {
   const int docs = yaml_documents(yaml_text);
   if (docs > 1)
-    throw ConfigError(source_name + ": holds " + std::to_string(docs) + " YAML documents (separated by ---); expected one");
+    throw ConfigError(source_name + ": holds " + std::to_string(docs) + " YAML documents (separated by --- or ...); expected one");
   try {
     return YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/files.h"
+#include "core/limits.h"
 #include "core/parallel.h"
 #include "core/process.h"
 #include "core/progress.h"
@@ -135,9 +136,17 @@ std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, cons
   const auto seed = static_cast<std::uint64_t>(config.seed);
 
   std::vector<EpisodeResult> episodes(static_cast<size_t>(P) * static_cast<size_t>(N));
-  if (!options.trace_path.empty())
+  if (!options.trace_path.empty()) {
     for (const auto& name : config.eval.policies)
       check_trace_output(trace_path_for(options.trace_path, name, config.eval.policies.size() > 1));
+    // The trace is held until the last trial ends: a line per measurement carries the belief's mean
+    // and variance, about 20 characters a number.
+    const double line_bytes = 2.0 * 20.0 * config.grid.rows * config.grid.cols + 300.0;
+    check_memory(line_bytes * P * N * config.eval.max_measurements,
+                 "--trace of " + std::to_string(P) + " policies x " + std::to_string(N) + " trials x " +
+                     std::to_string(config.eval.max_measurements) + " measurements",
+                 "fewer eval.trials, or --shard i/N to trace one part at a time");
+  }
   std::vector<std::string> traces(options.trace_path.empty() ? 0 : episodes.size());
   Progress progress("evaluate", static_cast<std::int64_t>(episodes.size()), "trials");
   if (!options.progress) progress.finish();

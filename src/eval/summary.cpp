@@ -170,18 +170,33 @@ nlohmann::ordered_json trials_json(const std::vector<TrialRecord>& trials) {
   return j;
 }
 
-std::vector<TrialRecord> trials_from_json(const nlohmann::json& j, const std::string& where) {
+// Every record is checked against what an evaluation writes, so that a damaged or hand-edited
+// results file is refused by name instead of summarised: a curve of max_measurements + 1 entries,
+// a first recovery in 0..max_measurements at which the curve is 1 (or null), finite costs >= 0.
+std::vector<TrialRecord> trials_from_json(const nlohmann::json& j, const std::string& where, int max_measurements) {
   std::vector<TrialRecord> out;
   for (const auto& t : j) {
     TrialRecord r;
     r.trial = t.at("trial").get<int>();
+    const std::string trial = "trial " + std::to_string(r.trial);
     r.first_recovery = t.at("first_recovery").is_null() ? -1 : t.at("first_recovery").get<int>();
     r.cost_to_recovery_s = t.at("cost_to_recovery_s").is_null() ? -1.0 : t.at("cost_to_recovery_s").get<double>();
     r.cost_at_end_s = t.at("cost_at_end_s").get<double>();
     for (char c : t.at("recovered").get<std::string>()) {
-      if (c != '0' && c != '1') throw InputError(where + ": 'recovered' of trial " + std::to_string(r.trial) + " is not a 0/1 string");
+      if (c != '0' && c != '1') throw InputError(where + ": 'recovered' of " + trial + " is not a 0/1 string");
       r.recovered.push_back(c == '1');
     }
+    if (static_cast<int>(r.recovered.size()) != max_measurements + 1)
+      throw InputError(where + ": 'recovered' of " + trial + " has " + std::to_string(r.recovered.size()) +
+                       " entries; expected max_measurements + 1 = " + std::to_string(max_measurements + 1));
+    if (r.first_recovery < -1 || r.first_recovery > max_measurements ||
+        (r.first_recovery >= 0 && !r.recovered[static_cast<size_t>(r.first_recovery)]))
+      throw InputError(where + ": 'first_recovery' of " + trial + " is " + std::to_string(r.first_recovery) +
+                       "; expected null or a measurement in 0.." + std::to_string(max_measurements) +
+                       " at which 'recovered' is 1");
+    if (!std::isfinite(r.cost_at_end_s) || r.cost_at_end_s < 0 ||
+        (r.first_recovery >= 0 && (!std::isfinite(r.cost_to_recovery_s) || r.cost_to_recovery_s < 0)))
+      throw InputError(where + ": the costs of " + trial + " are not finite numbers >= 0");
     r.decision_s = t.at("decision_s").get<std::vector<double>>();
     out.push_back(std::move(r));
   }
@@ -378,7 +393,7 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
         throw InputError(path + ": shard " + std::to_string(s.index) + " of " + std::to_string(s.count) +
                                  " given twice (also " + by_first[s.first_trial].first + ")");
       for (const auto& name : c.eval.policies) {
-        auto records = trials_from_json(j.at("policies").at(name).at("trials"), path);
+        auto records = trials_from_json(j.at("policies").at(name).at("trials"), path, c.eval.max_measurements);
         if (static_cast<int>(records.size()) != s.trials)
           throw InputError(path + ": policy '" + name + "' holds " + std::to_string(records.size()) +
                                    " trials, the shard " + std::to_string(s.trials));
@@ -438,11 +453,12 @@ std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs) {
         for (const auto& [name, _] : policies.items()) ran += (ran.empty() ? "" : ", ") + name;
         throw InputError(run.path + ": no policy '" + run.policy + "' (it ran " + ran + ")");
       }
-      c.summary = summarize_policy(run.policy, trials_from_json(policies.at(run.policy).at("trials"), run.path));
+      const int max_measurements = j.at("max_measurements").get<int>();
+      c.summary = summarize_policy(run.policy, trials_from_json(policies.at(run.policy).at("trials"), run.path, max_measurements));
       const std::string reference = j.value("reference", std::string());
       std::vector<TrialRecord> reference_trials;
       if (!reference.empty() && policies.contains(reference))
-        reference_trials = trials_from_json(policies.at(reference).at("trials"), run.path);
+        reference_trials = trials_from_json(policies.at(reference).at("trials"), run.path, max_measurements);
       if (out.empty()) {
         for (const char* key : kTrialKeys) base["config"][key] = j.at("config").value(key, nlohmann::json());
         for (const char* key : {"trials", "max_measurements"}) base[key] = j.at(key);

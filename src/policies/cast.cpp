@@ -1,5 +1,7 @@
 #include "policies/cast.h"
 
+#include "core/limits.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -89,7 +91,12 @@ CastOptions cast_options_from_config(const PolicyLayerConfig& c) {
   return o;
 }
 
-CastPolicy::CastPolicy(CastOptions options) : opt_(options), sampler_(options.sampler) {}
+CastPolicy::CastPolicy(CastOptions options) : opt_(options), sampler_(options.sampler) {
+  // One node per simulation at most, in a vector that may double once more: refused before the
+  // first decision rather than after hours of search.
+  check_memory(2.0 * sizeof(Node) * static_cast<double>(opt_.rollouts),
+               "cast's search tree (cast.rollouts = " + std::to_string(opt_.rollouts) + " nodes)", "fewer cast.rollouts");
+}
 
 int CastPolicy::new_node(int action, Rng& rng) {
   Node n;

@@ -1,5 +1,7 @@
 #include "sim/actions.h"
 
+#include "core/limits.h"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -31,6 +33,11 @@ std::vector<std::pair<int, int>> ActionTable::wedge_offsets(int dir, int depth) 
 ActionTable::ActionTable(const Grid& grid, int fov_depth) : grid_(grid), depth_(fov_depth) {
   if (grid.rows < 1 || grid.cols < 1) throw std::invalid_argument("ActionTable: grid must have at least one cell");
   if (fov_depth < 1) throw std::invalid_argument("ActionTable: fov_depth must be at least 1");
+  // Four wedges per cell, of at most fov_depth * (fov_depth + 1) cells each, as 4-byte ids.
+  check_memory(4.0 * 4.0 * static_cast<double>(grid.cells()) * fov_depth * (fov_depth + 1),
+               "the action table of a " + std::to_string(grid.rows) + "x" + std::to_string(grid.cols) +
+                   " grid with sensing.fov_depth " + std::to_string(fov_depth),
+               "a smaller grid or sensing.fov_depth");
   std::vector<std::vector<std::pair<int, int>>> wedges(4);
   for (int d = 0; d < 4; ++d) wedges[static_cast<size_t>(d)] = wedge_offsets(d, fov_depth);
   lookup_.assign(static_cast<size_t>(grid.cells()) * 4, -1);

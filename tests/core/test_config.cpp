@@ -96,6 +96,18 @@ TEST(Config, RepeatedKeysAndSecondDocumentsAreRefused) {
   e = error_of("# a comment\n---\nseed: 1\n--- # again\nseed: 2\n");
   EXPECT_NE(e.find("2 YAML documents"), std::string::npos) << e;
   EXPECT_EQ(parse_config("# header\n---\nseed: 3\n", "t").seed, 3);  // one document with its start marker
+  // What follows an end-of-document marker would be dropped by the YAML reader: refused.
+  e = error_of("seed: 1\n...\nseed: 2\n");
+  EXPECT_NE(e.find("2 YAML documents (separated by --- or ...)"), std::string::npos) << e;
+  EXPECT_EQ(parse_config("seed: 4\n...\n# a comment after the end\n", "t").seed, 4);
+  // And so is a --set value that holds a second document.
+  try {
+    parse_config("", "t", {"seed=5\n---\n6"});
+    FAIL() << "a --set value with two documents was accepted";
+  } catch (const ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find("the value holds 2 YAML documents"), std::string::npos) << err.what();
+  }
+  EXPECT_EQ(parse_config("", "t", {"seed=7\n..."}).seed, 7);
 }
 
 // Found by fuzz_config: yaml-cpp's LoadAll never returned on these. yaml-cpp reads each as an

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
@@ -141,6 +142,37 @@ TEST(Cli, NoOutputReplacesWhatCdasDidNotWrite) {
   EXPECT_EQ(read_file((dir / "notes.txt").string()), "the user's notes\n");
   EXPECT_EQ(read_file((dir / "user" / "mine.txt").string()), "the user's file\n");
   EXPECT_EQ(read_file((dir / "run" / "metrics.jsonl").string()), "{\"step\": 1}\n");
+  fs::remove_all(dir);
+}
+
+// merge-eval and compare check every trial record of a results file they read: a curve of another
+// length, a first recovery outside the curve or a negative cost is refused by name (exit 2).
+TEST(Cli, DamagedTrialRecordsAreRefusedByMergeEvalAndCompare) {
+  const fs::path dir = temp_dir("cli_records");
+  const std::string ev = "evaluate -q --set eval.trials=4 --set eval.max_measurements=5 --set 'eval.policies=[eig,random]' "
+                         "--set eval.plots=false --set eval.out_dir=ev ";
+  ASSERT_EQ(run_cli(ev + "--shard 0/2", dir / "log", dir), 0) << read_file((dir / "log").string());
+  ASSERT_EQ(run_cli(ev + "--shard 1/2", dir / "log", dir), 0) << read_file((dir / "log").string());
+  const fs::path results = dir / "ev" / "shard1of2" / "results.json";
+  const std::string good = read_file(results.string());
+  const std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>> damages = {
+      {[](nlohmann::json& t) { t["recovered"] = ""; }, "has 0 entries; expected max_measurements + 1 = 6"},
+      {[](nlohmann::json& t) { t["first_recovery"] = 2147483647; }, "'first_recovery' of trial 2 is 2147483647"},
+      {[](nlohmann::json& t) { t["first_recovery"] = 0; }, "at which 'recovered' is 1"},
+      {[](nlohmann::json& t) { t["cost_at_end_s"] = -3.0; }, "not finite numbers >= 0"},
+  };
+  for (const auto& [damage, said] : damages) {
+    auto j = nlohmann::json::parse(good);
+    damage(j["policies"]["eig"]["trials"][0]);
+    write_file_atomic(results.string(), j.dump());
+    fs::remove_all(dir / "merged");
+    EXPECT_EQ(run_cli("merge-eval ev/shard0of2 ev/shard1of2 -o merged", dir / "log", dir), 2) << said;
+    EXPECT_NE(read_file((dir / "log").string()).find(said), std::string::npos) << read_file((dir / "log").string());
+    EXPECT_EQ(run_cli("compare ev/shard1of2:eig ev/shard1of2:random", dir / "log", dir), 2) << said;
+    EXPECT_NE(read_file((dir / "log").string()).find(said), std::string::npos) << read_file((dir / "log").string());
+  }
+  write_file_atomic(results.string(), good);
+  EXPECT_EQ(run_cli("merge-eval ev/shard0of2 ev/shard1of2 -o merged", dir / "log", dir), 0) << read_file((dir / "log").string());
   fs::remove_all(dir);
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
 #include "config/config.h"
@@ -94,12 +95,28 @@ inline void make_tiny_iql(Config& c) {
 
 // Trains `steps` steps in one go, then `stop` steps, stops and resumes to `steps`, and expects the
 // two runs' parameters to be bitwise equal.
+// The lines of a metrics.jsonl without their timings (samples_per_s, allreduce_ms_per_step).
+inline std::vector<std::string> logged_metrics(const std::string& path) {
+  std::vector<std::string> out;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    auto j = nlohmann::json::parse(line);
+    j.erase("samples_per_s");
+    j.erase("allreduce_ms_per_step");
+    out.push_back(j.dump());
+  }
+  return out;
+}
+
+// A run stopped at `stop` and resumed ends with the weights and logs the metrics (losses, learning
+// rates) of the run that was not interrupted.
 inline void expect_resume_equals_uninterrupted(TinyRun& run, const std::string& family, int steps, int stop) {
   run.config.train.steps = steps;
   TrainOptions o;
   o.progress = false;
   train_model(run.config, o);
   const PlanModel whole = load_model(run.config.train.out, family);
+  const std::vector<std::string> whole_metrics = logged_metrics(run.config.train.out + "/metrics.jsonl");
   TrainOptions first = o;
   first.stop_after = stop;
   first.overwrite = true;  // the same train.out as the whole run
@@ -113,6 +130,7 @@ inline void expect_resume_equals_uninterrupted(TinyRun& run, const std::string& 
   auto pw = whole.module->named_parameters(true), pr = resumed.module->named_parameters(true);
   ASSERT_EQ(pw.size(), pr.size());
   for (const auto& p : pw) EXPECT_TRUE(torch::equal(p.value(), pr[p.key()])) << "parameter " << p.key();
+  EXPECT_EQ(logged_metrics(run.config.train.out + "/metrics.jsonl"), whole_metrics);
 }
 
 }  // namespace cdas::test_util
