@@ -274,19 +274,6 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
                 " with fov_depth " + std::to_string(i.fov_depth) + " does not fit the action_table " +
                 h5::dims_string(table_dims) + " and action_cells " + h5::dims_string(cells_dims) + " of the file");
   }
-  const ActionTable actions(Grid{i.shape.rows, i.shape.cols}, i.fov_depth);
-  if (actions.max_cells() != i.shape.max_cells) throw bad("max_cells does not match the grid and fov_depth");
-  const h5::Dims adims = f.dims("action_table");
-  if (adims != h5::Dims{hsize_t(actions.size()), 3})
-    throw bad("action_table has shape " + h5::dims_string(adims) + ", expected [" + std::to_string(actions.size()) +
-              ", 3] for a " + std::to_string(i.shape.rows) + "x" + std::to_string(i.shape.cols) + " grid");
-  const auto table = f.read_all<std::int32_t>("action_table");
-  for (int a = 0; a < actions.size(); ++a) {
-    const auto& act = actions.action(a);
-    if (table[size_t(a) * 3] != actions.grid().row(act.cell) || table[size_t(a) * 3 + 1] != actions.grid().col(act.cell) ||
-        table[size_t(a) * 3 + 2] != act.dir)
-      throw bad("action_table row " + std::to_string(a) + " does not match this build's action enumeration");
-  }
   const h5::Dims action_dims = f.dims("action");
   if (action_dims.empty()) throw bad("dataset 'action' is a scalar, expected [episodes, steps, 4]");
   i.episodes = static_cast<std::int64_t>(action_dims[0]);
@@ -306,6 +293,19 @@ EpisodeFile EpisodeFile::open(const std::string& path) {
                           std::to_string(i.shape.steps) + " steps on " + std::to_string(i.shape.rows) + "x" +
                           std::to_string(i.shape.cols) + ")",
                "train on fewer episodes: cdas generate --shard, or a smaller data.episodes");
+  const ActionTable actions(Grid{i.shape.rows, i.shape.cols}, i.fov_depth);
+  if (actions.max_cells() != i.shape.max_cells) throw bad("max_cells does not match the grid and fov_depth");
+  const h5::Dims adims = f.dims("action_table");
+  if (adims != h5::Dims{hsize_t(actions.size()), 3})
+    throw bad("action_table has shape " + h5::dims_string(adims) + ", expected [" + std::to_string(actions.size()) +
+              ", 3] for a " + std::to_string(i.shape.rows) + "x" + std::to_string(i.shape.cols) + " grid");
+  const auto table = f.read_all<std::int32_t>("action_table");
+  for (int a = 0; a < actions.size(); ++a) {
+    const auto& act = actions.action(a);
+    if (table[size_t(a) * 3] != actions.grid().row(act.cell) || table[size_t(a) * 3 + 1] != actions.grid().col(act.cell) ||
+        table[size_t(a) * 3 + 2] != act.dir)
+      throw bad("action_table row " + std::to_string(a) + " does not match this build's action enumeration");
+  }
   for_each_field(ef.data_, [&](const char* name, auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     v = f.read_all<T>(name);
