@@ -15,6 +15,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -658,6 +659,14 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     cdas::write_launcher_error_file(e.what());
     return 2;
+  } catch (const std::bad_alloc&) {  // past every estimate of limits.max_memory_mb
+    const std::string what =
+        "out of memory (std::bad_alloc): the machine could not give this run the memory it asked for; make the "
+        "work smaller (fewer trials, episodes, samples or a smaller batch), or lower limits.max_memory_mb to have "
+        "such work refused up front";
+    spdlog::error("{}", what);
+    cdas::write_launcher_error_file(what);
+    return 1;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     cdas::write_launcher_error_file(e.what());
