@@ -287,6 +287,10 @@ KNOWN_GAPS = {
 }
 
 
+def needs_torch(argv):
+    return bool(argv) and (argv[0] in ("train", "export", "bench", "explain") or "eval.policies=[das]" in argv)
+
+
 def classify(rc, text, timed_out, changed):
     if timed_out:
         return "hang"
@@ -328,12 +332,15 @@ def main():
     ap.add_argument("--timeout", type=float, default=60)
     ap.add_argument("-o", "--output", choices=["md", "json"], default="md")
     ap.add_argument("-k", "--filter", default="", help="run only the cases whose name holds this text")
+    ap.add_argument("--skip-torch", action="store_true",
+                    help="leave out the cases that cdas-torch runs (train, export, bench, explain, learned policies): "
+                         "the short form for the sanitizer builds, where each start of LibTorch takes seconds")
     a = ap.parse_args()
     w = Work(os.path.abspath(a.cdas))
     results = []
     try:
         for c in cases(w):
-            if a.filter in c[0]:
+            if a.filter in c[0] and not (a.skip_torch and needs_torch(c[1])):
                 results.append(run_case(w, c, a.timeout))
     finally:
         shutil.rmtree(w.dir, ignore_errors=True)

@@ -35,8 +35,14 @@ endif()
 # Every subcommand against hostile inputs and outputs, each with the outcome it must have
 # (scripts/hostile_inputs.py; its counts are in docs/hardening.md).
 if(TARGET cdas)
+  # Under the sanitizers, without the cases that start LibTorch (seconds each there; the fuzzers
+  # cover its readers).
+  set(CDAS_HOSTILE_ARGS "")
+  if(CDAS_SANITIZE)
+    set(CDAS_HOSTILE_ARGS --skip-torch)
+  endif()
   add_test(NAME HostileInputsHaveTheirExpectedOutcomes
-           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/hostile_inputs.py --cdas $<TARGET_FILE:cdas>)
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/hostile_inputs.py --cdas $<TARGET_FILE:cdas> ${CDAS_HOSTILE_ARGS})
 endif()
 
 # h5py (Debian's /usr/bin/python3) reads a generated file: shapes and a few values.
