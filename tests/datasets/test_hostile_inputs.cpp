@@ -5,8 +5,6 @@
 #include <sys/stat.h>
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <set>
 #include <string>
 #include <vector>
@@ -14,6 +12,7 @@
 #include "cli.h"
 #include "config/config.h"
 #include "core/errors.h"
+#include "core/files.h"
 #include "datasets/episodes.h"
 #include "datasets/generate.h"
 #include "datasets/h5.h"
@@ -25,11 +24,6 @@ namespace fs = std::filesystem;
 using test_util::temp_dir;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
 
 std::string generate(const fs::path& path, int shard = 0, int shards = 1) {
   Config c = parse_config("grid: {rows: 8, cols: 8}\nsensing: {sigma: 0.0625}\n", "t");
@@ -123,27 +117,23 @@ TEST(HostileInputs, AFullDiskLeavesThePreviousEpisodeFileAndNoTemporary) {
   const fs::path dir = temp_dir("full_disk");
   generate(dir / "a.h5", 0, 2);
   generate(dir / "b.h5", 1, 2);
-  const std::string before = slurp(dir / "a.h5");
+  const std::string before = read_file((dir / "a.h5").string());
   fs::copy_file(dir / "a.h5", dir / "out.h5");
   const std::set<std::string> keep = {"a.h5", "b.h5", "out.h5"};
   const fs::path log_path = dir.string() + ".log";  // outside the folder that full_disk.sh replaces
-  const std::string full_disk = std::string(CDAS_SOURCE_DIR) + "/tests/support/full_disk.sh 40 '" + dir.string() + "' ";
-  const std::string bin = CDAS_BIN;
   const std::vector<std::string> commands = {
-      bin + " generate -q --set grid.rows=8 --set grid.cols=8 --set data.episodes=400 --set data.steps=20 --set threads=1 -o out.h5",
-      bin + " merge a.h5 b.h5 -o out.h5",
-      bin + " select b.h5 --recovered-within 20 --append a.h5 --overwrite -o out.h5",
+      "generate -q --set grid.rows=8 --set grid.cols=8 --set data.episodes=400 --set data.steps=20 --set threads=1 -o out.h5",
+      "merge a.h5 b.h5 -o out.h5",
+      "select b.h5 --recovered-within 20 --append a.h5 --overwrite -o out.h5",
   };
   for (const auto& cmd : commands) {
-    const std::string line = full_disk + cmd + " > '" + log_path.string() + "' 2>&1";
-    const int rc = std::system(line.c_str());
-    const std::string log = slurp(log_path);
-    ASSERT_TRUE(WIFEXITED(rc)) << cmd << "\n" << log;
-    EXPECT_EQ(WEXITSTATUS(rc), 1) << cmd << "\n" << log;
+    const int rc = test_util::run_cli_on_full_disk(40, dir, cmd, log_path);
+    const std::string log = read_file(log_path.string());
+    EXPECT_EQ(rc, 1) << cmd << "\n" << log;
     EXPECT_NE(log.find("out.h5"), std::string::npos) << log;
     EXPECT_TRUE(log.find("No space left on device") != std::string::npos || log.find("File too large") != std::string::npos)
         << log;
-    EXPECT_EQ(slurp(dir / "out.h5"), before) << cmd;
+    EXPECT_EQ(read_file((dir / "out.h5").string()), before) << cmd;
     EXPECT_EQ(leftovers(dir, keep), std::vector<std::string>{}) << cmd;
   }
   fs::remove_all(dir);

@@ -2,11 +2,9 @@
 // runs that would overwrite or mismatch are refused by name.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
 
+#include "cli.h"
 #include "config/config.h"
 #include "core/files.h"
 #include "models/checkpoint.h"
@@ -106,13 +104,10 @@ TEST(Training, AFullDiskLeavesThePreviousCheckpointAndNoTemporary) {
   const fs::path ckpt = fs::path(run.config.train.out) / "checkpoint.pt";
   const std::string before = read_file(ckpt.string());
   const fs::path log = run.dir.string() + ".log";
-  const std::string cmd = std::string(CDAS_SOURCE_DIR) + "/tests/support/full_disk.sh 8 '" + run.dir.string() + "' " +
-                          CDAS_BIN + " train -q --overwrite --config " + cfg.string() + " > '" + log.string() + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const int rc = test_util::run_cli_on_full_disk(8, run.dir, "train -q --overwrite --config " + cfg.string(), log);
   const std::string said = read_file(log.string());
   fs::remove(log);
-  ASSERT_TRUE(WIFEXITED(rc)) << said;
-  EXPECT_EQ(WEXITSTATUS(rc), 1) << said;
+  EXPECT_EQ(rc, 1) << said;
   EXPECT_NE(said.find("cannot write '" + ckpt.string() + "'"), std::string::npos) << said;
   EXPECT_EQ(said.find("terminate"), std::string::npos) << said;
   EXPECT_EQ(read_file(ckpt.string()), before);
