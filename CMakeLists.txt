@@ -8,9 +8,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# ccache caches the objects that use the precompiled header only with this sloppiness (its manual,
+# "Precompiled headers").
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${CCACHE_PROGRAM})
 endif()
 
 option(CDAS_BUILD_TESTS "Build the GoogleTest suite" ON)
@@ -119,6 +122,27 @@ cdas_layer(cdas_datasets FOLDERS datasets
 # needs LibTorch, so that cdas's LibTorch-free commands can read and write episode files.
 cdas_layer(cdas_windows FOLDERS datasets SOURCES datasets/windows.cpp DEPS cdas_datasets ${CDAS_TORCH})
 
+# <torch/torch.h> takes 16 s of a LibTorch source's 20 to parse; precompiled once (in cdas_windows,
+# the lowest library that uses it) and loaded by every source that includes it, it takes 6.
+# cdas_torch_pch(target [WITHOUT sources]) gives a target that header; the sources listed after
+# WITHOUT include no LibTorch and would only pay for loading it. docs/building.md has the figures.
+option(CDAS_PCH "Precompile <torch/torch.h> for the sources that include it" ON)
+function(cdas_torch_pch target)
+  cmake_parse_arguments(P "" "" "WITHOUT" ${ARGN})
+  if(NOT CDAS_PCH)
+    return()
+  endif()
+  if(target STREQUAL "cdas_windows")
+    target_precompile_headers(cdas_windows PRIVATE <torch/torch.h>)
+  else()
+    target_precompile_headers(${target} REUSE_FROM cdas_windows)
+  endif()
+  if(P_WITHOUT)
+    set_source_files_properties(${P_WITHOUT} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+  endif()
+endfunction()
+cdas_torch_pch(cdas_windows)
+
 # models: layers, U-Net, GAT, IQL nets, noise schedule, specs, and every way a trained model is
 # read (checkpoints, bundles, safetensors).
 cdas_layer(cdas_models FOLDERS models
@@ -126,12 +150,14 @@ cdas_layer(cdas_models FOLDERS models
           models/factory.cpp models/compute.cpp models/flops.cpp models/safetensors.cpp models/bundle.cpp
           models/checkpoint.cpp models/joint_frames.cpp
   DEPS cdas_windows)
+cdas_torch_pch(cdas_models WITHOUT models/spec.cpp)
 
 # trainers: one per model family, the training loop, checkpoint writing, data parallelism.
 cdas_layer(cdas_trainers FOLDERS trainers
   SOURCES trainers/model_spec.cpp trainers/trajectory.cpp trainers/return.cpp trainers/distance.cpp trainers/iql.cpp
           trainers/diffuser.cpp trainers/checkpoint.cpp trainers/trainer.cpp trainers/distributed.cpp
   DEPS cdas_models)
+cdas_torch_pch(cdas_trainers WITHOUT trainers/model_spec.cpp)
 # Data-parallel training on CUDA uses c10d's NCCL group when this LibTorch carries one (the CUDA
 # builds of PyTorch do; Debian's CPU LibTorch does not, and then Gloo is the only group).
 option(CDAS_NCCL "Use LibTorch's NCCL process group for data-parallel training on CUDA when it has one" ON)
@@ -152,6 +178,7 @@ cdas_layer(cdas_planner FOLDERS src/planner
           src/planner/diffusion_planner.cpp src/planner/iql.cpp src/planner/diffusion_policy.cpp
           src/planner/diffuser.cpp
   DEPS cdas_models cdas_planner_catalog)
+cdas_torch_pch(cdas_planner)
 
 # config: the whole configuration, composed of every layer's sections (config/config.h). The
 # sections of models, trainers and the planner are plain headers, so config sees those folders
@@ -164,9 +191,11 @@ cdas_layer(cdas_config FOLDERS src/config models trainers
 cdas_layer(cdas_explain FOLDERS src/explain
   SOURCES src/explain/coverage_bound.cpp src/explain/optimism_bias.cpp
   DEPS cdas_config cdas_trainers cdas_planner)
+cdas_torch_pch(cdas_explain WITHOUT src/explain/coverage_bound.cpp)
 cdas_layer(cdas_bench FOLDERS src/bench
   SOURCES src/bench/report.cpp src/bench/decision_bench.cpp
   DEPS cdas_config cdas_planner)
+cdas_torch_pch(cdas_bench WITHOUT src/bench/report.cpp)
 
 # The fused CPU loops (graph attention, group norm + Mish; models/vectorize.h) carry "omp simd"
 # reductions, vectorised without -ffast-math.
@@ -182,6 +211,7 @@ if(CDAS_BUILD_APPS)
   add_executable(cdas-torch apps/cdas.cpp)
   target_compile_definitions(cdas-torch PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CDAS_WITH_TORCH)
   target_link_libraries(cdas-torch PRIVATE cdas_explain cdas_bench CLI11::CLI11)
+  cdas_torch_pch(cdas-torch)
   add_dependencies(cdas cdas-torch)
   install(TARGETS cdas cdas-torch RUNTIME DESTINATION bin)
 endif()
@@ -201,4 +231,5 @@ if(CDAS_BUILD_BENCH)
   add_executable(bench_planner bench/bench_planner.cpp)
   target_compile_definitions(bench_planner PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(bench_planner PRIVATE cdas_planner benchmark::benchmark)
+  cdas_torch_pch(bench_planner)
 endif()

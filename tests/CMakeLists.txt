@@ -5,8 +5,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# TORCH: the test includes LibTorch and loads the precompiled <torch/torch.h> (CMakeLists.txt,
+# cdas_torch_pch), except in its sources listed after WITHOUT_TORCH.
 function(cdas_layer_test layer)
-  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
+  cmake_parse_arguments(T "TORCH" "" "LIBS;SOURCES;WITHOUT_TORCH" ${ARGN})
   add_executable(test_${layer} ${T_SOURCES})
   target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(test_${layer} PRIVATE ${T_LIBS} cdas_config GTest::gtest_main)
@@ -15,6 +17,9 @@ function(cdas_layer_test layer)
     target_compile_definitions(test_${layer} PRIVATE CDAS_BIN="$<TARGET_FILE:cdas>")
     add_dependencies(test_${layer} cdas)
   endif()
+  if(T_TORCH)
+    cdas_torch_pch(test_${layer} WITHOUT ${T_WITHOUT_TORCH})
+  endif()
   gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 120)
 endfunction()
 
@@ -22,7 +27,8 @@ cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_proce
 cdas_layer_test(sim LIBS cdas_sim cdas_policies SOURCES sim/test_actions.cpp sim/test_belief.cpp sim/test_team.cpp)
 cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp policies/test_plan_gain.cpp policies/test_rollout.cpp)
 cdas_layer_test(eval LIBS cdas_eval SOURCES eval/test_evaluate.cpp)
-cdas_layer_test(datasets LIBS cdas_datasets cdas_windows SOURCES datasets/test_data.cpp datasets/test_select.cpp datasets/test_windows.cpp datasets/test_hostile_inputs.cpp)
+cdas_layer_test(datasets TORCH LIBS cdas_datasets cdas_windows SOURCES datasets/test_data.cpp datasets/test_select.cpp datasets/test_windows.cpp datasets/test_hostile_inputs.cpp
+  WITHOUT_TORCH datasets/test_data.cpp datasets/test_select.cpp datasets/test_hostile_inputs.cpp)
 
 # cdas itself loads no LibTorch (it starts in milliseconds: scripts/bench_startup.py); cdas-torch,
 # beside it, runs what needs a model.
@@ -52,17 +58,20 @@ if(TARGET cdas)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
-cdas_layer_test(models LIBS cdas_models cdas_planner SOURCES models/test_models.cpp models/test_bundle.cpp)
-cdas_layer_test(trainers LIBS cdas_trainers SOURCES trainers/test_training.cpp trainers/test_distributed.cpp)
-cdas_layer_test(planner LIBS cdas_planner cdas_trainers SOURCES planner/test_planner.cpp planner/test_baselines.cpp)
-cdas_layer_test(explain LIBS cdas_explain cdas_trainers SOURCES explain/test_coverage_bound.cpp explain/test_optimism_bias.cpp)
+cdas_layer_test(models TORCH LIBS cdas_models cdas_planner SOURCES models/test_models.cpp models/test_bundle.cpp)
+cdas_layer_test(trainers TORCH LIBS cdas_trainers SOURCES trainers/test_training.cpp trainers/test_distributed.cpp)
+cdas_layer_test(planner TORCH LIBS cdas_planner cdas_trainers SOURCES planner/test_planner.cpp planner/test_baselines.cpp)
+cdas_layer_test(explain TORCH LIBS cdas_explain cdas_trainers SOURCES explain/test_coverage_bound.cpp explain/test_optimism_bias.cpp
+  WITHOUT_TORCH explain/test_coverage_bound.cpp)
 cdas_layer_test(bench LIBS cdas_bench SOURCES bench/test_bench.cpp)
-cdas_layer_test(extending LIBS cdas_eval cdas_models SOURCES extending/test_extending.cpp extending/test_extending_model.cpp)
+cdas_layer_test(extending TORCH LIBS cdas_eval cdas_models SOURCES extending/test_extending.cpp extending/test_extending_model.cpp
+  WITHOUT_TORCH extending/test_extending.cpp)
 
 # numpy alone (Debian's /usr/bin/python3) reads an exported bundle and checks it against C++.
 add_executable(write_bundle_fixture support/write_bundle_fixture.cpp)
 target_include_directories(write_bundle_fixture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(write_bundle_fixture PRIVATE cdas_models)
+cdas_torch_pch(write_bundle_fixture)
 add_test(NAME BundleReadableWithNumpy
          COMMAND sh -c "$<TARGET_FILE:write_bundle_fixture> ${CMAKE_CURRENT_BINARY_DIR}/py_check && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/support/check_bundle.py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py ${CMAKE_CURRENT_BINARY_DIR}/py_check/bundle_py.expected.json"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
