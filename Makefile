@@ -33,16 +33,19 @@ test: build
 # The default suite under ASan + UBSan (its own build folder; ccache shares the work), and the
 # threaded parts (evaluate's trial pool, generate, the planner) under TSan: only the executables
 # that hold those tests are built (the others show as *_NOT_BUILT, outside the -R filter).
+# -O1 with -g1 (line tables and function names: the sanitizers' stack traces keep file and line)
+# compiles the LibTorch sources in half the time of -O2 -g (docs/building.md).
 SAN_DIR ?= build-asan
 TSAN_DIR ?= build-tsan
+SAN_FLAGS := -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
 test-sanitize: deps
-	cmake -S . -B $(SAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDAS_SANITIZE=address -DCDAS_BUILD_BENCH=OFF
+	cmake -S . -B $(SAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(SAN_FLAGS) -DCDAS_SANITIZE=address -DCDAS_BUILD_BENCH=OFF
 	cmake --build $(SAN_DIR) -j $(JOBS)
 	cd $(SAN_DIR) && ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest -LE slow --output-on-failure -j $(JOBS)
 
 test-tsan: deps
-	cmake -S . -B $(TSAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDAS_SANITIZE=thread -DCDAS_BUILD_BENCH=OFF
+	cmake -S . -B $(TSAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(SAN_FLAGS) -DCDAS_SANITIZE=thread -DCDAS_BUILD_BENCH=OFF
 	cmake --build $(TSAN_DIR) -j $(JOBS) --target cdas test_datasets test_eval test_planner
 	cd $(TSAN_DIR) && TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" ctest --output-on-failure -j $(JOBS) \
 	  -R "^(Evaluate|Protocol|Planner|Episodes\.SameFileForAnyThreadCount|Sampler\.Workers|Cli\.ThreeShards|Cli\.EvaluateWrites)"

@@ -20,6 +20,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+EpisodeSelection selection(int recovered_within, const std::string& median_of) {
+  EpisodeSelection s;
+  s.recovered_within = recovered_within;
+  s.median_of = median_of;
+  return s;
+}
+
 using test_util::temp_dir;
 
 // 60 episodes of random search on 4x4 at low noise: first recoveries spread over the 12 steps.
@@ -69,7 +76,7 @@ TEST(Select, KeepsExactlyTheEpisodesRecoveredWithinTheBoundInOrder) {
   const std::string in = generate(dir, "r.h5", "random");
   const auto f = EpisodeFile::open(in);
   const int bound = static_cast<int>(median_first_recovery(f));
-  const SelectSummary s = select_episodes(in, (dir / "kept.h5").string(), EpisodeSelection{bound, ""});
+  const SelectSummary s = select_episodes(in, (dir / "kept.h5").string(), selection(bound, ""));
   const auto kept = EpisodeFile::open((dir / "kept.h5").string());
   std::vector<std::int64_t> want;
   for (std::int64_t e = 0; e < f.episodes(); ++e)
@@ -99,7 +106,7 @@ TEST(Select, TheBoundFromAReferenceFilesMedian) {
   const fs::path dir = temp_dir("ref");
   const std::string in = generate(dir, "r.h5", "random"), ref = generate(dir, "eig.h5", "eig");
   const double median = median_first_recovery(EpisodeFile::open(ref));
-  const SelectSummary s = select_episodes(in, (dir / "kept.h5").string(), EpisodeSelection{0, ref});
+  const SelectSummary s = select_episodes(in, (dir / "kept.h5").string(), selection(0, ref));
   EXPECT_DOUBLE_EQ(s.reference_median, median);
   EXPECT_EQ(s.recovered_within, static_cast<int>(median));
   fs::remove_all(dir);
@@ -118,15 +125,15 @@ TEST(Select, RefusesItsOwnInputNothingKeptAndNoBound) {
       EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
     }
   };
-  expect_refused(in, EpisodeSelection{3, ""}, "is the input file");
-  expect_refused((dir / "." / "r.h5").string(), EpisodeSelection{3, ""}, "is the input file");
-  expect_refused((dir / "none.h5").string(), EpisodeSelection{0, ""}, "--recovered-within");
+  expect_refused(in, selection(3, ""), "is the input file");
+  expect_refused((dir / "." / "r.h5").string(), selection(3, ""), "is the input file");
+  expect_refused((dir / "none.h5").string(), selection(0, ""), "--recovered-within");
   // A bound below every episode's first recovery keeps nothing.
   const auto f = EpisodeFile::open(in);
   int least = f.shape().steps + 1;
   for (std::int64_t e = 0; e < f.episodes(); ++e) least = std::min(least, first_recovery(f, e));
   ASSERT_GT(least, 1);
-  expect_refused((dir / "none.h5").string(), EpisodeSelection{least - 1, ""}, "nothing to write");
+  expect_refused((dir / "none.h5").string(), selection(least - 1, ""), "nothing to write");
   EXPECT_FALSE(fs::exists(dir / "none.h5"));
   EXPECT_EQ(fs::file_size(in), size);
   fs::remove_all(dir);
@@ -173,7 +180,7 @@ TEST(Select, PairedKeepsTheEpisodesNoLaterThanTheSameScenarioOfTheReference) {
 TEST(Select, AppendWritesTheOtherFilesEpisodesAfterTheKeptOnes) {
   const fs::path dir = temp_dir("append");
   const std::string in = generate(dir, "r.h5", "random"), teacher = generate(dir, "eig.h5", "eig");
-  EpisodeSelection sel{6, ""};
+  EpisodeSelection sel = selection(6, "");
   sel.append = teacher;
   const SelectSummary s = select_episodes(in, (dir / "mix.h5").string(), sel);
   const auto mix = EpisodeFile::open((dir / "mix.h5").string()), t = EpisodeFile::open(teacher);
