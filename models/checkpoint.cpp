@@ -9,6 +9,7 @@
 
 #include "core/errors.h"
 #include "core/files.h"
+#include "core/zip_check.h"
 #include "models/bundle.h"
 
 namespace cdas {
@@ -94,8 +95,10 @@ std::string read_string(torch::serialize::InputArchive& in, const std::string& k
 
 void open_archive(torch::serialize::InputArchive& in, const std::string& path) {
   require_regular_file(path, "checkpoint");
+  const std::string bytes = read_file(path);
+  check_zip_stored_crcs(bytes, path, "checkpoint");
   try {
-    in.load_from(path);
+    in.load_from(bytes.data(), bytes.size());
   } catch (const c10::Error& e) {
     throw InputError("checkpoint '" + path + "': not a readable checkpoint (truncated or corrupt)");
   }

@@ -280,11 +280,8 @@ def cases(w):
 
 
 # Cases whose outcome is known to fall short, reported apart and not failed on (docs/hardening.md).
-KNOWN_GAPS = {
-    "export: flipped byte": "a checkpoint carries no checksum of its own: a flipped byte inside a tensor's data "
-                            "is a different model, read without complaint",
-    "planner.return: flipped byte": "the same: a checkpoint carries no checksum of its own",
-}
+# A case named here with its reason: none at present.
+KNOWN_GAPS = {}
 
 
 def needs_torch(argv):
