@@ -179,7 +179,7 @@ void simulate_episode(const DataLayerConfig& c, const PolicyRegistry& registry, 
     Rng rollin_rng(derive_seed(seed, {ue, kRollinStream}));
     rollin = static_cast<int>(rollin_rng.below(static_cast<std::uint64_t>(c.data.rollin_steps) + 1));
   }
-  const PolicyContext ctx{c, actions};
+  const PolicyContext ctx{c, actions, static_cast<int>(episode)};
   std::vector<std::unique_ptr<Policy>> owned;
   std::vector<Policy*> team;
   for (int j = 0; j < c.team.agents; ++j) {
@@ -254,6 +254,7 @@ GenerateSummary generate_episodes(const DataLayerConfig& c, const PolicyRegistry
       for (float x : r.reward) reward_sum += x;
       recovered += r.recovered.back();
     }
+    if (o.on_episode) o.on_episode(b1 - first, last - first);
   }
   writer.commit();
   progress.finish();

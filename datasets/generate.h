@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "datasets/data_config.h"
@@ -18,6 +19,8 @@ struct GenerateOptions {
   std::string out;  // empty: data.out (with ".shard<i>of<N>" before the extension when sharded)
   bool progress = true;
   bool overwrite = false;  // replace an existing file that is not a cdas episode file
+  // Called after every block of episodes is written (from the calling thread).
+  std::function<void(std::int64_t done, std::int64_t total)> on_episode;
 };
 
 struct GenerateSummary {

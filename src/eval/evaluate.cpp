@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "core/files.h"
@@ -151,12 +152,14 @@ std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, cons
   Progress progress("evaluate", static_cast<std::int64_t>(episodes.size()), "trials");
   if (!options.progress) progress.finish();
 
+  std::mutex on_trial_lock;
+  std::int64_t trials_done = 0;
   auto run_job = [&](std::int64_t job) {
     const int p = static_cast<int>(job / N), trial = shard.first_trial + static_cast<int>(job % N);
     const auto ut = static_cast<std::uint64_t>(trial);
     Rng scenario_rng(derive_seed(seed, {ut, static_cast<std::uint64_t>(Stream::kScenario)}));
     const Scenario scenario = sample_scenario(grid, config.targets.k, settings.agents, scenario_rng);
-    const PolicyContext ctx{config, actions};
+    const PolicyContext ctx{config, actions, trial};
     std::vector<std::unique_ptr<Policy>> owned;
     std::vector<Policy*> team;
     for (int j = 0; j < settings.agents; ++j) {
@@ -168,6 +171,10 @@ std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, cons
     episodes[static_cast<size_t>(job)] = sim.run(scenario, team, M, derive_seed(seed, {ut}), trace.get());
     if (trace) traces[static_cast<size_t>(job)] = std::move(trace->lines);
     if (options.progress) progress.advance();
+    if (options.on_trial) {
+      const std::lock_guard<std::mutex> lock(on_trial_lock);
+      options.on_trial(++trials_done, static_cast<std::int64_t>(episodes.size()));
+    }
   };
   parallel_for(0, static_cast<std::int64_t>(P) * N, config.resolved_threads(), run_job);
   progress.finish();

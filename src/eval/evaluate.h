@@ -2,6 +2,8 @@
 // results.json, curves.csv and plots (summary.h).
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,8 @@ struct EvaluateOptions {
   bool progress = true;
   int shard_index = 0;     // run the shard_index-th of shard_count contiguous parts of the trials
   int shard_count = 1;
+  // Called after every finished trial (from the worker that ran it, one call at a time).
+  std::function<void(std::int64_t done, std::int64_t total)> on_trial;
 };
 
 // The trials of shard i of N: a contiguous range [first, first + count) of 0..trials-1.

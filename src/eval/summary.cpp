@@ -257,9 +257,7 @@ void check_results_output(const std::string& command, const std::string& dir, co
                    "else's folder?); choose a new one");
 }
 
-void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
-                      const ShardInfo& shard) {
-  make_dirs(dir);
+std::string results_json(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries, const ShardInfo& shard) {
   nlohmann::ordered_json j;
   j["schema"] = "cdas.evaluate/2";
   j["provenance"] = nlohmann::json::parse(build_info_json());
@@ -271,15 +269,20 @@ void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySum
                 {"trials", shard.trials}};
   j["policy_order"] = config.eval.policies;
   nlohmann::ordered_json pols = nlohmann::ordered_json::object();
+  for (const auto& s : summaries) pols[s.policy] = policy_json(s);
+  j["policies"] = pols;
+  return j.dump(2) + "\n";
+}
+
+void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
+                      const ShardInfo& shard) {
+  make_dirs(dir);
   std::ostringstream csv;
   csv << "policy,T,recovery_mean,recovery_se\n";
-  for (const auto& s : summaries) {
-    pols[s.policy] = policy_json(s);
+  for (const auto& s : summaries)
     for (size_t T = 0; T < s.recovery_mean.size(); ++T)
       csv << s.policy << "," << T << "," << s.recovery_mean[T] << "," << s.recovery_se[T] << "\n";
-  }
-  j["policies"] = pols;
-  write_file_atomic(dir + "/results.json", j.dump(2) + "\n");
+  write_file_atomic(dir + "/results.json", results_json(config, summaries, shard));
   write_file_atomic(dir + "/curves.csv", csv.str());
   write_file_atomic(dir + "/config.yaml", config.to_yaml());
 }

@@ -82,6 +82,9 @@ struct ShardInfo {
 // results.json (someone else's). A folder with cdas results is rewritten: a rerun replaces them.
 void check_results_output(const std::string& command, const std::string& dir, const std::vector<std::string>& inputs = {});
 
+// The text of results.json.
+std::string results_json(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries, const ShardInfo& shard);
+
 // Writes results.json, curves.csv and config.yaml to `dir` (atomically).
 void write_evaluation(const EvalLayerConfig& config, const std::vector<PolicySummary>& summaries, const std::string& dir,
                       const ShardInfo& shard);

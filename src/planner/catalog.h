@@ -20,5 +20,8 @@ const std::vector<LearnedPolicyName>& learned_policy_names();
 const std::string& learned_policy_summary(const std::string& name);
 // Adds each learned policy to `registry` without a factory (PolicyRegistry::runnable is false).
 void name_learned_policies(PolicyRegistry& registry);
+// Adds them with their factories. Defined in cdas_planner, which needs LibTorch (planner/learned.cpp);
+// declared here so that a program can register them without including LibTorch.
+void register_learned_policies(PolicyRegistry& registry);
 
 }  // namespace cdas

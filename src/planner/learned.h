@@ -17,8 +17,6 @@
 
 namespace cdas {
 
-void register_learned_policies(PolicyRegistry& registry);
-
 void register_diffusion_planner_policies(PolicyRegistry& registry);  // das, cdas
 void register_iql_policy(PolicyRegistry& registry);
 void register_diffusion_policy_policy(PolicyRegistry& registry);

@@ -43,6 +43,7 @@ class Policy {
 struct PolicyContext {
   const SimLayerConfig& config;
   const ActionTable& actions;
+  int trial = -1;  // the trial (evaluate) or episode (generate) the policy runs, -1 elsewhere
   template <class LayerConfig>
   const LayerConfig& config_as() const {
     return dynamic_cast<const LayerConfig&>(config);
@@ -57,6 +58,7 @@ class PolicyRegistry {
   // An empty factory names a policy that another part of the program runs: the LibTorch-free cdas
   // lists the learned policies this way, and hands a run that uses one to cdas-torch.
   void add(const std::string& name, std::string summary, PolicyFactory factory);
+  void remove(const std::string& name) { entries_.erase(name); }
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
   bool runnable(const std::string& name) const;
   std::unique_ptr<Policy> create(const std::string& name, const PolicyContext& ctx) const;

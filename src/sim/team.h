@@ -5,6 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
+#include <queue>
+#include <utility>
 #include <vector>
 
 #include "core/rng.h"
@@ -73,6 +76,87 @@ struct EpisodeResult {
   std::vector<double> decision_s;       // wall time of every decision
   int first_recovery = -1;              // smallest T with recovery, or -1
   double cost_to_recovery_s = -1;       // team_cost_s at first_recovery, or -1
+};
+
+// One episode, driven by its caller one decision at a time: TeamSimulator::run drives it with a
+// policy per agent, and the Python Env drives it from Python. next_agent() is the agent that decides
+// now (all agents in turn at time 0, then whichever is free first); act() starts its action, and the
+// simulation then runs, through the deliveries of teammates' measurements, until the next agent is
+// free. Every random stream is fixed by `seed`, so the same actions give the same episode.
+class TeamEpisode {
+ public:
+  TeamEpisode(const ActionTable& actions, const TeamSettings& settings, const Scenario& scenario,
+              int max_measurements, std::uint64_t seed, TeamObserver* observer = nullptr);
+
+  bool done() const { return deciding_.empty(); }
+  int next_agent() const { return done() ? -1 : deciding_.front(); }
+  // Every agent free to decide, next_agent() first: all of them at time 0, one at a time after.
+  const std::deque<int>& deciding() const { return deciding_; }
+  AgentView view(int agent) const;
+  Rng& policy_rng(int agent) { return agent_state(agent).policy_rng; }
+  // Starts `action` for next_agent() (throws std::invalid_argument when the episode is over or the
+  // id is not an action); `decision_s` is the wall time its choice took, for the result.
+  void act(int action, double decision_s = 0);
+
+  const KalmanBelief& belief(int agent) const { return agent_state(agent).belief; }
+  const KalmanBelief& team_belief() const { return team_; }
+  int position(int agent) const { return agent_state(agent).position; }
+  double agent_cost_s(int agent) const { return agent_state(agent).cost_s; }
+  int measurements() const { return T_; }
+  int last_measured_agent() const { return last_measured_; }  // -1 before the first measurement
+  double time_s() const { return now_; }
+  double team_cost_s() const { return team_cost_; }
+  const Scenario& scenario() const { return scenario_; }
+  // The curves so far; once done(), with the tail of an episode stopped at its first recovery.
+  const EpisodeResult& result() const { return result_; }
+
+ private:
+  struct Event {
+    double time;
+    std::uint64_t seq;
+    int agent;        // who completes an action, or who receives a message
+    int measurement;  // -1: action completion; otherwise index of the delivered measurement
+    bool operator>(const Event& o) const { return time != o.time ? time > o.time : seq > o.seq; }
+  };
+  struct AgentState {
+    KalmanBelief belief;
+    int position = 0;
+    double cost_s = 0;
+    Rng policy_rng, obs_rng, comms_rng;
+    int action = -1;
+    int from_cell = 0;
+    double travel_s = 0;
+    double decision_s = 0;
+    double free_at = 0;  // when it decides next
+  };
+  struct Measurement {
+    int action;
+    std::vector<double> y;
+  };
+
+  const AgentState& agent_state(int agent) const;
+  AgentState& agent_state(int agent) { return const_cast<AgentState&>(std::as_const(*this).agent_state(agent)); }
+  void run_until_an_agent_is_free();
+  void measure(const Event& ev);
+  void report(const Event& ev, const AgentState& a, const CellSpan& cells, bool recovered) const;
+  void finish();
+
+  const ActionTable& actions_;
+  TeamSettings settings_;
+  Scenario scenario_;
+  int max_measurements_;
+  TeamObserver* observer_;
+  std::vector<AgentState> agents_;
+  KalmanBelief team_;
+  std::vector<Measurement> log_;
+  EpisodeResult result_;
+  std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
+  std::deque<int> deciding_;  // agents free to decide, in the order they decide
+  std::uint64_t seq_ = 0;
+  int T_ = 0;  // team measurements so far
+  int last_measured_ = -1;
+  double team_cost_ = 0;
+  double now_ = 0;
 };
 
 class TeamSimulator {
