@@ -4,6 +4,8 @@ project(cdas LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries also go into the Python module (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -43,6 +45,12 @@ elseif(NOT CDAS_SANITIZE STREQUAL "")
   message(FATAL_ERROR "CDAS_SANITIZE: expected empty, address, thread, fuzzer or fuzzer-ubsan, got '${CDAS_SANITIZE}'")
 endif()
 option(CDAS_BUILD_BENCH "Build the Google Benchmark targets" ON)
+# The Python package (python/); off in the sanitizer builds, whose runtimes an interpreter does not load.
+if(CDAS_SANITIZE STREQUAL "")
+  option(CDAS_BUILD_PYTHON "Build the Python package cdas (pybind11)" ON)
+else()
+  option(CDAS_BUILD_PYTHON "Build the Python package cdas (pybind11)" OFF)
+endif()
 option(CDAS_BUILD_APPS "Build the cdas command-line app (needs yaml-cpp, spdlog, CLI11)" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -53,6 +61,7 @@ find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # One library per layer, each compiled against a view of its own folders only
 # (build/layers/<library>/<folder> -> the folder), and linked to the layers below it, whose views
@@ -80,8 +89,8 @@ endfunction()
 # statistics (no LibTorch, no Eigen).
 cdas_layer(cdas_core FOLDERS src/core
   SOURCES src/core/build_info.cpp src/core/config_fields.cpp src/core/error_file.cpp src/core/files.cpp src/core/limits.cpp src/core/logging.cpp src/core/process.cpp src/core/progress.cpp
-          src/core/stats.cpp
-  DEPS yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+          src/core/stats.cpp src/core/zip_check.cpp
+  DEPS yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads ZLIB::ZLIB)
 
 # sim: grid, actions, Kalman belief, costs, the team simulator and the Policy interface it calls.
 cdas_layer(cdas_sim FOLDERS src/sim
@@ -214,6 +223,10 @@ if(CDAS_BUILD_APPS)
   cdas_torch_pch(cdas-torch)
   add_dependencies(cdas cdas-torch)
   install(TARGETS cdas cdas-torch RUNTIME DESTINATION bin)
+endif()
+
+if(CDAS_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(CDAS_BUILD_TESTS)

@@ -7,10 +7,11 @@ PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config
   libtorch-dev libopenblas0-pthread libgloo-dev
   libeigen3-dev libhdf5-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   clang libclang-rt-14-dev libfuzzer-14-dev
   python3 python3-matplotlib python3-h5py python3-numpy
   python3-torch python3-yaml openmpi-bin
+  python3-dev pybind11-dev python3-pybind11 python3-pytest
 )
 
 missing=()

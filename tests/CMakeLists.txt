@@ -23,7 +23,7 @@ function(cdas_layer_test layer)
   gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 120)
 endfunction()
 
-cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_process.cpp core/test_shipped_configs.cpp core/test_stats.cpp)
+cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_process.cpp core/test_shipped_configs.cpp core/test_stats.cpp core/test_zip_check.cpp)
 cdas_layer_test(sim LIBS cdas_sim cdas_policies SOURCES sim/test_actions.cpp sim/test_belief.cpp sim/test_team.cpp)
 cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp policies/test_plan_gain.cpp policies/test_rollout.cpp)
 cdas_layer_test(eval LIBS cdas_eval SOURCES eval/test_evaluate.cpp)
@@ -77,6 +77,22 @@ add_test(NAME BundleReadableWithNumpy
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 add_subdirectory(layers)
+
+# The Python package (python/) with pytest, against the C++ it binds, and its examples.
+if(TARGET cdas_python AND TARGET cdas)
+  set(CDAS_PYTHON_ENV "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CDAS_BIN=$<TARGET_FILE:cdas>;CDAS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME PythonPackage
+           COMMAND ${CDAS_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME PythonQuickstartExample
+           COMMAND ${CDAS_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/quickstart.py --trials 20
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME PythonTrainYourOwnExample
+           COMMAND ${CDAS_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/train_your_own.py --episodes 200 --epochs 3 --trials 20
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/train_your_own
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(PythonPackage PythonQuickstartExample PythonTrainYourOwnExample PROPERTIES ENVIRONMENT "${CDAS_PYTHON_ENV}")
+endif()
 
 # The result scripts (results_table.py, pick_best.py, cost_with_sensing.py, recovery_by_cost.py, plot_eval.py) on the output of a tiny `cdas evaluate`.
 if(TARGET cdas)
