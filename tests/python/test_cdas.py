@@ -35,25 +35,33 @@ def test_env_steps_equal_the_simulators_trace(tmp_path, config, policy):
         obs, info = env.reset()
         assert env.trial == trial
         policies = {j: cdas.make_policy(policy, cfg) for j in env.possible_agents}
+        chosen = {}  # each agent's action in progress
         got = []
         while not env.done:
             if env.num_agents == 1:
-                obs, reward, terminated, truncated, info = env.step(policies[0].decide(obs))
+                chosen[0] = policies[0].decide(obs)
+                obs, reward, terminated, truncated, info = env.step(chosen[0])
             else:
-                obs, rewards, terms, truncs, infos = env.step({j: policies[j].decide(o) for j, o in obs.items()})
+                actions = {j: policies[j].decide(o) for j, o in obs.items()}
+                chosen.update(actions)
+                obs, rewards, terms, truncs, infos = env.step(actions)
                 info = infos[0]
                 terminated = terms[0]
-            got.append((info["agent"], env.observe(info["agent"]), info))
+            got.append((info["agent"], chosen[info["agent"]], env.observe(info["agent"]), info))
         assert len(got) == len(expected[trial])
-        for (agent, o, info), line in zip(got, expected[trial]):
+        for (agent, action, o, info), line in zip(got, expected[trial]):
             assert agent == line["agent"]
+            a = env.actions
+            assert (a.cell(action) // a.cols, a.cell(action) % a.cols, a.direction(action)) == \
+                (line["action"]["row"], line["action"]["col"], line["action"]["dir"])
+            assert a.cells(action) == line["cells"]
             assert info["time_s"] == pytest.approx(line["time_s"], abs=1e-12)
             np.testing.assert_allclose(o.mean.ravel(), line["mean"], rtol=0, atol=1e-12)
             np.testing.assert_allclose(o.var.ravel(), line["var"], rtol=0, atol=1e-12)
             assert info["measurements"] == line["t"] + 1
             # The measuring agent stands where it sensed.
             assert (o.position // o.actions.cols, o.position % o.actions.cols) == (line["action"]["row"], line["action"]["col"])
-        assert got[-1][2]["recovered"] == expected[trial][-1]["recovered"]
+        assert got[-1][3]["recovered"] == expected[trial][-1]["recovered"]
         assert terminated == expected[trial][-1]["recovered"]
 
 
