@@ -91,6 +91,10 @@ if(TARGET cdas_python AND TARGET cdas)
            COMMAND ${CDAS_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/train_your_own.py --episodes 200 --epochs 3 --trials 20
                    --out ${CMAKE_CURRENT_BINARY_DIR}/train_your_own
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # make install: both programs and the package, usable from the prefix.
+  set(prefix ${CMAKE_CURRENT_BINARY_DIR}/install_check)
+  add_test(NAME InstallPutsTheProgramsAndThePythonPackageInThePrefix
+           COMMAND sh -c "rm -rf ${prefix} && ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${prefix} > /dev/null && ${prefix}/bin/cdas policies | grep -q eig_rollout && ${prefix}/bin/cdas export -q --checkpoint ${PROJECT_SOURCE_DIR}/checkpoints/1x16_sigma0.0625_return -o ${prefix}/bundle && test -f ${prefix}/bundle/model.safetensors && cd / && PYTHONPATH=${prefix}/lib/python3/dist-packages ${CDAS_PYTHON_EXECUTABLE} -c \"import cdas; assert cdas.__file__.startswith('${prefix}'), cdas.__file__; assert 'das' in cdas.policy_names()\"")
   set_tests_properties(PythonPackage PythonQuickstartExample PythonTrainYourOwnExample PROPERTIES ENVIRONMENT "${CDAS_PYTHON_ENV}")
 endif()
 
