@@ -4,8 +4,11 @@ project(cdas LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# The libraries also go into the Python module (python/), a shared object.
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# The libraries also go into the Python module (python/), a shared object, so everything is compiled
+# -fPIC: executables too (they link as PIE all the same), so that the precompiled header below, built
+# once, fits every source (with CMAKE_POSITION_INDEPENDENT_CODE executables would get -fPIE and
+# parse <torch/torch.h> again).
+add_compile_options(-fPIC)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -196,6 +199,13 @@ cdas_layer(cdas_config FOLDERS src/config models trainers
   SOURCES src/config/config.cpp
   DEPS cdas_eval cdas_datasets cdas_planner_catalog)
 
+# view: traces as one self-contained HTML page (cdas view); the page is src/view/viewer.html, compiled in.
+file(READ ${CMAKE_SOURCE_DIR}/src/view/viewer.html CDAS_VIEWER_HTML)
+configure_file(${CMAKE_SOURCE_DIR}/src/view/viewer_html.h.in ${CDAS_BUILD_INFO_DIR}/viewer_html.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/view/viewer.html)
+cdas_layer(cdas_view FOLDERS src/view SOURCES src/view/view.cpp DEPS cdas_eval)
+target_include_directories(cdas_view PRIVATE ${CDAS_BUILD_INFO_DIR})
+
 # explain and bench: analyses and decision benchmarks over everything below.
 cdas_layer(cdas_explain FOLDERS src/explain
   SOURCES src/explain/coverage_bound.cpp src/explain/optimism_bias.cpp
@@ -216,10 +226,10 @@ if(CDAS_BUILD_APPS)
   # model and hands every other command to cdas-torch, which runs them all.
   add_executable(cdas apps/cdas.cpp)
   target_compile_definitions(cdas PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(cdas PRIVATE cdas_config CLI11::CLI11)
+  target_link_libraries(cdas PRIVATE cdas_config cdas_view CLI11::CLI11)
   add_executable(cdas-torch apps/cdas.cpp)
   target_compile_definitions(cdas-torch PRIVATE CDAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CDAS_WITH_TORCH)
-  target_link_libraries(cdas-torch PRIVATE cdas_explain cdas_bench CLI11::CLI11)
+  target_link_libraries(cdas-torch PRIVATE cdas_explain cdas_bench cdas_view CLI11::CLI11)
   cdas_torch_pch(cdas-torch)
   add_dependencies(cdas cdas-torch)
   install(TARGETS cdas cdas-torch RUNTIME DESTINATION bin)

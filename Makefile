@@ -7,6 +7,8 @@ CDAS := $(BUILD_DIR)/bin/cdas
 # baselines to T = 20 (the learned baselines are left out to keep the demo short; see README).
 DEMO_1D := configs/eval/1x16_sigma0.0625.yaml
 DEMO_2D := configs/eval/8x8_sigma0.0625.yaml
+# One 8x8 team trial (J = 3, k = 4) of D-AS and EIG, traced and shown side by side in runs/demo/episode.html.
+DEMO_EPISODE := configs/eval/8x8_J3k4_sigma0.0625.yaml
 
 .PHONY: deps configure build test test-all test-sanitize test-tsan fuzz fuzz-build fuzz-ci fuzz-long fuzz-long-build demo bench install clean
 
@@ -90,6 +92,9 @@ test-all: build
 demo: build
 	$(CDAS) evaluate --config $(DEMO_1D) --set eval.out_dir=runs/demo/1x16_sigma0.0625 --set eval.trials=50
 	$(CDAS) evaluate --config $(DEMO_2D) --set eval.out_dir=runs/demo/8x8_sigma0.0625 --set eval.policies=[das,cdas,eig,ts,cast,random] --set eval.max_measurements=20
+	$(CDAS) evaluate -q --config $(DEMO_EPISODE) --set eval.out_dir=runs/demo/episode --set eval.trials=1 --set eval.policies=[das,eig] \
+	  --set eval.plots=false --trace runs/demo/episode.jsonl
+	$(CDAS) view runs/demo/episode.das.jsonl runs/demo/episode.eig.jsonl -o runs/demo/episode.html
 
 # Per-decision table at the paper's settings (cdas bench), then the micro-benchmarks.
 bench: build

@@ -32,6 +32,7 @@
 #include "sim/policy.h"
 #include "planner/catalog.h"
 #include "policies/builtin.h"
+#include "view/view.h"
 #include "eval/eval_config.h"
 #ifdef CDAS_WITH_TORCH
 #include "trainers/trainer.h"
@@ -405,6 +406,24 @@ Command add_compare(CLI::App& app) {
   return {cmd, [args, format] { return run_compare(*args, *format); }};
 }
 
+Command add_view(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> traces;
+    std::string out;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("view", "one self-contained HTML page that replays traces of cdas evaluate --trace");
+  cmd->add_option("traces", o->traces, "trace files of the same trials, one per policy (shown side by side)")->required();
+  cmd->add_option("-o,--out", o->out, "the HTML file")->required();
+  return {cmd, [o] {
+            const cdas::ViewSummary s = cdas::write_view(o->traces, o->out);
+            std::string policies;
+            for (const auto& p : s.policies) policies += (policies.empty() ? "" : ", ") + p;
+            spdlog::info("view: {} trials of {} in {} ({:.0f} kB)", s.trials, policies, o->out, s.bytes / 1e3);
+            return 0;
+          }};
+}
+
 Command add_generate(CLI::App& app) {
   struct Options {
     CommonOptions common;
@@ -629,6 +648,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands = {add_evaluate(app), add_merge_eval(app), add_compare(app), add_generate(app), add_merge(app),
                                    add_select(app),   add_train(app),    add_export(app),     add_bench(app)};
   for (auto& c : add_explain(app)) commands.push_back(std::move(c));
+  commands.push_back(add_view(app));
   commands.push_back(add_policies(app));
   commands.push_back(add_show_config(app));
   // -v/-q are accepted before or after the subcommand.

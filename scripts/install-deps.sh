@@ -12,6 +12,7 @@ PACKAGES=(
   python3 python3-matplotlib python3-h5py python3-numpy
   python3-torch python3-yaml openmpi-bin
   python3-dev pybind11-dev python3-pybind11 python3-pytest
+  chromium
 )
 
 missing=()

@@ -64,6 +64,7 @@ cdas_layer_test(planner TORCH LIBS cdas_planner cdas_trainers SOURCES planner/te
 cdas_layer_test(explain TORCH LIBS cdas_explain cdas_trainers SOURCES explain/test_coverage_bound.cpp explain/test_optimism_bias.cpp
   WITHOUT_TORCH explain/test_coverage_bound.cpp)
 cdas_layer_test(bench LIBS cdas_bench SOURCES bench/test_bench.cpp)
+cdas_layer_test(view LIBS cdas_view SOURCES view/test_view.cpp)
 cdas_layer_test(extending TORCH LIBS cdas_eval cdas_models SOURCES extending/test_extending.cpp extending/test_extending_model.cpp
   WITHOUT_TORCH extending/test_extending.cpp)
 
@@ -102,6 +103,18 @@ endif()
 if(TARGET cdas)
   add_test(NAME ResultScriptsReadEvaluateOutput
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_result_scripts.py $<TARGET_FILE:cdas> ${PROJECT_SOURCE_DIR}/scripts)
+endif()
+
+# render_trace.py (animations of a trial) on a real trace of two policies.
+if(TARGET cdas)
+  add_test(NAME RenderTraceAnimatesATrialOfTwoPolicies
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_render_trace.py $<TARGET_FILE:cdas> ${PROJECT_SOURCE_DIR}/scripts)
+endif()
+
+# cdas view's page in Debian's chromium, headless.
+if(TARGET cdas)
+  add_test(NAME ViewerWorksInARealBrowser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_viewer.py $<TARGET_FILE:cdas>)
 endif()
 
 # The repository stands on its own: no work-log labels, no paths outside it; and every shipped

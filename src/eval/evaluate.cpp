@@ -23,14 +23,37 @@ namespace cdas {
 
 namespace {
 
-// Collects the JSON lines of one trial's trace.
+// The first line of a trial's trace: its setting and its hidden truth, for viewers (cdas view).
+std::string trace_header(const EvalLayerConfig& config, const std::string& policy, int trial, const Scenario& scenario) {
+  nlohmann::ordered_json j;
+  j["type"] = "trial";
+  j["schema"] = kTraceSchema;
+  j["trial"] = trial;
+  j["policy"] = policy;
+  j["seed"] = config.seed;
+  j["grid"] = {{"rows", config.grid.rows}, {"cols", config.grid.cols}};
+  j["agents"] = config.team.agents;
+  j["targets"] = scenario.targets;
+  j["starts"] = scenario.starts;
+  j["sensing"] = {{"sigma", config.sensing.sigma}, {"fov_depth", config.sensing.fov_depth}};
+  j["team"] = {{"p_drop", config.team.p_drop}, {"delay_s", config.team.delay_s}};
+  j["cost"] = {{"cell_size_m", config.cost.cell_size_m}, {"speed_mps", config.cost.speed_mps},
+               {"sensing_s", config.cost.sensing_s}};
+  j["recovery"] = config.recovery.rule;
+  j["max_measurements"] = config.eval.max_measurements;
+  return j.dump() + "\n";
+}
+
+// Collects the JSON lines of one trial's trace: its header, then one line per measurement.
 class TraceObserver final : public TeamObserver {
  public:
-  TraceObserver(const ActionTable& actions, int trial) : actions_(actions), trial_(trial) {}
+  TraceObserver(const ActionTable& actions, int trial, std::string header)
+      : lines(std::move(header)), actions_(actions), trial_(trial) {}
   void on_measurement(const StepRecord& r) override {
     const Grid& g = actions_.grid();
     const auto& act = actions_.action(r.action);
     nlohmann::ordered_json j;
+    j["type"] = "measurement";
     j["trial"] = trial_;
     j["t"] = r.t;
     j["agent"] = r.agent;
@@ -59,7 +82,8 @@ std::string trace_path_for(const std::string& path, const std::string& policy, b
   return (p.parent_path() / (p.stem().string() + "." + policy + p.extension().string())).string();
 }
 
-// A trace replaces only a file that is empty or a cdas trace (its first line a trial's JSON record).
+// A trace replaces only a file that is empty or a cdas trace (its first line a trial's header, or a
+// measurement of a trace written before the headers).
 void check_trace_output(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -72,7 +96,9 @@ void check_trace_output(const std::string& path) {
   std::getline(in, first);
   if (first.empty()) return;
   const auto j = nlohmann::json::parse(first, nullptr, false);
-  if (!(j.is_object() && j.contains("trial") && j.contains("t") && j.contains("action")))
+  const bool header = j.is_object() && j.value("type", "") == "trial" && j.contains("schema");
+  const bool earlier_format = j.is_object() && j.contains("trial") && j.contains("t") && j.contains("action");
+  if (!header && !earlier_format)
     throw InputError("--trace '" + path + "': exists and is not a cdas trace; choose a new file");
 }
 
@@ -167,7 +193,9 @@ std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, cons
       team.push_back(owned.back().get());
     }
     std::unique_ptr<TraceObserver> trace;
-    if (!traces.empty()) trace = std::make_unique<TraceObserver>(actions, trial);
+    if (!traces.empty())
+      trace = std::make_unique<TraceObserver>(actions, trial,
+                                              trace_header(config, config.eval.policies[static_cast<size_t>(p)], trial, scenario));
     episodes[static_cast<size_t>(job)] = sim.run(scenario, team, M, derive_seed(seed, {ut}), trace.get());
     if (trace) traces[static_cast<size_t>(job)] = std::move(trace->lines);
     if (options.progress) progress.advance();

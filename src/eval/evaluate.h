@@ -14,6 +14,10 @@
 
 namespace cdas {
 
+// The --trace format: per trial, a header line {"type": "trial", "schema", setting, targets, starts}
+// then one {"type": "measurement", ...} line per measurement (docs/cli.md).
+inline constexpr const char* kTraceSchema = "cdas.trace/2";
+
 struct EvaluateOptions {
   std::string trace_path;  // empty: no trace
   bool progress = true;

@@ -254,19 +254,35 @@ TEST(Cli, EvaluateWritesResultsConfigAndTrace) {
   EXPECT_EQ(back.eval.trials, 3);
   EXPECT_TRUE(fs::exists(dir / "out/curves.csv"));
   std::ifstream trace(dir / "trace.jsonl");
-  int lines = 0;
-  for (std::string line; std::getline(trace, line); ++lines) {
+  int lines = 0, headers = 0;
+  for (std::string line; std::getline(trace, line);) {
     const auto j = nlohmann::json::parse(line);
+    if (j["type"] == "trial") {
+      // Each trial starts with its setting and hidden truth.
+      EXPECT_EQ(j["schema"], kTraceSchema);
+      EXPECT_EQ(j["trial"], headers);
+      EXPECT_EQ(j["policy"], "eig");
+      EXPECT_EQ(j["grid"]["rows"], 4);
+      EXPECT_EQ(j["targets"].size(), 1u);
+      EXPECT_EQ(j["starts"].size(), 1u);
+      EXPECT_EQ(j["max_measurements"], 5);
+      EXPECT_EQ(lines, 5 * headers);
+      ++headers;
+      continue;
+    }
     std::vector<std::string> keys;
     for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
     std::sort(keys.begin(), keys.end());
     EXPECT_EQ(keys, (std::vector<std::string>{"action", "agent", "cells", "cost_s", "mean", "recovered", "t",
-                                              "time_s", "trial", "var", "y"}));
+                                              "time_s", "trial", "type", "var", "y"}));
+    EXPECT_EQ(j["type"], "measurement");
     EXPECT_EQ(j["cells"].size(), j["y"].size());
     EXPECT_EQ(j["mean"].size(), 16u);
     EXPECT_EQ(j["t"], lines % 5);
+    ++lines;
   }
   EXPECT_EQ(lines, 15);
+  EXPECT_EQ(headers, 3);
   fs::remove_all(dir);
 }
 

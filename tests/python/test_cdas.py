@@ -22,6 +22,7 @@ def cpp_trace(tmp_path, config, policy, trials, extra=()):
                     "--set", f"eval.trials={trials}", "--set", "eval.stop_at_recovery=true", "--set", "eval.plots=false",
                     "--set", f"eval.out_dir={out}", "--trace", str(trace), *extra], check=True, cwd=ROOT)
     lines = [json.loads(l) for l in trace.read_text().splitlines()]
+    lines = [l for l in lines if l["type"] == "measurement"]
     return [[l for l in lines if l["trial"] == t] for t in range(trials)]
 
 
