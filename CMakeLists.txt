@@ -162,7 +162,13 @@ cdas_layer(cdas_models FOLDERS models
           models/factory.cpp models/compute.cpp models/flops.cpp models/safetensors.cpp models/bundle.cpp
           models/checkpoint.cpp models/joint_frames.cpp
   DEPS cdas_windows)
-cdas_torch_pch(cdas_models WITHOUT models/spec.cpp)
+# clang refuses a precompiled header built without the -fopenmp-simd of the fused loops below (and
+# clang 14 crashes on it), so under clang those two sources parse <torch/torch.h> themselves.
+set(CDAS_SIMD_SOURCES "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(CDAS_SIMD_SOURCES models/gat.cpp models/layers.cpp)
+endif()
+cdas_torch_pch(cdas_models WITHOUT models/spec.cpp ${CDAS_SIMD_SOURCES})
 
 # trainers: one per model family, the training loop, checkpoint writing, data parallelism.
 cdas_layer(cdas_trainers FOLDERS trainers
