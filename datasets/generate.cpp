@@ -170,10 +170,9 @@ void simulate_episode(const DataLayerConfig& c, const PolicyRegistry& registry, 
   rec.resize(shape);
   const auto seed = static_cast<std::uint64_t>(c.seed);
   const auto ue = static_cast<std::uint64_t>(episode);
-  Rng scenario_rng(derive_seed(seed, {ue, static_cast<std::uint64_t>(Stream::kScenario)}));
-  const Scenario scenario = sample_scenario(actions.grid(), c.targets.k, c.team.agents, scenario_rng);
+  const Scenario scenario = indexed_scenario(actions.grid(), c.targets.k, c.team.agents, seed, ue);
   for (size_t j = 0; j < scenario.targets.size(); ++j) rec.targets[j] = scenario.targets[j];
-  const std::uint64_t episode_seed = derive_seed(seed, {ue});
+  const std::uint64_t episode_seed = indexed_episode_seed(seed, ue);
   int rollin = 0;
   if (!c.data.rollin_policy.empty()) {
     Rng rollin_rng(derive_seed(seed, {ue, kRollinStream}));

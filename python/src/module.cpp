@@ -78,6 +78,11 @@ struct Observation {
   Rng* call_rng = nullptr;       // evaluator observations: valid while *in_call
   std::shared_ptr<bool> in_call;
 
+  // The view's belief copied; `actions` is the view's table, owned.
+  Observation(const AgentView& v, std::shared_ptr<const ActionTable> table)
+      : belief(v.belief), actions(std::move(table)), cost(v.cost), agent(v.agent), team_size(v.team_size),
+        position(v.position), step(v.step), time_s(v.time_s) {}
+
   Rng& rng() const;
   AgentView view() const { return AgentView{*actions, belief, cost, agent, team_size, position, time_s, step}; }
 };
@@ -89,6 +94,15 @@ py::array_t<double> grid_array(const Eigen::ArrayXd& values, const Grid& grid, p
 }
 
 // ---- the steppable search -------------------------------------------------------------------
+
+// Trial `trial` of `seed` as `cdas evaluate` runs it.
+std::unique_ptr<TeamEpisode> start_trial(const ActionTable& actions, const TeamSettings& settings, const Config& config,
+                                         std::uint64_t seed, int trial) {
+  const auto ut = static_cast<std::uint64_t>(trial);
+  return std::make_unique<TeamEpisode>(actions, settings,
+                                       indexed_scenario(actions.grid(), config.targets.k, settings.agents, seed, ut),
+                                       config.eval.max_measurements, indexed_episode_seed(seed, ut));
+}
 
 struct EnvCore {
   std::shared_ptr<const Config> config;
@@ -125,15 +139,10 @@ class Env {
     if (trial < 0) throw std::invalid_argument("reset: trial must be >= 0, got " + std::to_string(trial));
     core_->seed = static_cast<std::uint64_t>(seed);
     core_->trial = trial;
-    const auto ut = static_cast<std::uint64_t>(trial);
-    Rng scenario_rng(derive_seed(core_->seed, {ut, static_cast<std::uint64_t>(Stream::kScenario)}));
-    const Scenario scenario =
-        sample_scenario(core_->actions->grid(), core_->config->targets.k, core_->settings.agents, scenario_rng);
     core_->episode.reset();
-    core_->episode = std::make_unique<TeamEpisode>(*core_->actions, core_->settings, scenario,
-                                                   core_->config->eval.max_measurements, derive_seed(core_->seed, {ut}));
+    core_->episode = start_trial(*core_->actions, core_->settings, *core_->config, core_->seed, trial);
     ++core_->episode_count;
-    py::dict info = info_dict(nullptr);
+    py::dict info = info_dict(false);
     return py::make_tuple(observations(), info);
   }
 
@@ -159,7 +168,7 @@ class Env {
     const bool truncated = !terminated && e.done();
     // Every step ends with one team measurement: -1 each, the search's cost in measurements.
     const double reward = -1.0;
-    py::dict info = info_dict(&e);
+    py::dict info = info_dict(true);
     if (J == 1) return py::make_tuple(observation(0), reward, terminated, truncated, info);
     py::dict rewards, terms, truncs, infos;
     for (int j = 0; j < J; ++j) {
@@ -210,16 +219,7 @@ class Env {
 
   Observation observation(int agent) const {
     const TeamEpisode& e = started();
-    Observation o;
-    const AgentView v = e.view(agent);
-    o.belief = v.belief;
-    o.actions = core_->actions;
-    o.cost = core_->settings.cost;
-    o.agent = agent;
-    o.team_size = core_->settings.agents;
-    o.position = v.position;
-    o.time_s = v.time_s;
-    o.step = v.step;
+    Observation o(e.view(agent), core_->actions);
     o.env = core_;
     o.episode = core_->episode_count;
     return o;
@@ -253,7 +253,7 @@ class Env {
     for (int j : acting_agents()) d[py::int_(j)] = observation(j);
     return d;
   }
-  py::dict info_dict(const TeamEpisode* stepped) const {
+  py::dict info_dict(bool stepped) const {
     const TeamEpisode& e = started();
     py::dict d;
     d["acting"] = acting_agents();
@@ -325,15 +325,7 @@ class PythonPolicy final : public Policy {
     py::gil_scoped_acquire gil;
     // The view is shared with Python for this call only.
     auto in_call = std::make_shared<bool>(true);
-    Observation obs;
-    obs.belief = view.belief;
-    obs.actions = actions_;
-    obs.cost = view.cost;
-    obs.agent = view.agent;
-    obs.team_size = view.team_size;
-    obs.position = view.position;
-    obs.time_s = view.time_s;
-    obs.step = view.step;
+    Observation obs(view, actions_);
     obs.call_rng = &rng;
     obs.in_call = in_call;
     long long action = -1;
@@ -514,13 +506,7 @@ double time_cpp_steps(const Config& config, std::int64_t seed, std::int64_t step
   int trial = 0;
   std::size_t next = 0;
   for (std::int64_t s = 0; s < steps; ++s) {
-    if (!e || e->done()) {
-      const auto ut = static_cast<std::uint64_t>(trial++);
-      Rng scenario_rng(derive_seed(static_cast<std::uint64_t>(seed), {ut, static_cast<std::uint64_t>(Stream::kScenario)}));
-      const Scenario scenario = sample_scenario(table.grid(), config.targets.k, settings.agents, scenario_rng);
-      e = std::make_unique<TeamEpisode>(table, settings, scenario, config.eval.max_measurements,
-                                        derive_seed(static_cast<std::uint64_t>(seed), {ut}));
-    }
+    if (!e || e->done()) e = start_trial(table, settings, config, static_cast<std::uint64_t>(seed), trial++);
     e->act(actions[next++ % actions.size()]);
   }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -536,9 +522,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const ConfigError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const InputError& e) {
+    } catch (const InputError& e) {  // ConfigError included
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });

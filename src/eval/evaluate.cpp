@@ -183,8 +183,7 @@ std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, cons
   auto run_job = [&](std::int64_t job) {
     const int p = static_cast<int>(job / N), trial = shard.first_trial + static_cast<int>(job % N);
     const auto ut = static_cast<std::uint64_t>(trial);
-    Rng scenario_rng(derive_seed(seed, {ut, static_cast<std::uint64_t>(Stream::kScenario)}));
-    const Scenario scenario = sample_scenario(grid, config.targets.k, settings.agents, scenario_rng);
+    const Scenario scenario = indexed_scenario(grid, config.targets.k, settings.agents, seed, ut);
     const PolicyContext ctx{config, actions, trial};
     std::vector<std::unique_ptr<Policy>> owned;
     std::vector<Policy*> team;
@@ -196,7 +195,7 @@ std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, cons
     if (!traces.empty())
       trace = std::make_unique<TraceObserver>(actions, trial,
                                               trace_header(config, config.eval.policies[static_cast<size_t>(p)], trial, scenario));
-    episodes[static_cast<size_t>(job)] = sim.run(scenario, team, M, derive_seed(seed, {ut}), trace.get());
+    episodes[static_cast<size_t>(job)] = sim.run(scenario, team, M, indexed_episode_seed(seed, ut), trace.get());
     if (trace) traces[static_cast<size_t>(job)] = std::move(trace->lines);
     if (options.progress) progress.advance();
     if (options.on_trial) {

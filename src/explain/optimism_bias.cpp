@@ -66,11 +66,10 @@ OptimismBiasSummary explain_optimism_bias(const Config& c, const OptimismBiasOpt
   // The trial's scenario and seed, as `cdas evaluate` draws them.
   const auto seed = static_cast<std::uint64_t>(c.seed);
   const auto ut = static_cast<std::uint64_t>(o.trial);
-  Rng scenario_rng(derive_seed(seed, {ut, static_cast<std::uint64_t>(Stream::kScenario)}));
-  const Scenario scenario = sample_scenario(grid, c.targets.k, 1, scenario_rng);
+  const Scenario scenario = indexed_scenario(grid, c.targets.k, 1, seed, ut);
   Recorder rec(policy);
   std::vector<Policy*> team{&policy};
-  const EpisodeResult result = sim.run(scenario, team, c.eval.max_measurements, derive_seed(seed, {ut}), &rec);
+  const EpisodeResult result = sim.run(scenario, team, c.eval.max_measurements, indexed_episode_seed(seed, ut), &rec);
 
   OptimismBiasSummary sum;
   nlohmann::ordered_json j;

@@ -25,6 +25,11 @@ Scenario sample_scenario(const Grid& grid, int k, int agents, Rng& rng) {
   return s;
 }
 
+Scenario indexed_scenario(const Grid& grid, int k, int agents, std::uint64_t seed, std::uint64_t index) {
+  Rng rng(derive_seed(seed, {index, static_cast<std::uint64_t>(Stream::kScenario)}));
+  return sample_scenario(grid, k, agents, rng);
+}
+
 TeamSettings TeamSettings::from_config(const SimLayerConfig& c) {
   TeamSettings s;
   s.sigma = c.sensing.sigma;

@@ -178,4 +178,10 @@ class TeamSimulator {
 // Seeded streams of an episode; also used by tools that replay parts of one.
 enum class Stream : std::uint64_t { kPolicy = 1, kObservation = 2, kComms = 3, kScenario = 4 };
 
+// Trial (or episode) `index` of `seed`: its scenario, and the seed of its streams for
+// TeamSimulator::run or TeamEpisode. Every program that runs the trials of `cdas evaluate` or the
+// episodes of `cdas generate` draws them here, so that trial i is the same everywhere.
+Scenario indexed_scenario(const Grid& grid, int k, int agents, std::uint64_t seed, std::uint64_t index);
+inline std::uint64_t indexed_episode_seed(std::uint64_t seed, std::uint64_t index) { return derive_seed(seed, {index}); }
+
 }  // namespace cdas
