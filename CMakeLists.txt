@@ -160,15 +160,32 @@ cdas_torch_pch(cdas_windows)
 cdas_layer(cdas_models FOLDERS models
   SOURCES models/layers.cpp models/unet.cpp models/gat.cpp models/iql.cpp models/schedule.cpp models/spec.cpp
           models/factory.cpp models/compute.cpp models/flops.cpp models/safetensors.cpp models/bundle.cpp
-          models/checkpoint.cpp models/joint_frames.cpp
+          models/checkpoint.cpp models/joint_frames.cpp models/cpu_isa.cpp
   DEPS cdas_windows)
+# The fused CPU loops are built once per instruction set up to CDAS_KERNEL_ISA and the best the CPU
+# has is picked at load time; x86-64-v3 builds the code an AVX2-only host runs, on any host.
+set(CDAS_KERNEL_ISA "x86-64-v4" CACHE STRING
+    "Highest instruction set of the clones of cdas's fused CPU loops: x86-64-v4 (AVX-512), x86-64-v3 (AVX2) or x86-64")
+set_property(CACHE CDAS_KERNEL_ISA PROPERTY STRINGS x86-64-v4 x86-64-v3 x86-64)
+if(CDAS_KERNEL_ISA STREQUAL "x86-64-v4")
+  set(CDAS_KERNEL_ISA_LEVEL 4)
+elseif(CDAS_KERNEL_ISA STREQUAL "x86-64-v3")
+  set(CDAS_KERNEL_ISA_LEVEL 3)
+elseif(CDAS_KERNEL_ISA STREQUAL "x86-64")
+  set(CDAS_KERNEL_ISA_LEVEL 1)
+else()
+  message(FATAL_ERROR "CDAS_KERNEL_ISA: expected x86-64-v4, x86-64-v3 or x86-64, got '${CDAS_KERNEL_ISA}'")
+endif()
+configure_file(${CMAKE_SOURCE_DIR}/models/kernel_isa.h.in ${CDAS_BUILD_INFO_DIR}/kernel_isa.h @ONLY)
+target_include_directories(cdas_models PRIVATE ${CDAS_BUILD_INFO_DIR})
+target_link_libraries(cdas_models PRIVATE ${CMAKE_DL_LIBS})
 # clang refuses a precompiled header built without the -fopenmp-simd of the fused loops below (and
 # clang 14 crashes on it), so under clang those two sources parse <torch/torch.h> themselves.
 set(CDAS_SIMD_SOURCES "")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(CDAS_SIMD_SOURCES models/gat.cpp models/layers.cpp)
 endif()
-cdas_torch_pch(cdas_models WITHOUT models/spec.cpp ${CDAS_SIMD_SOURCES})
+cdas_torch_pch(cdas_models WITHOUT models/spec.cpp models/cpu_isa.cpp ${CDAS_SIMD_SOURCES})
 
 # trainers: one per model family, the training loop, checkpoint writing, data parallelism.
 cdas_layer(cdas_trainers FOLDERS trainers
@@ -218,13 +235,15 @@ cdas_layer(cdas_explain FOLDERS src/explain
   DEPS cdas_config cdas_trainers cdas_planner)
 cdas_torch_pch(cdas_explain WITHOUT src/explain/coverage_bound.cpp)
 cdas_layer(cdas_bench FOLDERS src/bench
-  SOURCES src/bench/report.cpp src/bench/decision_bench.cpp
-  DEPS cdas_config cdas_planner)
+  SOURCES src/bench/report.cpp src/bench/decision_bench.cpp src/bench/op_profile.cpp
+  DEPS cdas_config cdas_planner cdas_trainers)
 cdas_torch_pch(cdas_bench WITHOUT src/bench/report.cpp)
 
 # The fused CPU loops (graph attention, group norm + Mish; models/vectorize.h) carry "omp simd"
-# reductions, vectorised without -ffast-math.
-set_source_files_properties(models/gat.cpp models/layers.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-Wno-psabi")
+# reductions, vectorised without -ffast-math. -fno-trapping-math lets GCC turn their clamps into
+# selects without AVX-512's masks: with trapping maths the AVX2 clone of group norm + Mish stayed
+# scalar, 4x slower than the AVX-512 one (the values are the same; nothing here reads FP exceptions).
+set_source_files_properties(models/gat.cpp models/layers.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-trapping-math;-Wno-psabi")
 
 if(CDAS_BUILD_APPS)
   find_package(CLI11 REQUIRED)

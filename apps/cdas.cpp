@@ -271,8 +271,9 @@ struct BenchArgs {
   std::string tests = "gemm,decision", policies, grids, samples, steps, rollouts, threads, format = "md",
               out, checkpoints = "checkpoints";
   int reps = 5;
-  int gat_radius = -1;
-  bool no_warmup = false, from_config = false;
+  int gat_radius = -1, train_batch = 128;
+  double profile_min_share = 0.5;
+  bool no_warmup = false, from_config = false, profile = false;
 };
 
 #ifdef CDAS_WITH_TORCH
@@ -327,6 +328,9 @@ int run_bench(const BenchArgs& a) {
   o.warmup = a.no_warmup ? 0 : 1;
   o.checkpoints = a.checkpoints;
   o.gat_radius = a.gat_radius;
+  o.profile = a.profile;
+  o.train_batch = a.train_batch;
+  o.profile_min_share = a.profile_min_share / 100.0;
   const auto registry = make_registry();
   cdas::BenchReport report;
   try {
@@ -524,7 +528,7 @@ Command add_bench(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "bench", "per-decision time of the policies, the sampler's GFLOP/s and a GEMM peak (llama-bench style)");
   add_common(cmd, a->common);
-  cmd->add_option("--tests", a->tests, "comma-separated: gemm, decision")->capture_default_str();
+  cmd->add_option("--tests", a->tests, "comma-separated: gemm, decision, train")->capture_default_str();
   cmd->add_option("-p,--policies", a->policies, "comma-separated policies (default: all registered)");
   cmd->add_option("-g,--grid", a->grids,
                   "comma-separated grids, e.g. 1x16,8x8,16x16,32x32 (default: 1x16,8x8; with --from-config the config's)");
@@ -539,6 +543,15 @@ Command add_bench(CLI::App& app) {
   cmd->add_flag("--from-config", a->from_config,
                 "time the -c config's planner and baseline models, N, steps and CAST rollouts (not --checkpoints')");
   cmd->add_option("--checkpoints", a->checkpoints, "folder of <grid>_sigma<sigma>_<family> checkpoints")->capture_default_str();
+  cmd->add_flag("--profile", a->profile,
+                "also split each timed decision by operator (self CPU time per phase and operator, convolutions by shape)");
+  cmd->add_option("--train-batch", a->train_batch, "batch of the train test's optimiser step")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 65536));
+  cmd->add_option("--profile-min-share", a->profile_min_share,
+                  "with --profile, operators under this percentage of the operator time are summed into one row")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--gat-radius", a->gat_radius,
                   "attention radius of the untrained return/distance models of grids without checkpoints (-1: dense)")
       ->capture_default_str()

@@ -1,6 +1,7 @@
 #include "models/gat.h"
 
 #include <ATen/Parallel.h>
+#include <ATen/record_function.h>
 
 #include <algorithm>
 #include <cmath>
@@ -357,6 +358,7 @@ class LocalAttentionFunction : public torch::autograd::Function<LocalAttentionFu
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& proj_in,
                                const torch::Tensor& bias_in, const torch::Tensor& neighbors,
                                const torch::Tensor& count, int64_t heads, double slope) {
+    RECORD_FUNCTION("cdas::local_attention", c10::ArrayRef<const c10::IValue>{});
     const auto proj = proj_in.contiguous();
     const auto bias = bias_in.contiguous();
     const int64_t B = proj.size(0), n = proj.size(1), C = proj.size(2), d = (C - 2 * heads) / heads;
@@ -416,6 +418,7 @@ class GraphAttentionFunction : public torch::autograd::Function<GraphAttentionFu
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& proj_in,
                                const torch::Tensor& bias_in, int64_t heads, double slope) {
+    RECORD_FUNCTION("cdas::graph_attention", c10::ArrayRef<const c10::IValue>{});
     const auto proj = proj_in.contiguous();
     const auto bias = bias_in.contiguous();
     const int64_t B = proj.size(0), n = proj.size(1), C = proj.size(2), d = (C - 2 * heads) / heads;

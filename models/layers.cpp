@@ -1,5 +1,7 @@
 #include "models/layers.h"
 
+#include <ATen/record_function.h>
+
 #include <ATen/Parallel.h>
 
 #include <algorithm>
@@ -50,6 +52,7 @@ class MishFunction : public torch::autograd::Function<MishFunction> {
 
 torch::Tensor mish(const torch::Tensor& x) {
   if (!x.device().is_cpu()) return torch::mish(x);
+  RECORD_FUNCTION("cdas::mish", c10::ArrayRef<const c10::IValue>{});
   if (torch::GradMode::is_enabled() && x.requires_grad()) return MishFunction::apply(x);
   return mish_values(x);
 }
@@ -179,6 +182,7 @@ torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNorm
     if (scale.defined()) h = h * scale.unsqueeze(2).unsqueeze(3) + shift.unsqueeze(2).unsqueeze(3);
     return residual.defined() ? h + residual : h;
   }
+  RECORD_FUNCTION("cdas::group_norm_mish", c10::ArrayRef<const c10::IValue>{});
   const auto xc = x.contiguous();
   const int64_t B = xc.size(0), C = xc.size(1), S = xc.numel() / std::max<int64_t>(1, B * C);
   const int64_t G = norm.options.num_groups();
@@ -218,6 +222,7 @@ torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tenso
                         o.output_padding()->at(0) == 0 && o.output_padding()->at(1) == 0;
   if (!expected) throw std::invalid_argument("upsample_2x: expected a ConvTranspose2d with kernel 4, stride 2, padding 1");
   if (torch::GradMode::is_enabled() || !x.device().is_cpu() || x.scalar_type() != torch::kFloat32) return up.forward(x);
+  RECORD_FUNCTION("cdas::upsample_2x", c10::ArrayRef<const c10::IValue>{});
   // Output 2m takes input m with kernel tap 1 and input m - 1 with tap 3; output 2m + 1 takes m + 1
   // with tap 0 and m with tap 2. As a 3-tap convolution centred on m (offsets -1, 0, +1):
   static constexpr int kTap[2][3] = {{3, 1, -1}, {-1, 2, 0}};

@@ -25,7 +25,12 @@
 #include "sim/policy.h"
 #include "models/checkpoint.h"
 #include "models/compute.h"
+#include "models/cpu_isa.h"
+#include "bench/op_profile.h"
+#include <ATen/Version.h>
 #include "models/flops.h"
+#include "models/factory.h"
+#include "trainers/family.h"
 
 namespace cdas {
 
@@ -221,11 +226,28 @@ std::vector<BenchInstance> expand_instances(const Config& config, const BenchOpt
   return out;
 }
 
+// ATen's "CPU capability usage" line of its build summary (what its vectorised kernels run).
+std::string aten_capability() {
+  const std::string config = at::show_config(), key = "CPU capability usage: ";
+  const auto at = config.find(key);
+  if (at == std::string::npos) return "unknown";
+  const auto end = config.find('\n', at);
+  return config.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+}
+
 nlohmann::ordered_json describe_machine() {
   nlohmann::ordered_json m = describe_cpu();
   m["libtorch"] = TORCH_VERSION;
   m["blas"] = blas_name();
   m["mkldnn"] = at::hasMKLDNN() ? "yes" : "no";
+  // The instruction sets of the code that is timed (what caps each: the build's CDAS_KERNEL_ISA,
+  // ONEDNN_MAX_CPU_ISA, ATEN_CPU_CAPABILITY, OPENBLAS_CORETYPE).
+  m["cpu isa"] = cpu_vector_isa();
+  m["cdas kernels"] = kernel_isa();
+  const char* onednn_cap = std::getenv("ONEDNN_MAX_CPU_ISA");
+  m["oneDNN isa"] = onednn_isa() + (onednn_cap ? std::string(" (ONEDNN_MAX_CPU_ISA=") + onednn_cap + ")" : "");
+  m["ATen isa"] = aten_capability();
+  m["OpenBLAS core"] = openblas_core();
   const BuildInfo& b = build_info();
   m["build"] = b.build_type;
   m["compiler"] = b.compiler;
@@ -373,9 +395,55 @@ std::vector<nlohmann::ordered_json> planner_split(const DiffusionPlannerPolicy& 
   return parts;
 }
 
+// The operator split of `calls` more calls of fn: a row per (phase, operator) with its calls and
+// self time per call, summed over threads; operators under `min_share` of the operator time as
+// one row; then the operator total and the wall time per call.
+std::vector<nlohmann::ordered_json> profile_calls(const std::function<void()>& fn, int calls,
+                                                  const nlohmann::ordered_json& head, double min_share) {
+  OpProfiler profiler;
+  double wall_s = 0;
+  for (int i = 0; i < calls; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fn();
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const auto ops = profiler.results();
+  double total_s = 0;
+  for (const auto& op : ops) total_s += op.self_s;
+  const double n = std::max(1, calls);
+  std::vector<nlohmann::ordered_json> rows;
+  auto row = [&](const std::string& phase, const std::string& op, const nlohmann::ordered_json& calls_per, double secs,
+                 bool share) {
+    auto r = head;
+    r["phase"] = phase;
+    r["operator"] = op;
+    r["calls"] = calls_per;
+    r["ms"] = secs / n * 1e3;
+    r["% of operators"] = share && total_s > 0 ? nlohmann::ordered_json(100.0 * secs / total_s) : nlohmann::ordered_json();
+    rows.push_back(r);
+  };
+  int64_t rest_calls = 0, rest_ops = 0;
+  double rest_s = 0;
+  for (const auto& op : ops) {
+    if (total_s > 0 && op.self_s / total_s < min_share) {
+      rest_calls += op.calls, rest_s += op.self_s, ++rest_ops;
+      continue;
+    }
+    row(op.phase, op.op, static_cast<double>(op.calls) / n, op.self_s, true);
+  }
+  if (rest_ops > 0) row("", fmt::format("{} other operators", rest_ops), static_cast<double>(rest_calls) / n, rest_s, true);
+  std::map<std::string, double> phase_s;
+  for (const auto& op : ops) phase_s[op.phase] += op.self_s;
+  for (const auto& [phase, secs] : phase_s) row(phase, "all operators of the phase", nlohmann::ordered_json(), secs, true);
+  row("", "all operators (CPU time, summed over threads)", nlohmann::ordered_json(), total_s, true);
+  row("", "the call (wall time)", 1.0, wall_s, false);
+  return rows;
+}
+
 // Times one instance: its row, then (for the planner) the rows of its parts.
 std::vector<nlohmann::ordered_json> time_instance(const BenchInstance& in, BenchWorld& world, const PolicyRegistry& registry,
-                                                  const BenchOptions& o, const std::string& scratch, double peak) {
+                                                  const BenchOptions& o, const std::string& scratch, double peak,
+                                                  std::vector<nlohmann::ordered_json>& profile) {
   reset_peak_memory();  // the row's peak covers its policy's set-up (models loaded) and its decisions
   InstanceSetup u = configure(in, world, o, scratch);
   auto policy = registry.create(in.policy, PolicyContext{u.config, world.actions});  // the planner's sets one LibTorch thread
@@ -419,14 +487,80 @@ std::vector<nlohmann::ordered_json> time_instance(const BenchInstance& in, Bench
   }
   spdlog::info("bench: {} on {}: {:.3f} ms +- {:.3f}", in.policy, in.grid, st.mean * 1e3, st.stddev * 1e3);
   parts.insert(parts.begin(), row);
+  if (o.profile) {
+    auto head = make_row("profile", in.policy, in.grid, u.setting, in.threads);
+    for (const char* unused : {"device", "weights", "reps", "ms_mean", "ms_std", "GFLOP/s", "% GEMM peak", "peak MB",
+                               "paper (s)", "speed-up"})
+      head.erase(unused);
+    head["decisions"] = o.reps;
+    for (auto& r : profile_calls([&] { policy->decide(view, rng); }, o.reps, head, o.profile_min_share))
+      profile.push_back(std::move(r));
+  }
   return parts;
+}
+
+// One training step of the grid's trajectory U-Net, as `cdas train` runs it for the trajectory family
+// (zero_grad, noised loss, backward, gradient clip, AdamW; no EMA): the model of the grid's
+// checkpoint spec with fresh weights, on a fixed batch of synthetic windows.
+std::vector<nlohmann::ordered_json> time_training(const Config& base, const std::string& grid, int rows, int cols,
+                                                  int threads, const BenchOptions& o, const std::string& scratch,
+                                                  std::vector<nlohmann::ordered_json>& profile) {
+  bool trained = true;
+  const std::string path = o.from_config ? base.planner.trajectory
+                                         : bench_model(o.checkpoints, rows, cols, base.sensing.sigma, "trajectory", scratch, trained);
+  const ModelSpec spec = load_model(path, "trajectory").spec;
+  set_compute_threads(threads);
+  torch::manual_seed(static_cast<std::uint64_t>(base.seed));
+  PlanModel model = make_model(spec);
+  model.module->train();
+  TrainLayerConfig c = base;
+  c.train.model = "trajectory";
+  c.diffusion.steps = spec.diffusion_steps;
+  c.diffusion.schedule = spec.schedule;
+  c.diffusion.prediction = spec.prediction;
+  const auto family = make_family(c);
+  torch::optim::AdamW optimizer(family->param_groups(model), torch::optim::AdamWOptions(c.train.lr)
+                                                                 .weight_decay(c.train.weight_decay)
+                                                                 .betas({c.train.beta1, c.train.beta2}));
+  const int64_t B = o.train_batch;
+  at::Generator gen = at::detail::createCPUGenerator(static_cast<std::uint64_t>(base.seed));
+  PlanWindow batch;
+  const double var = spec.sigma * spec.sigma;
+  batch.state = torch::stack({torch::rand({B, rows, cols}, gen), torch::rand({B, rows, cols}, gen) * var + 1e-3 * var}, 1);
+  batch.plan = torch::randint(0, 2, {B, spec.horizon * spec.frame_channels, rows, cols}, gen).mul_(2).sub_(1).to(torch::kFloat32);
+  batch.position = torch::randint(0, rows * cols, {B}, gen);
+  const auto step = [&] { family->train_step(model, batch, gen, optimizer, c.train.grad_clip); };
+  const auto samples = time_calls(step, o.warmup, o.reps, 0.0);
+  const auto st = summarize(samples);
+  int64_t params = 0;
+  for (const auto& w : model.module->parameters()) params += w.numel();
+  const std::string setting = fmt::format("trajectory unet batch={} params={}", B, params);
+  auto row = make_row("train", "", grid, setting, threads);
+  row["weights"] = trained ? "shipped spec, fresh weights" : "untrained spec";
+  row["reps"] = st.count;
+  row["ms_mean"] = st.mean * 1e3;
+  row["ms_std"] = st.stddev * 1e3;
+  row["samples/s"] = static_cast<double>(B) / st.mean;
+  spdlog::info("bench: train on {}: {:.1f} ms per step, {:.0f} samples/s", grid, st.mean * 1e3, B / st.mean);
+  if (o.profile) {
+    auto head = nlohmann::ordered_json();
+    head["test"] = "profile";
+    head["policy"] = "train";
+    head["grid"] = grid;
+    head["setting"] = setting;
+    head["threads"] = threads;
+    head["decisions"] = o.reps;
+    for (auto& r : profile_calls(step, o.reps, head, o.profile_min_share)) profile.push_back(std::move(r));
+  }
+  return {row};
 }
 
 }  // namespace
 
 BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const BenchOptions& o) {
   for (const auto& t : o.tests)
-    if (t != "gemm" && t != "decision") throw std::invalid_argument("--tests: expected gemm or decision, got '" + t + "'");
+    if (t != "gemm" && t != "decision" && t != "train")
+      throw std::invalid_argument("--tests: expected gemm, decision or train, got '" + t + "'");
   const auto has_test = [&](const std::string& t) { return std::find(o.tests.begin(), o.tests.end(), t) != o.tests.end(); };
   const std::vector<std::string> policies = o.policies.empty() ? registry.names() : o.policies;
   for (const auto& p : policies)
@@ -449,7 +583,7 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
   std::map<int, double> peak;
   if (has_test("gemm") || (has_test("decision") && planners))
     peak = gemm_peaks(threads, o.reps, has_test("gemm") ? &report.rows : nullptr);
-  if (!has_test("decision")) return report;
+  if (!has_test("decision") && !has_test("train")) return report;
 
   remove_stale_scratch(fs::temp_directory_path().string(), "cdas_bench_");  // left by killed runs
   const std::string scratch = (fs::temp_directory_path() / ("cdas_bench_" + std::to_string(::getpid()))).string();
@@ -461,13 +595,22 @@ BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const 
     }
   } cleanup{scratch};
 
+  if (has_test("train"))
+    for (const auto& g : o.grids) {
+      int rows = 0, cols = 0;
+      parse_grid(g, rows, cols);
+      for (int t : threads)
+        for (auto& row : time_training(base, g, rows, cols, t, o, scratch, report.profile)) report.rows.push_back(row);
+    }
+  if (!has_test("decision")) return report;
   std::map<std::string, std::unique_ptr<BenchWorld>> worlds;  // by grid
   for (const auto& in : instances) {
     auto& world = worlds[in.grid];
     if (!world) world = std::make_unique<BenchWorld>(base, in.rows, in.cols);
     const auto gemm = peak.find(in.threads);  // the planner's thread counts; the others run on one core, unrated
     const double gemm_peak = gemm == peak.end() ? 0.0 : gemm->second;
-    for (auto& row : time_instance(in, *world, registry, o, scratch, gemm_peak)) report.rows.push_back(row);
+    for (auto& row : time_instance(in, *world, registry, o, scratch, gemm_peak, report.profile))
+      report.rows.push_back(row);
   }
   return report;
 }

@@ -14,7 +14,7 @@ struct Config;
 class PolicyRegistry;
 
 struct BenchOptions {
-  std::vector<std::string> tests{"gemm", "decision"};  // gemm | decision
+  std::vector<std::string> tests{"gemm", "decision"};  // gemm | decision | train
   std::vector<std::string> policies;                   // empty: every registered policy
   std::vector<std::string> grids{"1x16", "8x8"};       // "RxC"
   // Empty: the paper's setting of each grid (1x16: N 10000, CAST 5000 rollouts; 8x8: N 100,
@@ -34,6 +34,14 @@ struct BenchOptions {
   // config's keys (planner.trajectory, planner.return, ...), and N, steps and CAST's rollouts
   // default to the config's; every grid must be the config's.
   bool from_config = false;
+  // Also split each timed decision (and training step) by operator, over `reps` more calls, into
+  // BenchReport::profile.
+  bool profile = false;
+  // The train test: one optimiser step of the grid's trajectory U-Net (the same spec, fresh weights)
+  // on a batch of this many synthetic windows.
+  int train_batch = 128;
+  // Operators below this share of a profiled call's operator time are summed into one row.
+  double profile_min_share = 0.005;
 };
 
 BenchReport run_bench(const Config& base, const PolicyRegistry& registry, const BenchOptions& options);

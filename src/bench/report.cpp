@@ -68,9 +68,9 @@ std::string cell(const nlohmann::ordered_json& v) {
   return v.dump();
 }
 
-std::vector<std::string> columns(const BenchReport& r) {
+std::vector<std::string> columns(const std::vector<nlohmann::ordered_json>& rows) {
   std::vector<std::string> cols;
-  for (const auto& row : r.rows)
+  for (const auto& row : rows)
     for (auto it = row.begin(); it != row.end(); ++it)
       if (std::find(cols.begin(), cols.end(), it.key()) == cols.end()) cols.push_back(it.key());
   return cols;
@@ -83,58 +83,78 @@ std::string csv_escape(const std::string& s) {
   return out + "\"";
 }
 
+std::string value(const nlohmann::ordered_json& row, const std::string& c) {
+  return row.contains(c) ? cell(row.at(c)) : std::string();
+}
+
+void csv_table(std::ostringstream& o, const std::vector<nlohmann::ordered_json>& rows) {
+  const auto cols = columns(rows);
+  for (size_t i = 0; i < cols.size(); ++i) o << (i ? "," : "") << csv_escape(cols[i]);
+  o << "\n";
+  for (const auto& row : rows) {
+    for (size_t i = 0; i < cols.size(); ++i) o << (i ? "," : "") << csv_escape(value(row, cols[i]));
+    o << "\n";
+  }
+}
+
+// X_mean and X_std become one column "X" showing "mean ± std".
+void md_table(std::ostringstream& o, const std::vector<nlohmann::ordered_json>& rows) {
+  const auto cols = columns(rows);
+  auto ends = [](const std::string& s, const std::string& suffix) {
+    return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  std::vector<std::string> shown;
+  for (const auto& c : cols) {
+    if (ends(c, "_std") && std::find(cols.begin(), cols.end(), c.substr(0, c.size() - 4) + "_mean") != cols.end()) continue;
+    shown.push_back(c);
+  }
+  o << "|";
+  for (const auto& c : shown) o << " " << (ends(c, "_mean") ? c.substr(0, c.size() - 5) : c) << " |";
+  o << "\n|";
+  for (size_t i = 0; i < shown.size(); ++i) o << "---|";
+  o << "\n";
+  for (const auto& row : rows) {
+    o << "|";
+    for (const auto& c : shown) {
+      std::string v = value(row, c);
+      if (ends(c, "_mean") && !v.empty()) {
+        const std::string sd = value(row, c.substr(0, c.size() - 5) + "_std");
+        if (!sd.empty()) v += " ± " + sd;
+      }
+      o << " " << v << " |";
+    }
+    o << "\n";
+  }
+}
+
 }  // namespace
 
 std::string render_report(const BenchReport& r, const std::string& format) {
   std::ostringstream o;
-  const auto cols = columns(r);
-  auto value = [](const nlohmann::ordered_json& row, const std::string& c) {
-    return row.contains(c) ? cell(row.at(c)) : std::string();
-  };
   if (format == "json") {
     nlohmann::ordered_json j;
     j["machine"] = r.machine;
     if (!r.config.is_null()) j["config"] = r.config;
     j["rows"] = r.rows;
+    if (!r.profile.empty()) j["profile"] = r.profile;
     return j.dump(2) + "\n";
   }
   if (format == "csv") {
     for (auto it = r.machine.begin(); it != r.machine.end(); ++it) o << "# " << it.key() << ": " << cell(it.value()) << "\n";
-    for (size_t i = 0; i < cols.size(); ++i) o << (i ? "," : "") << csv_escape(cols[i]);
-    o << "\n";
-    for (const auto& row : r.rows) {
-      for (size_t i = 0; i < cols.size(); ++i) o << (i ? "," : "") << csv_escape(value(row, cols[i]));
+    csv_table(o, r.rows);
+    if (!r.profile.empty()) {
       o << "\n";
+      csv_table(o, r.profile);
     }
     return o.str();
   }
   if (format == "md") {
-    // X_mean and X_std become one column "X" showing "mean ± std".
-    auto ends = [](const std::string& s, const std::string& suffix) {
-      return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-    };
-    std::vector<std::string> shown;
-    for (const auto& c : cols) {
-      if (ends(c, "_std") && std::find(cols.begin(), cols.end(), c.substr(0, c.size() - 4) + "_mean") != cols.end()) continue;
-      shown.push_back(c);
-    }
     for (auto it = r.machine.begin(); it != r.machine.end(); ++it) o << "- " << it.key() << ": " << cell(it.value()) << "\n";
-    o << "\n|";
-    for (const auto& c : shown) o << " " << (ends(c, "_mean") ? c.substr(0, c.size() - 5) : c) << " |";
-    o << "\n|";
-    for (size_t i = 0; i < shown.size(); ++i) o << "---|";
     o << "\n";
-    for (const auto& row : r.rows) {
-      o << "|";
-      for (const auto& c : shown) {
-        std::string v = value(row, c);
-        if (ends(c, "_mean") && !v.empty()) {
-          const std::string sd = value(row, c.substr(0, c.size() - 5) + "_std");
-          if (!sd.empty()) v += " ± " + sd;
-        }
-        o << " " << v << " |";
-      }
+    md_table(o, r.rows);
+    if (!r.profile.empty()) {
       o << "\n";
+      md_table(o, r.profile);
     }
     return o.str();
   }

@@ -21,6 +21,7 @@ std::vector<double> time_calls(const std::function<void()>& fn, int warmup, int 
 struct BenchReport {
   nlohmann::ordered_json machine;            // cpu, cores, libtorch, blas, build, ...
   std::vector<nlohmann::ordered_json> rows;  // one object per measured setting
+  std::vector<nlohmann::ordered_json> profile;  // per-operator rows (cdas bench --profile), a table of their own
   nlohmann::ordered_json config;             // the resolved config of the run (JSON output only)
 };
 
@@ -28,7 +29,8 @@ struct BenchReport {
 nlohmann::ordered_json describe_cpu();
 
 // "md" (a markdown table with the machine above it), "csv" (the machine as '#' comments) or
-// "json" ({machine, rows}). Throws std::invalid_argument for another format.
+// "json" ({machine, rows}); the profile rows, when there are any, follow as a second table (md, csv:
+// after an empty line) or as "profile" (json). Throws std::invalid_argument for another format.
 std::string render_report(const BenchReport& report, const std::string& format);
 
 }  // namespace cdas

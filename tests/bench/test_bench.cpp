@@ -48,6 +48,29 @@ TEST(BenchReport, RendersMarkdownCsvAndJson) {
   EXPECT_THROW(render_report(r, "xml"), std::invalid_argument);
 }
 
+TEST(BenchReport, ProfileRowsAreATableOfTheirOwn) {
+  BenchReport r;
+  nlohmann::ordered_json row, op;
+  row["test"] = "decision";
+  row["ms_mean"] = 2.0;
+  r.rows.push_back(row);
+  op["test"] = "profile";
+  op["operator"] = "aten::mm";
+  op["ms"] = 1.5;
+  r.profile.push_back(op);
+  const std::string md = render_report(r, "md");
+  EXPECT_NE(md.find("| test | ms |\n|---|---|\n| decision | 2.00 |\n\n| test | operator | ms |\n|---|---|---|\n"
+                    "| profile | aten::mm | 1.50 |\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(render_report(r, "csv").find("test,ms_mean\ndecision,2.00\n\ntest,operator,ms\nprofile,aten::mm,1.50\n"),
+            std::string::npos);
+  const auto j = nlohmann::json::parse(render_report(r, "json"));
+  EXPECT_EQ(j.at("profile").at(0).at("operator"), "aten::mm");
+  r.profile.clear();
+  EXPECT_FALSE(nlohmann::json::parse(render_report(r, "json")).contains("profile"));
+}
+
 #ifdef CDAS_BIN
 namespace {
 int run_bench(const std::string& args, const fs::path& out) { return test_util::run_cli("bench " + args, out); }
@@ -94,6 +117,49 @@ TEST(BenchCli, FromConfigTimesTheConfigsModelsAndSettingOnItsGrid) {
   EXPECT_NE(read_file(out.string()).find("--from-config: the config is for a 8x8 grid, --grid names '1x16'"),
             std::string::npos)
       << read_file(out.string());
+  fs::remove(out);
+}
+
+// --profile splits a planner decision and a training step by operator: convolutions by shape, cdas's
+// fused kernels by name, the guidance and training backward as their own phase; the rows add up to
+// the operator total. The header names the instruction sets, and ONEDNN_MAX_CPU_ISA caps oneDNN's.
+TEST(BenchCli, ProfileSplitsADecisionAndATrainingStepByOperator) {
+  const fs::path out = fs::temp_directory_path() / ("cdas_bench_profile_" + std::to_string(::getpid()) + ".json");
+  ::setenv("ONEDNN_MAX_CPU_ISA", "AVX2", 1);
+  const int rc = test_util::run_cli("bench -q --tests decision,train --policies das --grid 8x8 --samples 4 --steps 2 "
+                                    "--threads 1 --reps 1 --no-warmup --train-batch 8 --profile --profile-min-share 0 -o json",
+                                    out, CDAS_SOURCE_DIR);  // the shipped 8x8 models
+  ::unsetenv("ONEDNN_MAX_CPU_ISA");
+  ASSERT_EQ(rc, 0) << read_file(out.string());
+  const auto j = nlohmann::json::parse(read_file(out.string()));
+  const auto& m = j.at("machine");
+  for (const char* k : {"cpu isa", "cdas kernels", "oneDNN isa", "ATen isa", "OpenBLAS core"}) EXPECT_TRUE(m.contains(k)) << k;
+  EXPECT_EQ(m.at("cdas kernels").get<std::string>().rfind("x86-64", 0), 0u) << m.at("cdas kernels");
+  const std::string onednn = m.at("oneDNN isa");
+  if (onednn != "unknown" && m.at("cpu isa").get<std::string>().find("AVX") != std::string::npos)
+    EXPECT_EQ(onednn, "avx2 (ONEDNN_MAX_CPU_ISA=AVX2)");
+  const auto& rows = j.at("rows");
+  ASSERT_EQ(rows.size(), 1u + 1u + 3u);  // the train step; the decision and its three parts
+  EXPECT_EQ(rows.at(0).at("test"), "train");
+  EXPECT_NEAR(rows.at(0).at("samples/s").get<double>(), 8.0 / (rows.at(0).at("ms_mean").get<double>() / 1e3), 1e-6);
+  for (const std::string policy : {"train", "das"}) {
+    double sum = 0, total = -1;
+    bool conv = false, backward = false, fused = false;
+    for (const auto& r : j.at("profile")) {
+      if (r.at("policy") != policy) continue;
+      const std::string op = r.at("operator");
+      if (op == "all operators (CPU time, summed over threads)") total = r.at("ms");
+      if (r.at("calls").is_null() || op == "the call (wall time)") continue;
+      sum += r.at("ms").get<double>();
+      conv |= op.rfind("aten::convolution [", 0) == 0;
+      backward |= r.at("phase") == "backward";
+      fused |= op == "cdas::group_norm_mish" && r.at("phase") == "forward (inference)";
+    }
+    EXPECT_NEAR(sum, total, 1e-6 * std::max(1.0, total)) << policy;
+    EXPECT_TRUE(conv) << policy;
+    EXPECT_TRUE(backward) << policy;        // the training step's backward, the guidance gradient's
+    EXPECT_EQ(fused, policy == "das") << policy;  // the fused kernel runs in inference only
+  }
   fs::remove(out);
 }
 
