@@ -31,11 +31,15 @@ struct EigConfig {
 };
 
 struct TsConfig {
-  std::string sampler = "bernoulli";  // bernoulli: per-cell Bernoulli(p_i); gaussian: posterior draw > 1/2
+  std::string cut = "relative";       // relative: the NATS authors' cut at half the draw's maximum; absolute: at 1/2
+  std::string sampler = "bernoulli";  // with cut absolute: bernoulli, per-cell Bernoulli(p_i); gaussian, posterior draw > 1/2
   template <class V>
   void visit(V& v) {
+    v.field("cut", cut, one_of({"relative", "absolute"}),
+            "where the Thompson draw is cut: relative (Gaussian posterior draw clipped at 0, cells above half its "
+            "maximum: the NATS authors' rule) or absolute (at 1/2, by ts.sampler)");
     v.field("sampler", sampler, one_of({"bernoulli", "gaussian"}),
-            "Thompson draw: bernoulli (per-cell p_i) or gaussian (posterior draw binarised)");
+            "with ts.cut absolute, the Thompson draw: bernoulli (per-cell p_i) or gaussian (posterior draw binarised at 1/2)");
   }
 };
 

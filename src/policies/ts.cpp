@@ -36,9 +36,10 @@ int TsPolicy::decide(const AgentView& view, Rng& rng) {
 }
 
 void register_ts_policy(PolicyRegistry& registry) {
-  registry.add("ts", "Thompson sampling with the closed-form expected squared error (ts.sampler)",
+  registry.add("ts", "Thompson sampling with the closed-form expected squared error (ts.cut, ts.sampler)",
                [](const PolicyContext& ctx) {
-                 return std::make_unique<TsPolicy>(parse_ts_sampler(ctx.config_as<PolicyLayerConfig>().ts.sampler));
+                 const TsConfig& c = ctx.config_as<PolicyLayerConfig>().ts;
+                 return std::make_unique<TsPolicy>(parse_ts_sampler(c.sampler), parse_ts_cut(c.cut));
                });
 }
 

@@ -12,11 +12,14 @@ namespace cdas {
 
 class TsPolicy final : public Policy {
  public:
-  explicit TsPolicy(TsSampler sampler) : sampler_(sampler) {}
+  explicit TsPolicy(TsSampler sampler, TsCut cut = TsCut::kRelative) : sampler_(sampler), cut_(cut) {}
   int decide(const AgentView& view, Rng& rng) override;
   // Draws beta~ from the belief (the first use of `rng` in decide()).
   void sample(const KalmanBelief& belief, Rng& rng, std::vector<double>& out) const {
-    thompson_sample(belief, sampler_, rng, out);
+    if (cut_ == TsCut::kRelative)
+      thompson_sample_relative(belief, rng, out);
+    else
+      thompson_sample(belief, sampler_, rng, out);
   }
   // The score of an action under a given sample (for tests).
   static double score(const ActionTable& actions, const KalmanBelief& belief, const std::vector<double>& sample,
@@ -24,6 +27,7 @@ class TsPolicy final : public Policy {
 
  private:
   TsSampler sampler_;
+  TsCut cut_;
   std::vector<double> sample_;
   std::vector<double> cell_score_;
 };

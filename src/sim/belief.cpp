@@ -2,6 +2,7 @@
 
 #include "core/rng.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -53,6 +54,24 @@ void thompson_sample(const KalmanBelief& belief, TsSampler sampler, Rng& rng, st
       out[static_cast<size_t>(i)] = draw > 0.5 ? 1.0 : 0.0;
     }
   }
+}
+
+TsCut parse_ts_cut(const std::string& name) {
+  if (name == "relative") return TsCut::kRelative;
+  if (name == "absolute") return TsCut::kAbsolute;
+  throw std::invalid_argument("cut: expected one of relative, absolute, got '" + name + "'");
+}
+
+void thompson_sample_relative(const KalmanBelief& belief, Rng& rng, std::vector<double>& out) {
+  const int n = belief.cells();
+  out.resize(static_cast<size_t>(n));
+  double top = 0;
+  for (int i = 0; i < n; ++i) {
+    const double draw = std::max(0.0, belief.mean()[i] + std::sqrt(belief.var()[i]) * rng.normal());
+    out[static_cast<size_t>(i)] = draw;
+    top = std::max(top, draw);
+  }
+  for (auto& v : out) v = top > 0 && v > 0.5 * top ? 1.0 : 0.0;
 }
 
 std::vector<std::uint8_t> estimated_support(const KalmanBelief& belief, RecoveryRule rule) {

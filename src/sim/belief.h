@@ -71,6 +71,14 @@ TsSampler parse_ts_sampler(const std::string& name);
 class Rng;
 void thompson_sample(const KalmanBelief& belief, TsSampler sampler, Rng& rng, std::vector<double>& out);
 
+// Where Thompson sampling cuts its draw: kRelative, the NATS authors' rule, draws the Gaussian
+// posterior, clips it at 0 and keeps the cells above half its largest value (all zeros when every
+// cell clips); kAbsolute cuts at 1/2 (thompson_sample above, by its sampler). With the N(1/n, .)
+// prior an absolute cut leaves the draw all zeros in a third to a half of early decisions.
+enum class TsCut { kRelative, kAbsolute };
+TsCut parse_ts_cut(const std::string& name);
+void thompson_sample_relative(const KalmanBelief& belief, Rng& rng, std::vector<double>& out);
+
 // Full recovery: the estimated support equals the true support exactly.
 bool full_recovery(const KalmanBelief& belief, const std::vector<std::uint8_t>& truth, RecoveryRule rule);
 

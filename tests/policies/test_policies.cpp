@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -178,8 +179,10 @@ TEST(Ts, PicksTheBruteForceArgmaxOfItsSample) {
     const CostModel cost;
     for (std::uint64_t seed = 1; seed <= 20; ++seed) {
       const KalmanBelief b = random_belief(g.cells(), 0.2, seed, 30);
-      for (TsSampler sampler : {TsSampler::kBernoulli, TsSampler::kGaussian}) {
-        TsPolicy p(sampler);
+      for (auto [sampler, cut] : {std::pair{TsSampler::kBernoulli, TsCut::kAbsolute},
+                                  std::pair{TsSampler::kGaussian, TsCut::kAbsolute},
+                                  std::pair{TsSampler::kBernoulli, TsCut::kRelative}}) {
+        TsPolicy p(sampler, cut);
         const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
         Rng rng(seed), copy(seed);
         std::vector<double> sample;
@@ -191,6 +194,54 @@ TEST(Ts, PicksTheBruteForceArgmaxOfItsSample) {
       }
     }
   }
+}
+
+// The relative cut keeps cell i when its clipped draw X_i+ = max(X_i, 0) is positive and above half
+// the largest. For two cells, P(keep 1) = E_X2[1 - Phi((max(0, X2 / 2) - m1) / s1)] (X1 > 0 and X1 >
+// X2+ / 2), a one-dimensional integral, against the frequency over 200,000 draws; and the absolute
+// cut's frequency of an all-zero draw at the N(1/n, .) prior, which the relative cut never gives.
+TEST(Ts, RelativeCutMatchesItsClosedFormAndIsNeverEmptyAtThePrior) {
+  KalmanBelief b(2, 0.3);
+  for (double y : {0.9, 0.7}) b.observe(0, y);
+  b.observe(1, 0.2);
+  const double m1 = b.mean()[0], s1 = std::sqrt(b.var()[0]), m2 = b.mean()[1], s2 = std::sqrt(b.var()[1]);
+  const auto Phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  auto keep_probability = [&](double ma, double sa, double mb, double sb) {  // P(keep a), by Simpson's rule over X_b
+    const int K = 4000;
+    const double lo = mb - 10 * sb, h = 20 * sb / K;
+    double sum = 0;
+    for (int k = 0; k <= K; ++k) {
+      const double x = lo + k * h, w = (k == 0 || k == K) ? 1 : (k % 2 ? 4 : 2);
+      const double density = std::exp(-0.5 * (x - mb) * (x - mb) / (sb * sb)) / (sb * std::sqrt(2 * M_PI));
+      sum += w * density * (1.0 - Phi((std::max(0.0, x / 2) - ma) / sa));
+    }
+    return sum * h / 3;
+  };
+  const double p1 = keep_probability(m1, s1, m2, s2), p2 = keep_probability(m2, s2, m1, s1);
+  Rng rng(11);
+  std::vector<double> draw;
+  const int N = 200000;
+  int kept1 = 0, kept2 = 0;
+  for (int i = 0; i < N; ++i) {
+    thompson_sample_relative(b, rng, draw);
+    kept1 += draw[0] == 1.0, kept2 += draw[1] == 1.0;
+    ASSERT_TRUE((draw[0] == 0.0 || draw[0] == 1.0) && (draw[1] == 0.0 || draw[1] == 1.0));
+  }
+  EXPECT_NEAR(static_cast<double>(kept1) / N, p1, 4 * std::sqrt(p1 * (1 - p1) / N)) << p1;
+  EXPECT_NEAR(static_cast<double>(kept2) / N, p2, 4 * std::sqrt(p2 * (1 - p2) / N)) << p2;
+  EXPECT_GT(p1, 0.9);
+  EXPECT_GT(p2, 0.1);
+
+  const KalmanBelief prior(64, 0.2);
+  int empty_absolute = 0, empty_relative = 0;
+  for (int i = 0; i < 2000; ++i) {
+    thompson_sample(prior, TsSampler::kGaussian, rng, draw);
+    empty_absolute += std::all_of(draw.begin(), draw.end(), [](double v) { return v == 0.0; });
+    thompson_sample_relative(prior, rng, draw);
+    empty_relative += std::all_of(draw.begin(), draw.end(), [](double v) { return v == 0.0; });
+  }
+  EXPECT_GT(empty_absolute, 100);  // the absolute cut often sees nothing at the prior
+  EXPECT_EQ(empty_relative, 0);    // 64 cells: some draw is positive, and the largest is kept
 }
 
 TEST(Ts, ClosedFormMatchesMonteCarloSquaredError) {
