@@ -5,6 +5,7 @@ sensing: {sigma: 0.0625}
 targets: {k: 4}
 team: {agents: 3}
 cost: {sensing_s: 0.0}
+ts: {cut: absolute}  # chosen on tuning trials: the relative cut misses targets here (docs/experiments/ts_cut.md)
 planner:
   trajectory: checkpoints/16x16_J3k4_sigma0.0625_trajectory
   return: checkpoints/16x16_J3k4_sigma0.0625_return

@@ -7,6 +7,7 @@ team: {agents: 1}
 cost: {sensing_s: 0.0}
 eig: {travel_weight: 0.05}
 cast: {rollouts: 5000}  # the paper's CAST settings
+ts: {cut: absolute}  # chosen on tuning trials (docs/experiments/ts_cut.md)
 planner:
   trajectory: checkpoints/1x16_sigma0.0625_trajectory
   return: checkpoints/1x16_sigma0.0625_return

@@ -6,6 +6,7 @@ targets: {k: 4}
 team: {agents: 3}
 cost: {sensing_s: 50.0}
 rollout: {samples: 256, horizon: 40, draws: targets}  # the rollout ranker of D-AS (and eig_rollout)
+ts: {cut: absolute}  # chosen on tuning trials: the relative cut misses targets here (docs/experiments/ts_cut.md)
 planner:
   trajectory: checkpoints/8x8_J3k4_sigma0.0625_trajectory
   return: checkpoints/8x8_J3k4_sigma0.0625_return

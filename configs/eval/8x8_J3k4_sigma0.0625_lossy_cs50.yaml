@@ -4,6 +4,7 @@ sensing: {sigma: 0.0625}
 targets: {k: 4}
 team: {agents: 3, p_drop: 0.5, delay_s: 5.0}
 cost: {sensing_s: 50.0}
+ts: {cut: absolute}  # chosen on tuning trials: the relative cut misses targets here (docs/experiments/ts_cut.md)
 planner:
   trajectory: checkpoints/8x8_J3k4_sigma0.0625_trajectory
   return: checkpoints/8x8_J3k4_sigma0.0625_return
