@@ -395,6 +395,19 @@ std::vector<nlohmann::ordered_json> planner_split(const DiffusionPlannerPolicy& 
   return parts;
 }
 
+// The columns that name a profiled call: what was profiled, over how many calls.
+nlohmann::ordered_json profile_head(const std::string& policy, const std::string& grid, const std::string& setting,
+                                    int threads, int calls) {
+  nlohmann::ordered_json head;
+  head["test"] = "profile";
+  head["policy"] = policy;
+  head["grid"] = grid;
+  head["setting"] = setting;
+  head["threads"] = threads;
+  head["decisions"] = calls;
+  return head;
+}
+
 // The operator split of `calls` more calls of fn: a row per (phase, operator) with its calls and
 // self time per call, summed over threads; operators under `min_share` of the operator time as
 // one row; then the operator total and the wall time per call.
@@ -488,11 +501,7 @@ std::vector<nlohmann::ordered_json> time_instance(const BenchInstance& in, Bench
   spdlog::info("bench: {} on {}: {:.3f} ms +- {:.3f}", in.policy, in.grid, st.mean * 1e3, st.stddev * 1e3);
   parts.insert(parts.begin(), row);
   if (o.profile) {
-    auto head = make_row("profile", in.policy, in.grid, u.setting, in.threads);
-    for (const char* unused : {"device", "weights", "reps", "ms_mean", "ms_std", "GFLOP/s", "% GEMM peak", "peak MB",
-                               "paper (s)", "speed-up"})
-      head.erase(unused);
-    head["decisions"] = o.reps;
+    const auto head = profile_head(in.policy, in.grid, u.setting, in.threads, o.reps);
     for (auto& r : profile_calls([&] { policy->decide(view, rng); }, o.reps, head, o.profile_min_share))
       profile.push_back(std::move(r));
   }
@@ -543,13 +552,7 @@ std::vector<nlohmann::ordered_json> time_training(const Config& base, const std:
   row["samples/s"] = static_cast<double>(B) / st.mean;
   spdlog::info("bench: train on {}: {:.1f} ms per step, {:.0f} samples/s", grid, st.mean * 1e3, B / st.mean);
   if (o.profile) {
-    auto head = nlohmann::ordered_json();
-    head["test"] = "profile";
-    head["policy"] = "train";
-    head["grid"] = grid;
-    head["setting"] = setting;
-    head["threads"] = threads;
-    head["decisions"] = o.reps;
+    const auto head = profile_head("train", grid, setting, threads, o.reps);
     for (auto& r : profile_calls(step, o.reps, head, o.profile_min_share)) profile.push_back(std::move(r));
   }
   return {row};
