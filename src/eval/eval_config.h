@@ -22,6 +22,10 @@ struct EvalConfig {
   // which is exact unless a later look would have lost the estimate. Saves most of a learned
   // planner's decisions.
   bool stop_at_recovery = false;
+  // The cost horizon B (s): a trial not recovered within team cost B is charged B (the budgeted
+  // cost, min(cost at first recovery, B)). 0: max_measurements looks that each cross the grid's
+  // diameter, the most a team can spend within the measurement horizon.
+  double cost_budget_s = 0;
   template <class V>
   void visit(V& v) {
     v.field("trials", trials, int_range(1, 1000000),
@@ -36,6 +40,9 @@ struct EvalConfig {
             "draw recovery, cost and recovery-by-cost plots with matplotlib");
     v.field("stop_at_recovery", stop_at_recovery, any_bool(),
             "end a trial at its first full recovery (censored metrics unchanged)");
+    v.field("cost_budget_s", cost_budget_s, real_range(0, 1e12),
+            "cost horizon (s): a trial not recovered within it is charged it; 0 = max_measurements looks "
+            "across the grid's diameter");
     v.field("reference", reference,
             Constraint<std::string>{[](const std::string&) { return true; }, "a policy name, or empty for none"},
             "policy every paired difference is taken against; empty = none");
@@ -50,6 +57,8 @@ struct EvalLayerConfig : virtual PolicyLayerConfig {
 
   // No policy listed twice; throws ConfigError naming eval.policies.
   void validate_eval() const;
+  // eval.cost_budget_s, or when it is 0 max_measurements x (diameter x cell_size_m / speed_mps + sensing_s).
+  double cost_horizon_s() const;
 };
 
 }  // namespace cdas

@@ -211,7 +211,7 @@ std::vector<PolicySummary> evaluate_policies(const EvalLayerConfig& config, cons
     std::vector<TrialRecord> records;
     for (int i = 0; i < N; ++i)
       records.push_back(record_of(shard.first_trial + i, std::move(episodes[static_cast<size_t>(p * N + i)])));
-    out.push_back(summarize_policy(config.eval.policies[static_cast<size_t>(p)], std::move(records)));
+    out.push_back(summarize_policy(config.eval.policies[static_cast<size_t>(p)], std::move(records), config.cost_horizon_s()));
   }
   pair_against(out, config.eval.reference);
 

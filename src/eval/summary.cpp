@@ -41,6 +41,10 @@ double censored_cost_s(const TrialRecord& r) {
   return r.first_recovery >= 0 ? r.cost_to_recovery_s : r.cost_at_end_s;
 }
 
+double budgeted_cost_s(const TrialRecord& r, double budget_s) {
+  return r.first_recovery >= 0 ? std::min(r.cost_to_recovery_s, budget_s) : budget_s;
+}
+
 double recovery_auc(const TrialRecord& r) {
   const int M = max_measurements_of(r);
   if (M < 1) return 0.0;
@@ -49,9 +53,10 @@ double recovery_auc(const TrialRecord& r) {
   return static_cast<double>(sum) / M;
 }
 
-PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecord> trials) {
+PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecord> trials, double cost_budget_s) {
   PolicySummary s;
   s.policy = policy;
+  s.cost_budget_s = cost_budget_s;
   s.trials = std::move(trials);
   const size_t N = s.trials.size();
   const size_t curve = N ? s.trials.front().recovered.size() : 0;
@@ -62,7 +67,7 @@ PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecor
     s.recovery_mean.push_back(st.mean);
     s.recovery_se.push_back(st.se);
   }
-  std::vector<double> firsts, costs, censored, censored_cost, auc, decisions;
+  std::vector<double> firsts, costs, censored, censored_cost, auc, budgeted, decisions;
   for (const auto& r : s.trials) {
     s.first_recovery.push_back(r.first_recovery);
     s.cost_to_recovery_s.push_back(r.cost_to_recovery_s);
@@ -73,6 +78,7 @@ PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecor
     censored.push_back(censored_measurements(r));
     censored_cost.push_back(censored_cost_s(r));
     auc.push_back(recovery_auc(r));
+    if (cost_budget_s > 0) budgeted.push_back(budgeted_cost_s(r, cost_budget_s));
     decisions.insert(decisions.end(), r.decision_s.begin(), r.decision_s.end());
   }
   s.recovered_trials = static_cast<int>(firsts.size());
@@ -81,6 +87,7 @@ PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecor
   s.censored_measurements = mean_and_se(censored);
   s.censored_cost = mean_and_se(censored_cost);
   s.auc = mean_and_se(auc);
+  if (cost_budget_s > 0) s.budgeted_cost = mean_and_se(budgeted);
   s.decisions = static_cast<long long>(decisions.size());
   if (!decisions.empty()) {
     s.decision_mean_s = mean_and_se(decisions).mean;
@@ -98,7 +105,8 @@ PairedDelta paired_delta(const PolicySummary& s, const PolicySummary& ref) {
   const std::vector<TrialRecord>& base = ref.trials;
   if (s.trials.size() != base.size())
     throw std::logic_error("paired differences: '" + s.policy + "' and '" + ref.policy + "' ran different trials");
-  std::vector<double> dm, dc, da;
+  std::vector<double> dm, dc, da, db;
+  const double budget = s.cost_budget_s > 0 && s.cost_budget_s == ref.cost_budget_s ? s.cost_budget_s : 0.0;
   for (size_t i = 0; i < base.size(); ++i) {
     if (s.trials[i].trial != base[i].trial)
       throw std::logic_error("paired differences: trial " + std::to_string(s.trials[i].trial) + " of '" + s.policy +
@@ -106,12 +114,14 @@ PairedDelta paired_delta(const PolicySummary& s, const PolicySummary& ref) {
     dm.push_back(censored_measurements(s.trials[i]) - censored_measurements(base[i]));
     dc.push_back(censored_cost_s(s.trials[i]) - censored_cost_s(base[i]));
     da.push_back(recovery_auc(s.trials[i]) - recovery_auc(base[i]));
+    if (budget > 0) db.push_back(budgeted_cost_s(s.trials[i], budget) - budgeted_cost_s(base[i], budget));
   }
   PairedDelta d;
   d.reference = ref.policy;
   d.measurements = mean_and_se(dm);
   d.cost_s = mean_and_se(dc);
   d.auc = mean_and_se(da);
+  if (budget > 0) d.budgeted_cost_s = mean_and_se(db);
   return d;
 }
 
@@ -222,11 +232,18 @@ nlohmann::ordered_json policy_json(const PolicySummary& s) {
   p["censored_measurements"] = stat_json(s.censored_measurements);
   p["censored_cost_s"] = stat_json(s.censored_cost);
   p["recovery_auc"] = stat_json(s.auc);
-  if (!s.paired.reference.empty())
+  if (s.cost_budget_s > 0) {
+    nlohmann::json b = stat_json(s.budgeted_cost);
+    b["budget_s"] = s.cost_budget_s;
+    p["budgeted_cost_s"] = b;
+  }
+  if (!s.paired.reference.empty()) {
     p["paired"] = {{"reference", s.paired.reference},
                    {"censored_measurements", stat_json(s.paired.measurements)},
                    {"censored_cost_s", stat_json(s.paired.cost_s)},
                    {"recovery_auc", stat_json(s.paired.auc)}};
+    if (s.cost_budget_s > 0) p["paired"]["budgeted_cost_s"] = stat_json(s.paired.budgeted_cost_s);
+  }
   p["decision_time_s"] = {{"mean", s.decision_mean_s}, {"p95", s.decision_p95_s}, {"count", s.decisions}};
   p["trials"] = trials_json(s.trials);
   return p;
@@ -301,10 +318,16 @@ std::string summary_table(const EvalLayerConfig& config, const std::vector<Polic
                                ? std::string()
                                : config.eval.reference;
   const int M = config.eval.max_measurements;
+  const bool budgeted = !summaries.empty() && summaries.front().cost_budget_s > 0;
+  char budget[64];
+  std::snprintf(budget, sizeof budget, "%.0f", budgeted ? summaries.front().cost_budget_s : 0.0);
   out << "| policy | recovered | censored measurements (≤ " << M + 1 << ")"
       << (ref.empty() ? "" : " | Δ vs " + ref) << " | censored cost (s)" << (ref.empty() ? "" : " | Δ cost vs " + ref)
+      << (budgeted ? std::string(" | cost, a failure charged ") + budget + " s" : std::string())
+      << (budgeted && !ref.empty() ? " | Δ vs " + ref : std::string())
       << " | recovery AUC | recovery at T=" << M << " | measurements to recovery (recovered only) | decision mean / p95 |\n";
-  out << "|---|---|---|" << (ref.empty() ? "" : "---|") << "---|" << (ref.empty() ? "" : "---|") << "---|---|---|---|\n";
+  out << "|---|---|---|" << (ref.empty() ? "" : "---|") << "---|" << (ref.empty() ? "" : "---|")
+      << (budgeted ? "---|" : "") << (budgeted && !ref.empty() ? "---|" : "") << "---|---|---|---|\n";
   for (const auto& s : summaries) {
     const std::string timing = format_seconds(s.decision_mean_s) + " / " + format_seconds(s.decision_p95_s);
     const bool paired = !s.paired.reference.empty();
@@ -312,6 +335,10 @@ std::string summary_table(const EvalLayerConfig& config, const std::vector<Polic
     if (!ref.empty()) out << " | " << (paired ? pm(s.paired.measurements, "%+.2f ± %.2f") : "(reference)");
     out << " | " << pm(s.censored_cost, "%.1f ± %.1f");
     if (!ref.empty()) out << " | " << (paired ? pm(s.paired.cost_s, "%+.1f ± %.1f") : "(reference)");
+    if (budgeted) {
+      out << " | " << pm(s.budgeted_cost, "%.1f ± %.1f");
+      if (!ref.empty()) out << " | " << (paired ? pm(s.paired.budgeted_cost_s, "%+.1f ± %.1f") : "(reference)");
+    }
     out << " | " << pm(s.auc, "%.3f ± %.3f") << " | "
         << pm(Stat{s.recovery_mean.empty() ? 0 : s.recovery_mean.back(), s.recovery_se.empty() ? 0 : s.recovery_se.back(),
                    static_cast<int>(s.trials.size())})
@@ -420,7 +447,7 @@ MergedEvaluation merge_evaluations(const std::vector<std::string>& shard_dirs, c
     std::vector<TrialRecord> all;
     for (auto& [first, shard] : records_by_first)  // in trial order
       all.insert(all.end(), std::make_move_iterator(shard[name].begin()), std::make_move_iterator(shard[name].end()));
-    merged.summaries.push_back(summarize_policy(name, std::move(all)));
+    merged.summaries.push_back(summarize_policy(name, std::move(all), merged.config->cost_horizon_s()));
   }
   pair_against(merged.summaries, merged.config->eval.reference);
   merged.config->eval.out_dir = out_dir;

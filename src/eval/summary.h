@@ -38,11 +38,16 @@ double censored_cost_s(const TrialRecord& r);
 // Area under the recovery curve: the fraction of T = 1..max_measurements at which the trial's
 // pooled estimate was a full recovery (1 for recovery at the first look that stays).
 double recovery_auc(const TrialRecord& r);
+// The cost with failure charged the budget B: min(cost at first recovery, B), and B for a trial
+// that never recovers. Its mean is the area above the recovery-within-budget curve on [0, B], so a
+// policy that stops moving without recovering is no longer cheap.
+double budgeted_cost_s(const TrialRecord& r, double budget_s);
 
 // Paired differences policy - reference over the same trials.
 struct PairedDelta {
   std::string reference;  // empty when there is none
   Stat measurements, cost_s, auc;
+  Stat budgeted_cost_s;  // when the summaries have a budget
 };
 
 struct PolicySummary {
@@ -57,6 +62,8 @@ struct PolicySummary {
   Stat censored_measurements;              // over every trial
   Stat censored_cost;                      // over every trial
   Stat auc;                                // over every trial
+  double cost_budget_s = 0;                // the budget of budgeted_cost; 0: not computed
+  Stat budgeted_cost;                      // over every trial
   PairedDelta paired;                      // against eval.reference; empty reference: none
   int recovered_trials = 0;
   double decision_mean_s = 0;
@@ -64,8 +71,9 @@ struct PolicySummary {
   long long decisions = 0;
 };
 
-// Every statistic of one policy from its trial records (in trial order).
-PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecord> trials);
+// Every statistic of one policy from its trial records (in trial order); the budgeted cost when
+// cost_budget_s > 0 (EvalLayerConfig::cost_horizon_s).
+PolicySummary summarize_policy(const std::string& policy, std::vector<TrialRecord> trials, double cost_budget_s = 0);
 
 // Fills `paired` of every summary against `reference` (skipped when it is empty or not among the
 // summaries). Throws when the summaries do not hold the same trials.

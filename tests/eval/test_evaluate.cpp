@@ -358,6 +358,8 @@ TEST(Cli, ThreeShardsMergeIntoTheOneGoResults) {
   const auto merged = nlohmann::json::parse(read_file((dir / "merged/results.json").string()));
   EXPECT_EQ(strip(one), strip(merged));
   EXPECT_EQ(merged["policies"]["random"]["paired"]["reference"], "eig");
+  EXPECT_TRUE(merged["policies"]["random"]["paired"].contains("budgeted_cost_s"));
+  EXPECT_GT(merged["policies"]["random"]["budgeted_cost_s"]["budget_s"].get<double>(), 0.0);
   // A missing shard and a shard from another config are refused.
   EXPECT_EQ(run_cli("merge-eval -q " + (dir / "sh/shard0of3").string() + " " + (dir / "sh/shard2of3").string() +
                         " -o " + (dir / "bad").string(),
@@ -546,6 +548,54 @@ TEST(Protocol, CensoredMetricsCountEveryTrial) {
   EXPECT_EQ(s.censored_measurements.count, 3);
   EXPECT_DOUBLE_EQ(s.censored_cost.mean, 6.0);
   EXPECT_DOUBLE_EQ(s.recovery_mean[3], 2.0 / 3.0);
+}
+
+// A trial that never recovers is charged the budget, not what it spent; so is one that recovers only
+// above it. The mean is the area above the recovery-within-budget curve on [0, B].
+TEST(Protocol, BudgetedCostChargesAFailureTheBudget) {
+  const TrialRecord a = trial_record(0, {0, 0, 1, 1, 1}, 9.0, 5.0);  // recovered at a cost of 5 s
+  const TrialRecord b = trial_record(1, {0, 0, 0, 1, 0}, 8.0, 6.0);  // at 6 s
+  const TrialRecord c = trial_record(2, {0, 0, 0, 0, 0}, 7.0, 0.0);  // never, after spending 7 s
+  EXPECT_EQ(budgeted_cost_s(a, 20.0), 5.0);
+  EXPECT_EQ(budgeted_cost_s(c, 20.0), 20.0);
+  EXPECT_EQ(budgeted_cost_s(b, 5.5), 5.5);
+  const double B = 20.0;
+  const PolicySummary s = summarize_policy("p", {a, b, c}, B);
+  EXPECT_DOUBLE_EQ(s.budgeted_cost.mean, (5.0 + 6.0 + 20.0) / 3.0);
+  EXPECT_DOUBLE_EQ(s.censored_cost.mean, (5.0 + 6.0 + 7.0) / 3.0);  // the failure looks cheap here
+  double area = 0;
+  const int K = 200000;
+  for (int k = 0; k < K; ++k) {
+    const double x = (k + 0.5) * B / K;
+    int within = 0;
+    for (const auto& r : s.trials) within += r.first_recovery >= 0 && r.cost_to_recovery_s <= x;
+    area += (1.0 - within / 3.0) * B / K;
+  }
+  EXPECT_NEAR(area, s.budgeted_cost.mean, 1e-3);
+  EXPECT_EQ(summarize_policy("p", {a, b, c}).cost_budget_s, 0.0);  // no budget, no budgeted cost
+
+  // Paired: x - ref = (min(5, 20) - 20, 20 - 6) for a policy that recovers where the other fails.
+  std::vector<PolicySummary> two;
+  two.push_back(summarize_policy("ref", {trial_record(0, {0, 0, 0, 0, 0}, 3.0, 0.0), b}, B));
+  two.push_back(summarize_policy("x", {trial_record(0, {0, 0, 1, 1, 1}, 9.0, 5.0), trial_record(1, {0, 0, 0, 0, 0}, 2.0, 0.0)}, B));
+  pair_against(two, "ref");
+  EXPECT_DOUBLE_EQ(two[1].paired.budgeted_cost_s.mean, ((5.0 - 20.0) + (20.0 - 6.0)) / 2.0);
+  EXPECT_DOUBLE_EQ(two[1].paired.cost_s.mean, ((5.0 - 3.0) + (2.0 - 6.0)) / 2.0);
+}
+
+// The default budget: max_measurements looks that each cross the grid's diameter, sensing included.
+TEST(Protocol, TheCostHorizonIsTheMostATeamCanSpend) {
+  EvalLayerConfig c;
+  c.grid.rows = 8;
+  c.grid.cols = 8;
+  c.eval.max_measurements = 40;
+  c.cost.sensing_s = 0;
+  EXPECT_DOUBLE_EQ(c.cost_horizon_s(), 40 * 14.0);
+  c.cost.sensing_s = 50;
+  c.cost.speed_mps = 2;
+  EXPECT_DOUBLE_EQ(c.cost_horizon_s(), 40 * (7.0 + 50.0));
+  c.eval.cost_budget_s = 100;
+  EXPECT_DOUBLE_EQ(c.cost_horizon_s(), 100.0);
 }
 
 TEST(Protocol, PairedDifferencesAreOverTheSameTrials) {
