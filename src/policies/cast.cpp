@@ -87,11 +87,12 @@ CastOptions cast_options_from_config(const PolicyLayerConfig& c) {
   o.root_weight = c.cast.root_weight;
   o.reuse_tree = c.cast.reuse_tree;
   o.sampler = parse_ts_sampler(c.ts.sampler);
+  o.cut = parse_ts_cut(c.cast.cut);
   o.rule = parse_recovery_rule(c.recovery.rule);
   return o;
 }
 
-CastPolicy::CastPolicy(CastOptions options) : opt_(options), sampler_(options.sampler) {
+CastPolicy::CastPolicy(CastOptions options) : opt_(options), sampler_(options.sampler, options.cut) {
   // One node per simulation at most, in a vector that may double once more: refused before the
   // first decision rather than after hours of search.
   check_memory(2.0 * sizeof(Node) * static_cast<double>(opt_.rollouts),

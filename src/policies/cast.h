@@ -28,6 +28,7 @@ struct CastOptions {
   double root_weight = 1.0;
   bool reuse_tree = false;
   TsSampler sampler = TsSampler::kBernoulli;
+  TsCut cut = TsCut::kAbsolute;
   RecoveryRule rule = RecoveryRule::kProbability;
 };
 

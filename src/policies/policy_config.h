@@ -52,6 +52,7 @@ struct CastConfig {
   std::string root = "uniform";     // uniform: random action on the root's Pareto front; weighted
   double root_weight = 1.0;   // weighted: maximise mean reward - root_weight * mean cost (per s)
   bool reuse_tree = false;    // keep the subtree of the action taken for the next decision
+  std::string cut = "absolute";  // where CAST's Thompson draw is cut (ts.cut's values); its tables used absolute
   template <class V>
   void visit(V& v) {
     v.field("depth", depth, int_range(1, 16),
@@ -68,6 +69,8 @@ struct CastConfig {
             "CAST: uniform on the Pareto front, or weighted reward - root_weight * cost");
     v.field("root_weight", root_weight, real_range(0.0, 1e9),
             "CAST: cost weight of the weighted root choice");
+    v.field("cut", cut, one_of({"absolute", "relative"}),
+            "CAST: where its Thompson draw is cut, as ts.cut (absolute at 1/2 by ts.sampler, or relative)");
     v.field("reuse_tree", reuse_tree, any_bool(),
             "CAST: keep the chosen child's subtree for the next decision");
   }
