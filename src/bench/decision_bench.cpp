@@ -67,15 +67,22 @@ std::optional<PaperSetting> paper_setting(int rows, int cols) {
   return std::nullopt;
 }
 
-// Every row has every column, in one order (null where a column does not apply).
-nlohmann::ordered_json make_row(const std::string& test, const std::string& policy, const std::string& grid,
-                                const std::string& setting, int threads) {
+// The columns that say what a row measured.
+nlohmann::ordered_json naming_columns(const std::string& test, const std::string& policy, const std::string& grid,
+                                      const std::string& setting, int threads) {
   nlohmann::ordered_json r;
   r["test"] = test;
   r["policy"] = policy;
   r["grid"] = grid;
   r["setting"] = setting;
   r["threads"] = threads;
+  return r;
+}
+
+// Every row has every column, in one order (null where a column does not apply).
+nlohmann::ordered_json make_row(const std::string& test, const std::string& policy, const std::string& grid,
+                                const std::string& setting, int threads) {
+  nlohmann::ordered_json r = naming_columns(test, policy, grid, setting, threads);
   r["device"] = "cpu";
   r["weights"] = nullptr;
   r["reps"] = nullptr;
@@ -398,12 +405,7 @@ std::vector<nlohmann::ordered_json> planner_split(const DiffusionPlannerPolicy& 
 // The columns that name a profiled call: what was profiled, over how many calls.
 nlohmann::ordered_json profile_head(const std::string& policy, const std::string& grid, const std::string& setting,
                                     int threads, int calls) {
-  nlohmann::ordered_json head;
-  head["test"] = "profile";
-  head["policy"] = policy;
-  head["grid"] = grid;
-  head["setting"] = setting;
-  head["threads"] = threads;
+  nlohmann::ordered_json head = naming_columns("profile", policy, grid, setting, threads);
   head["decisions"] = calls;
   return head;
 }
