@@ -114,4 +114,10 @@ double forward_flops_per_sample(const PlanModel& model) {
   return flops;
 }
 
+std::int64_t parameter_count(const PlanModel& model) {
+  std::int64_t n = 0;
+  for (const auto& p : model.module->parameters()) n += p.numel();
+  return n;
+}
+
 }  // namespace cdas

@@ -13,5 +13,7 @@ double forward_flops_per_sample(const PlanModel& model);
 // U-Net's time embedding, state encoder and FiLM projections): computed once per call, not once
 // per sample, when those are broadcast along the batch as in the planner.
 double shared_condition_flops(const PlanModel& model);
+// Trainable and frozen parameters of the model (buffers not counted).
+std::int64_t parameter_count(const PlanModel& model);
 
 }  // namespace cdas

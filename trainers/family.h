@@ -38,6 +38,9 @@ class ModelFamily {
                                    const GradientSync& sync = {}) const;
 };
 
+// The AdamW that `cdas train` steps: the family's parameter groups at train.lr, weight_decay, beta1, beta2.
+torch::optim::AdamW make_optimizer(const ModelFamily& family, PlanModel& model, const TrainConfig& train);
+
 std::unique_ptr<ModelFamily> make_trajectory_family(const TrainLayerConfig& config);
 std::unique_ptr<ModelFamily> make_return_family(const TrainLayerConfig& config);
 std::unique_ptr<ModelFamily> make_distance_family(const TrainLayerConfig& config);

@@ -344,8 +344,7 @@ TrainSummary start_summary(const std::string& ckpt, std::int64_t step, const Pla
   TrainSummary summary;
   summary.checkpoint = ckpt;
   summary.start_step = step;
-  summary.parameters = 0;
-  for (const auto& p : model.module->parameters()) summary.parameters += p.numel();
+  summary.parameters = parameter_count(model);
   summary.flops_per_sample = forward_flops_per_sample(model);
   summary.train_windows = static_cast<std::int64_t>(data.train->size());
   summary.val_windows = static_cast<std::int64_t>(data.val->size());
@@ -384,9 +383,7 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   auto family = make_family(c);
   const std::unique_ptr<PlanModel> start = o.resume ? nullptr : starting_weights(c, spec);
   init_models(model, ema, *family, *data.train, group.get(), device, start.get());
-  torch::optim::AdamW optimizer(family->param_groups(model), torch::optim::AdamWOptions(c.train.lr)
-                                                                 .weight_decay(c.train.weight_decay)
-                                                                 .betas({c.train.beta1, c.train.beta2}));
+  torch::optim::AdamW optimizer = make_optimizer(*family, model, c.train);
   CheckpointMeta meta{spec, c.to_json(), dataset_json(c, *data.file), 0, dist.world, {}};
 
   if (writer) make_dirs(c.train.out);

@@ -29,6 +29,11 @@ std::vector<torch::optim::OptimizerParamGroup> ModelFamily::param_groups(PlanMod
   return {torch::optim::OptimizerParamGroup(params)};
 }
 
+torch::optim::AdamW make_optimizer(const ModelFamily& family, PlanModel& model, const TrainConfig& t) {
+  return torch::optim::AdamW(family.param_groups(model),
+                             torch::optim::AdamWOptions(t.lr).weight_decay(t.weight_decay).betas({t.beta1, t.beta2}));
+}
+
 torch::Tensor ModelFamily::train_step(PlanModel& model, const PlanWindow& batch, at::Generator& gen,
                                       torch::optim::Optimizer& optimizer, double grad_clip,
                                       const GradientSync& sync) const {

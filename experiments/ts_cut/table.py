@@ -5,20 +5,17 @@ absolute cut and against eig_bernoulli. A trial that never recovers counts max_m
 
 usage: table.py RUNS_DIR   (the folder of <config>_relative and <config>_absolute results)
 """
-import json, math, os, sys
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from results_table import censored as censored_trial, mean_se  # noqa: E402  (one censoring, one SE)
 
 
 def censored(results, policy):
-    j = results
-    cap = j["max_measurements"] + 1
-    return [t["first_recovery"] if t["first_recovery"] is not None and t["first_recovery"] >= 0 else cap
-            for t in sorted(j["policies"][policy]["trials"], key=lambda t: t["trial"])]
-
-
-def mean_se(v):
-    m = sum(v) / len(v)
-    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else 0.0
-    return m, sd / math.sqrt(len(v))
+    M = results["max_measurements"]
+    return [censored_trial(t, M) for t in sorted(results["policies"][policy]["trials"], key=lambda t: t["trial"])]
 
 
 def fmt(v):

@@ -530,9 +530,7 @@ std::vector<nlohmann::ordered_json> time_training(const Config& base, const std:
   c.diffusion.schedule = spec.schedule;
   c.diffusion.prediction = spec.prediction;
   const auto family = make_family(c);
-  torch::optim::AdamW optimizer(family->param_groups(model), torch::optim::AdamWOptions(c.train.lr)
-                                                                 .weight_decay(c.train.weight_decay)
-                                                                 .betas({c.train.beta1, c.train.beta2}));
+  torch::optim::AdamW optimizer = make_optimizer(*family, model, c.train);
   const int64_t B = o.train_batch;
   at::Generator gen = at::detail::createCPUGenerator(static_cast<std::uint64_t>(base.seed));
   PlanWindow batch;
@@ -543,9 +541,7 @@ std::vector<nlohmann::ordered_json> time_training(const Config& base, const std:
   const auto step = [&] { family->train_step(model, batch, gen, optimizer, c.train.grad_clip); };
   const auto samples = time_calls(step, o.warmup, o.reps, 0.0);
   const auto st = summarize(samples);
-  int64_t params = 0;
-  for (const auto& w : model.module->parameters()) params += w.numel();
-  const std::string setting = fmt::format("trajectory unet batch={} params={}", B, params);
+  const std::string setting = fmt::format("trajectory unet batch={} params={}", B, parameter_count(model));
   auto row = make_row("train", "", grid, setting, threads);
   row["weights"] = trained ? "shipped spec, fresh weights" : "untrained spec";
   row["reps"] = st.count;
