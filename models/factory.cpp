@@ -6,6 +6,7 @@
 #include "models/gat.h"
 #include "models/iql.h"
 #include "models/unet.h"
+#include "policies/gain_maps.h"
 
 namespace cdas {
 
@@ -20,7 +21,7 @@ UNet2dOptions unet_options(const ModelSpec& s) {
       .groups(s.unet.groups)
       .sigma(s.sigma)
       .frame_channels(s.frame_channels)
-      .position(s.state == "belief_position");
+      .extra_state_channels(s.state_channels() - 2);
 }
 GatOptions gat_options(const ModelSpec& s) {
   return GatOptions(s.horizon, s.rows, s.cols)
@@ -92,6 +93,24 @@ PlanModel make_model(const ModelSpec& spec) {
     return inner(s.narrow(1, 0, channels), x, t);
   };
   return m;
+}
+
+torch::Tensor append_gain_maps(const torch::Tensor& state, double sigma, int fov_depth) {
+  const int64_t B = state.size(0), R = state.size(2), C = state.size(3), n = R * C;
+  const auto maps = GainMaps::shared(sigma, Grid{static_cast<int>(R), static_cast<int>(C)}, fov_depth);
+  const auto belief = state.narrow(1, 0, 2).to(torch::kCPU, torch::kFloat32).contiguous();
+  auto gains = torch::empty({B, GainMaps::kChannels, R, C}, torch::kFloat32);
+  const float* s = belief.data_ptr<float>();
+  float* g = gains.data_ptr<float>();
+  for (int64_t b = 0; b < B; ++b) maps->compute(s + b * 2 * n, s + b * 2 * n + n, g + b * GainMaps::kChannels * n);
+  return torch::cat({state, gains.to(state.options())}, 1);
+}
+
+torch::Tensor model_state(const ModelSpec& spec, const torch::Tensor& belief, const torch::Tensor& position) {
+  if (spec.state == "belief") return belief;
+  const auto with_position = append_position(belief, position);
+  if (spec.state == "belief_position") return with_position;
+  return append_gain_maps(with_position, spec.sigma, spec.fov_depth);
 }
 
 torch::Tensor append_position(const torch::Tensor& belief, const torch::Tensor& position) {

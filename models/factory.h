@@ -29,4 +29,12 @@ PlanModel make_model(const ModelSpec& spec);
 // one-hot at the cell: the state of a belief_position model.
 torch::Tensor append_position(const torch::Tensor& belief, const torch::Tensor& position);
 
+// state [B,S,R,C] (S >= 2, mean and variance first) -> [B,S+4,R,C], the four per-action gain maps
+// of policies/gain_maps.h appended, computed from the mean and variance under noise sigma.
+torch::Tensor append_gain_maps(const torch::Tensor& state, double sigma, int fov_depth);
+
+// What a model of this spec reads, from the belief [B,2,R,C] and the agent's cell [B]: the
+// belief, plus the cell (belief_position), plus the gain maps (belief_position_gain).
+torch::Tensor model_state(const ModelSpec& spec, const torch::Tensor& belief, const torch::Tensor& position);
+
 }  // namespace cdas

@@ -52,8 +52,9 @@ struct GatConfig {
 
 struct ModelConfig {
   std::string return_arch = "gat";  // return model nu: gat | unet
-  // What the trajectory model sees: belief (mean, var; the paper's) or belief_position (plus the
-  // acting agent's cell, so a plan can learn to start near it). Other families read the belief.
+  // What the trajectory model sees: belief (mean, var; the paper's), belief_position (plus the
+  // acting agent's cell, so a plan can learn to start near it) or belief_position_gain (plus the
+  // per-action gain maps, what greedy EIG decides on). Other families read the belief.
   std::string state = "belief";
   UNetConfig unet;
   GatConfig gat;
@@ -61,8 +62,9 @@ struct ModelConfig {
   void visit(V& v) {
     v.field("return_arch", return_arch, one_of({"gat", "unet"}),
             "return model: gat or unet");
-    v.field("state", state, one_of({"belief", "belief_position"}),
-            "what the trajectory model sees: belief, or belief_position (plus the agent's cell)");
+    v.field("state", state, one_of({"belief", "belief_position", "belief_position_gain"}),
+            "what the trajectory model sees: belief, belief_position (plus the agent's cell) or "
+            "belief_position_gain (plus the four per-action gain maps)");
     v.section("unet", unet);
     v.section("gat", gat);
   }

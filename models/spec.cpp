@@ -104,9 +104,9 @@ void ModelSpec::check() const {
   one_of("arch", arch, {"unet", "gat", "mlp"});
   one_of("prediction", prediction, {"x0", "epsilon"});
   one_of("schedule", schedule, {"cosine", "linear"});
-  one_of("state", state, {"belief", "belief_position"});
-  if (state == "belief_position" && !(family == "trajectory" && arch == "unet"))
-    throw std::invalid_argument("spec key 'state': belief_position is for trajectory U-Nets, this is a " + family + " " +
+  one_of("state", state, {"belief", "belief_position", "belief_position_gain"});
+  if (state != "belief" && !(family == "trajectory" && arch == "unet"))
+    throw std::invalid_argument("spec key 'state': " + state + " is for trajectory U-Nets, this is a " + family + " " +
                                 arch);
   in("horizon", horizon, 1, 256);
   in("rows", rows, 1, 1024);

@@ -21,8 +21,10 @@ struct ModelSpec {
   std::string prediction = "x0";  // trajectory: x0 | epsilon
   int actions = 0;                // iql: size of the action table
   int frame_channels = 1;         // channels per plan frame: 3 for the diffuser families
-  // What the network sees of the world: belief (mean, var) or belief_position (plus the acting
-  // agent's cell, one-hot: trajectory U-Nets only). Older checkpoints have no such key: belief.
+  // What the network sees of the world: belief (mean, var), belief_position (plus the acting
+  // agent's cell, one-hot) or belief_position_gain (plus the four per-action gain maps of
+  // policies/gain_maps.h); the last two for trajectory U-Nets only. Older checkpoints have no
+  // such key: belief.
   std::string state = "belief";
   std::vector<int> mlp;           // iql: hidden widths
   UNetConfig unet;
@@ -46,8 +48,8 @@ struct ModelSpec {
   double floats_per_plan(bool with_gradient) const;
   // The cells each graph-attention node attends to: n when dense, at most 2r^2 + 2r + 1 when local.
   double attended_cells() const;
-  // Channels of the state the network reads: 2 (belief) or 3 (belief_position).
-  int state_channels() const { return state == "belief_position" ? 3 : 2; }
+  // Channels of the state the network reads: 2 (belief), 3 (belief_position) or 7 (belief_position_gain).
+  int state_channels() const { return state == "belief_position" ? 3 : state == "belief_position_gain" ? 7 : 2; }
   bool operator==(const ModelSpec& o) const { return to_json() == o.to_json(); }
 };
 

@@ -66,7 +66,7 @@ void UNet2dImpl::reset() {
   const int64_t cond = options.time_dim() + options.state_dim();
   time = register_module("time", TimeEmbedding(TimeEmbeddingOptions(options.time_dim())));
   state_encoder = register_module("state_encoder", StateEncoder(options.rows() * options.cols(), options.state_dim(),
-                                                                options.sigma(), options.position() ? 3 : 2));
+                                                                options.sigma(), 2 + options.extra_state_channels()));
   down_blocks = register_module("down_blocks", torch::nn::ModuleList());
   down_samples = register_module("down_samples", torch::nn::ModuleList());
   mid = register_module("mid", torch::nn::ModuleList());
@@ -78,7 +78,7 @@ void UNet2dImpl::reset() {
   auto block = [&](int64_t in, int64_t out) {
     return ResidualBlock(ResidualBlockOptions(in, out, cond).groups(options.groups()).one_row(row));
   };
-  int64_t in = options.horizon() * options.frame_channels() + (options.position() ? 1 : 0);
+  int64_t in = options.horizon() * options.frame_channels() + options.extra_state_channels();
   for (int64_t i = 0; i < L; ++i) {
     down_blocks->push_back(block(in, ch[size_t(i)]));
     down_blocks->push_back(block(ch[size_t(i)], ch[size_t(i)]));
@@ -103,7 +103,8 @@ torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tenso
   const auto cond = film_condition(time, state_encoder, state, t);
   const auto L = static_cast<int64_t>(options.multipliers().size());
   std::vector<torch::Tensor> skips;
-  auto h = options.position() ? torch::cat({x, state.narrow(1, 2, 1).expand({x.size(0), 1, x.size(2), x.size(3)})}, 1) : x;
+  const int64_t extra = options.extra_state_channels();
+  auto h = extra > 0 ? torch::cat({x, state.narrow(1, 2, extra).expand({x.size(0), extra, x.size(2), x.size(3)})}, 1) : x;
   for (int64_t i = 0; i < L; ++i) {
     h = down_blocks[size_t(2 * i)]->as<ResidualBlock>()->forward(h, cond);
     h = down_blocks[size_t(2 * i + 1)]->as<ResidualBlock>()->forward(h, cond);

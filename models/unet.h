@@ -26,9 +26,10 @@ struct UNet2dOptions {
   TORCH_ARG(double, sigma) = 0.0625;  // the belief's variance is fed as var / sigma^2
   // Channels per plan frame: 1 (action masks) or 3 (Diffuser's joint mean, variance, action).
   TORCH_ARG(int64_t, frame_channels) = 1;
-  // The state has a third channel, the acting agent's cell (one-hot): the belief encoder reads it,
-  // and it is stacked onto the plan frames the first block sees, so a plan can start near it.
-  TORCH_ARG(bool, position) = false;
+  // State channels after the belief's mean and variance (the acting agent's cell, one-hot; then the
+  // per-action gain maps): the belief encoder reads them, and they are stacked onto the plan frames
+  // the first block sees, so a plan can start near the agent and on the actions that gain most.
+  TORCH_ARG(int64_t, extra_state_channels) = 0;
 };
 
 // Throws std::invalid_argument when the grid cannot be halved (levels - 1) times.
@@ -51,7 +52,7 @@ class UNet2dImpl : public torch::nn::Cloneable<UNet2dImpl> {
  public:
   explicit UNet2dImpl(const UNet2dOptions& options);
   void reset() override;
-  // state [B,2,R,C] ([B,3,R,C] with position), x [B,H*F,R,C], t [B] (diffusion step, float) ->
+  // state [B,2+E,R,C] (E = extra_state_channels), x [B,H*F,R,C], t [B] (diffusion step, float) ->
   // prediction [B,H*F,R,C] (F = frame_channels)
   torch::Tensor forward(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t);
   UNet2dOptions options;

@@ -55,7 +55,7 @@ class TrajectoryFamily final : public ModelFamily {
         epsilon_(c.diffusion.prediction == "epsilon") {}
   torch::Tensor loss(PlanModel& model, const PlanWindow& b, at::Generator& gen) const override {
     const Noised n = noised(schedule_, b.plan, gen, b.slice);
-    const auto state = model.spec.state == "belief_position" ? append_position(b.state, b.position) : b.state;
+    const auto state = model_state(model.spec, b.state, b.position);
     auto out = model.forward(state, n.xt, n.t.to(torch::kFloat32));
     return torch::mse_loss(out, epsilon_ ? n.noise : b.plan);
   }

@@ -87,7 +87,7 @@ DiffusionPlannerPolicy::DiffusionPlannerPolicy(std::shared_ptr<const PlannerMode
 int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
   torch::NoGradGuard no_grad;
   const Grid& g = view.actions.grid();
-  auto state = agent_state(view.belief, g, view.position);
+  auto state = agent_state(view.belief, view.actions, view.position, models_->state_channels());
   // Noise always comes from a CPU generator (the same plans on any device, up to rounding).
   at::Generator gen = at::detail::createCPUGenerator(rng.next_u64());
   const torch::Device device = models_->trajectory.module->parameters().front().device();

@@ -5,6 +5,7 @@
 // the score can weigh in the plan's closed-form information gain under the belief (PlanGain).
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,6 +23,11 @@ struct PlannerModels {
   PlanModel trajectory;
   PlanModel value;
   std::optional<PlanModel> distance;
+  // The most state channels any of them reads (what the planner builds for all of them).
+  int state_channels() const {
+    return std::max({trajectory.spec.state_channels(), value.spec.state_channels(),
+                     distance ? distance->spec.state_channels() : 0});
+  }
 };
 
 // Loads the planner's checkpoints and checks them against the config's grid and horizon.

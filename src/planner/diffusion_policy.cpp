@@ -30,7 +30,7 @@ DiffusionPolicy::DiffusionPolicy(std::shared_ptr<const PlanModel> model, const A
 int DiffusionPolicy::decide(const AgentView& view, Rng& rng) {
   if (queue_.empty()) {
     torch::NoGradGuard no_grad;
-    auto state = agent_state(view.belief, view.actions.grid(), view.position);
+    auto state = agent_state(view.belief, view.actions, view.position, model_->spec.state_channels());
     const torch::Device device = model_->module->parameters().front().device();
     at::Generator gen = at::detail::createCPUGenerator(rng.next_u64());
     const torch::Tensor plans = sampler_.sample(state.to(device), gen).cpu().contiguous();

@@ -34,6 +34,12 @@ torch::Tensor agent_state(const KalmanBelief& b, const Grid& g, int position) {
   return append_position(belief_state(b, g).unsqueeze(0), torch::tensor({position})).squeeze(0);
 }
 
+torch::Tensor agent_state(const KalmanBelief& b, const ActionTable& actions, int position, int channels) {
+  auto state = agent_state(b, actions.grid(), position);
+  if (channels <= 3) return state;
+  return append_gain_maps(state.unsqueeze(0), b.sigma(), actions.fov_depth()).squeeze(0);
+}
+
 void check_model_world(const PlannerLayerConfig& c, const PlanModel& m, const std::string& key, const std::string& path) {
   if (m.spec.rows != c.grid.rows || m.spec.cols != c.grid.cols)
     throw ConfigError(c.source + ": key '" + key + "': model '" + path + "' is for a " + std::to_string(m.spec.rows) +

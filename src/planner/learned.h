@@ -27,6 +27,9 @@ torch::Tensor belief_state(const KalmanBelief& belief, const Grid& grid);
 // belief_state plus the agent's cell, one-hot, as a third channel [3, R, C]: what a planner hands
 // its models, each reading the channels its spec names (a belief model the first two).
 torch::Tensor agent_state(const KalmanBelief& belief, const Grid& grid, int position);
+// agent_state with `channels` >= 7: plus the four per-action gain maps [7, R, C], what a
+// belief_position_gain model reads; 3 or fewer: agent_state.
+torch::Tensor agent_state(const KalmanBelief& belief, const ActionTable& actions, int position, int channels);
 
 // Throws ConfigError naming `key` and `path` when the model was trained for another grid or
 // field of view; warns when its noise level differs.

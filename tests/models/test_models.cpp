@@ -13,6 +13,7 @@
 #include "models/layers.h"
 #include "models/schedule.h"
 #include "models/unet.h"
+#include "policies/gain_maps.h"
 
 using namespace cdas;
 namespace fs = std::filesystem;
@@ -396,6 +397,52 @@ TEST(Models, BeliefPositionModelsReadTheAgentsCellAndBeliefModelsSkipIt) {
   EXPECT_TRUE(torch::equal(gat.forward(at_a, x, t), gat.forward(belief, x, t)));
 }
 
+TEST(Models, GainModelsReadThePerActionGainMapsComputedFromTheBelief) {
+  torch::manual_seed(12);
+  torch::NoGradGuard no_grad;
+  const int rows = 8, cols = 8, H = 5;
+  const double sigma = 0.35;
+  // A belief as the simulator leaves it: var = sigma^2 / (1 + looks), mean of those looks.
+  auto looks = torch::randint(0, 6, {2, 1, rows, cols}, torch::kFloat32);
+  auto var = sigma * sigma / (1 + looks);
+  auto mean = (1.0 / 64 + looks * 0.3 * torch::rand({2, 1, rows, cols})) / (1 + looks);
+  auto belief = torch::cat({mean, var}, 1).to(torch::kFloat32);
+  const auto with_position = append_position(belief, torch::tensor({3, 40}));
+  const auto state = append_gain_maps(with_position, sigma, 3);
+  ASSERT_EQ(state.size(1), 7);
+  EXPECT_TRUE(torch::equal(state.narrow(1, 0, 3), with_position));
+  const auto maps = GainMaps::shared(sigma, Grid{rows, cols}, 3);
+  std::vector<float> expected(4 * 64);
+  const auto b1 = belief[1].contiguous();
+  maps->compute(b1.data_ptr<float>(), b1.data_ptr<float>() + 64, expected.data());
+  EXPECT_TRUE(torch::equal(state[1].narrow(0, 3, 4).flatten(), torch::from_blob(expected.data(), {256})));
+  EXPECT_EQ(state.narrow(1, 3, 4).max().item<float>(), 1.0f);
+
+  ModelSpec with = small_spec("trajectory", "unet", rows, cols, H);
+  with.state = "belief_position_gain";
+  with.sigma = sigma;
+  EXPECT_EQ(with.state_channels(), 7);
+  EXPECT_TRUE(torch::equal(model_state(with, belief, torch::tensor({3, 40})), state));
+  PlanModel m = make_model(with);
+  auto x = torch::randn({2, H, rows, cols}), t = torch::full({2}, 3.0f);
+  auto flat = state.clone();
+  flat.narrow(1, 3, 4).fill_(0.5f);
+  EXPECT_GT((m.forward(state, x, t) - m.forward(flat, x, t)).abs().max().item<float>(), 1e-4)
+      << "the output ignores the gain maps";
+  try {
+    m.forward(with_position, x, t);
+    ADD_FAILURE() << "a belief_position_gain model took a 3-channel state";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("belief_position_gain"), std::string::npos) << e.what();
+  }
+  // A belief_position model handed the 7-channel state reads its first three channels.
+  ModelSpec position = small_spec("trajectory", "unet", rows, cols, H);
+  position.state = "belief_position";
+  PlanModel p = make_model(position);
+  EXPECT_TRUE(torch::equal(p.forward(state, x, t), p.forward(with_position, x, t)));
+  EXPECT_EQ(ModelSpec::from_json(with.to_json()), with);
+}
+
 TEST(Models, TheStateKeyRoundTripsAndOlderSpecsReadAsBelief) {
   ModelSpec plain = small_spec("trajectory", "unet", 8, 8, 5);
   EXPECT_EQ(plain.to_json().find("\"state\""), std::string::npos);  // older readers see the same spec
@@ -418,6 +465,6 @@ TEST(Models, TheStateKeyRoundTripsAndOlderSpecsReadAsBelief) {
     ret.check();
     ADD_FAILURE() << "state 'position' was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("expected one of belief, belief_position"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected one of belief, belief_position, belief_position_gain"), std::string::npos) << e.what();
   }
 }

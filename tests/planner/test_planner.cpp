@@ -98,6 +98,36 @@ TEST(Planner, ATrajectoryModelWithPositionPlansFromTheAgentsCell) {
   EXPECT_TRUE(a >= 0 && a < actions.size());
 }
 
+TEST(Planner, AGainModelIsHandedTheGainMapsOfTheAgentsBelief) {
+  const int rows = 8, cols = 8, H = 6;
+  const double sigma = 0.35;
+  const ActionTable actions(Grid{rows, cols}, 3);
+  KalmanBelief b(rows * cols, sigma);
+  for (int c = 0; c < 20; ++c) b.observe(c, c == 9 ? 0.9 : 0.1);
+  const auto state = agent_state(b, actions, 19, 7);
+  ASSERT_EQ(state.size(0), 7);
+  EXPECT_TRUE(torch::equal(state.narrow(0, 0, 3), agent_state(b, Grid{rows, cols}, 19)));
+  EXPECT_TRUE(torch::equal(state.narrow(0, 3, 4), append_gain_maps(state.narrow(0, 0, 3).unsqueeze(0), sigma, 3)[0].narrow(0, 3, 4)));
+  EXPECT_EQ(agent_state(b, actions, 19, 3).size(0), 3);
+
+  torch::manual_seed(6);
+  auto models = std::make_shared<PlannerModels>(*tiny_models(rows, cols, H));
+  ModelSpec with = tiny_spec("trajectory", "unet", rows, cols, H);
+  with.state = "belief_position_gain";
+  with.sigma = sigma;
+  models->trajectory = make_model(with);
+  EXPECT_EQ(models->state_channels(), 7);
+  SamplerOptions o;
+  o.samples = 8;
+  o.steps = 4;
+  DiffusionPlannerPolicy p(models, actions, o, 1.0);
+  const CostModel cost;
+  const AgentView v{actions, b, cost, 0, 1, 19, 0.0, 0};
+  Rng rng(1);
+  const int a = p.decide(v, rng);
+  EXPECT_TRUE(a >= 0 && a < actions.size());
+}
+
 TEST(Sampler, ZeroAlphaIsPlainAncestralSampling) {
   auto models = tiny_models(1, 16, 6);
   SamplerOptions o;

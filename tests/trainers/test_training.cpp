@@ -250,6 +250,14 @@ TEST(Training, ABeliefPositionTrajectoryModelTrainsSavesItsStateAndOnlyForTrajec
   auto at_0 = append_position(belief, torch::tensor({0, 0})), at_15 = append_position(belief, torch::tensor({15, 15}));
   EXPECT_FALSE(torch::equal(m.forward(at_0, x, t), m.forward(at_15, x, t)));
 
+  TinyRun gain("gain", "trajectory");
+  gain.config.model.state = "belief_position_gain";
+  gain.config.train.steps = 30;
+  const auto gain_losses = gain.train_for_val_losses();
+  ASSERT_GE(gain_losses.size(), 2u);
+  EXPECT_LT(gain_losses.back(), gain_losses.front());
+  EXPECT_EQ(load_model(gain.config.train.out, "trajectory").spec.state, "belief_position_gain");
+
   TinyRun other("position_return", "return");
   other.config.model.state = "belief_position";
   other.config.train.steps = 2;

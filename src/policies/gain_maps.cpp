@@ -1,0 +1,61 @@
+#include "policies/gain_maps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <tuple>
+
+
+namespace cdas {
+
+namespace {
+// Below this (nats) the normalised maps would only show the table's rounding.
+constexpr double kNothingToGain = 1e-9;
+}  // namespace
+
+GainMaps::GainMaps(double sigma, const Grid& grid, int fov_depth) : table_(BernoulliGainTable::shared(sigma)), actions_(grid, fov_depth) {}
+
+std::shared_ptr<const GainMaps> GainMaps::shared(double sigma, const Grid& grid, int fov_depth) {
+  static std::mutex mutex;
+  static std::map<std::tuple<double, int, int, int>, std::shared_ptr<const GainMaps>> built;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = built[{sigma, grid.rows, grid.cols, fov_depth}];
+  if (!slot) slot = std::make_shared<const GainMaps>(sigma, grid, fov_depth);
+  return slot;
+}
+
+void GainMaps::log_odds(const float* mean, const float* var, double* out) const {
+  const int n = actions_.grid().cells();
+  const double s2 = table_->sigma() * table_->sigma();
+  const double prior = 1.0 / n;
+  const double logit_prior = std::log(prior / (1.0 - prior));
+  for (int i = 0; i < n; ++i) {
+    const double looks = std::max(0.0, std::round(s2 / static_cast<double>(var[i]) - 1.0));
+    const double sum_y = static_cast<double>(mean[i]) * (1.0 + looks) - prior;
+    out[i] = logit_prior + (sum_y - 0.5 * looks) / s2;
+  }
+}
+
+void GainMaps::compute(const float* mean, const float* var, float* out) const {
+  const int n = actions_.grid().cells();
+  std::vector<double> lo(static_cast<size_t>(n)), cell_gain(static_cast<size_t>(n));
+  log_odds(mean, var, lo.data());
+  for (int i = 0; i < n; ++i) cell_gain[static_cast<size_t>(i)] = (*table_)(lo[static_cast<size_t>(i)]);
+  std::vector<double> gain(static_cast<size_t>(actions_.size()));
+  double best = 0;
+  for (int a = 0; a < actions_.size(); ++a) {
+    double g = 0;
+    for (int c : actions_.cells(a)) g += cell_gain[static_cast<size_t>(c)];
+    gain[static_cast<size_t>(a)] = g;
+    best = std::max(best, g);
+  }
+  std::fill(out, out + kChannels * n, 0.0f);
+  if (!(best > kNothingToGain)) return;
+  for (int a = 0; a < actions_.size(); ++a) {
+    const SensingAction& act = actions_.action(a);
+    out[act.dir * n + act.cell] = static_cast<float>(gain[static_cast<size_t>(a)] / best);
+  }
+}
+
+}  // namespace cdas
