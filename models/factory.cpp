@@ -31,7 +31,8 @@ GatOptions gat_options(const ModelSpec& s) {
       .radius(s.gat.radius)
       .diffusion_steps(s.diffusion_steps)
       .sigma(s.sigma)
-      .use_state(s.family != "distance");
+      .use_state(s.family != "distance")
+      .extra_state_channels(s.family != "distance" ? s.state_channels() - 2 : 0);
 }
 }  // namespace
 

@@ -545,7 +545,7 @@ torch::Tensor GraphAttentionImpl::forward(const torch::Tensor& x, const LocalGra
 GatScorerImpl::GatScorerImpl(const GatOptions& o) : options(o) { reset(); }
 
 void GatScorerImpl::reset() {
-  const int64_t features = options.horizon() + (options.use_state() ? 2 : 0) + 1;
+  const int64_t features = options.horizon() + (options.use_state() ? 2 + options.extra_state_channels() : 0) + 1;
   const int64_t distances = options.rows() + options.cols() - 1;
   step_embedding = register_module("step_embedding", torch::nn::Embedding(options.diffusion_steps() + 1, 1));
   input = register_module("input", torch::nn::Linear(features, options.dim()));
@@ -565,9 +565,11 @@ torch::Tensor GatScorerImpl::node_features(const torch::Tensor& state, const tor
   const int64_t B = x.size(0), n = options.rows() * options.cols();
   std::vector<torch::Tensor> parts{x.reshape({B, options.horizon(), n}).transpose(1, 2)};  // [B, n, H]
   if (options.use_state()) {
-    auto s = state.reshape({B, 2, n});
+    const int64_t extra = options.extra_state_channels();
+    auto s = state.reshape({B, 2 + extra, n});
     parts.push_back(s.select(1, 0).unsqueeze(2));
     parts.push_back((s.select(1, 1) / (options.sigma() * options.sigma())).unsqueeze(2));
+    if (extra > 0) parts.push_back(s.narrow(1, 2, extra).transpose(1, 2));
   }
   auto steps = t.to(torch::kInt64).clamp(0, options.diffusion_steps());
   parts.push_back(step_embedding(steps).view({B, 1, 1}).expand({B, n, 1}));

@@ -3,7 +3,8 @@
 // paper. Dense (every cell attends to every cell: n^2 per head) or local (each cell attends to the
 // cells within a Manhattan radius r: n (2r^2 + 2r + 1) per head, what lets 32x32 grids fit).
 // The node projection is one matrix product over all cells of the batch.
-//   GatReturn   (nu):  node features [plan_i (H), mean_i, var_i / sigma^2, t-embedding] -> scalar
+//   GatReturn   (nu):  node features [plan_i (H), mean_i, var_i / sigma^2, extra state channels_i,
+//                      t-embedding] -> scalar
 //   GatDistance (d):   node features [plan_i (H), t-embedding] -> scalar
 #pragma once
 
@@ -64,6 +65,8 @@ struct GatOptions {
   TORCH_ARG(int64_t, diffusion_steps) = 64;  // size of the learned scalar step embedding
   TORCH_ARG(double, sigma) = 0.0625;
   TORCH_ARG(bool, use_state) = true;  // false: plans alone (the distance model)
+  // State channels after the mean and variance (agent's cell, gain maps), read as node features.
+  TORCH_ARG(int64_t, extra_state_channels) = 0;
 };
 
 // The Manhattan distance matrix of a grid, [n, n] int64.

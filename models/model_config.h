@@ -54,7 +54,8 @@ struct ModelConfig {
   std::string return_arch = "gat";  // return model nu: gat | unet
   // What the trajectory model sees: belief (mean, var; the paper's), belief_position (plus the
   // acting agent's cell, so a plan can learn to start near it) or belief_position_gain (plus the
-  // per-action gain maps, what greedy EIG decides on). Other families read the belief.
+  // per-action gain maps, what greedy EIG decides on; for the GAT return model nu too). Other
+  // families read the belief.
   std::string state = "belief";
   UNetConfig unet;
   GatConfig gat;
@@ -64,7 +65,7 @@ struct ModelConfig {
             "return model: gat or unet");
     v.field("state", state, one_of({"belief", "belief_position", "belief_position_gain"}),
             "what the trajectory model sees: belief, belief_position (plus the agent's cell) or "
-            "belief_position_gain (plus the four per-action gain maps)");
+            "belief_position_gain (plus the four per-action gain maps; also for a gat return model)");
     v.section("unet", unet);
     v.section("gat", gat);
   }

@@ -105,9 +105,12 @@ void ModelSpec::check() const {
   one_of("prediction", prediction, {"x0", "epsilon"});
   one_of("schedule", schedule, {"cosine", "linear"});
   one_of("state", state, {"belief", "belief_position", "belief_position_gain"});
-  if (state != "belief" && !(family == "trajectory" && arch == "unet"))
-    throw std::invalid_argument("spec key 'state': " + state + " is for trajectory U-Nets, this is a " + family + " " +
-                                arch);
+  const bool trajectory_unet = family == "trajectory" && arch == "unet", return_gat = family == "return" && arch == "gat";
+  if (state == "belief_position" && !trajectory_unet)
+    throw std::invalid_argument("spec key 'state': belief_position is for trajectory U-Nets, this is a " + family + " " + arch);
+  if (state == "belief_position_gain" && !trajectory_unet && !return_gat)
+    throw std::invalid_argument("spec key 'state': belief_position_gain is for trajectory U-Nets and return GATs, this is a " +
+                                family + " " + arch);
   in("horizon", horizon, 1, 256);
   in("rows", rows, 1, 1024);
   in("cols", cols, 1, 1024);

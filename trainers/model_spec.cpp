@@ -23,9 +23,15 @@ ModelSpec spec_from_config(const TrainLayerConfig& c, int rows, int cols, double
   if (c.train.model == "trajectory") {
     s.prediction = c.diffusion.prediction;
     s.state = c.model.state;
+  } else if (c.train.model == "return" && c.model.state == "belief_position_gain") {
+    if (s.arch != "gat")
+      throw ConfigError(c.source + ": key 'model.state': belief_position_gain trains a return model with model.return_arch gat, not " +
+                        s.arch);
+    s.state = c.model.state;
   } else if (c.model.state != "belief") {
-    throw ConfigError(c.source + ": key 'model.state': " + c.model.state + " is for train.model trajectory, this trains " +
-                      c.train.model + " (use belief)");
+    throw ConfigError(c.source + ": key 'model.state': " + c.model.state + " is for train.model trajectory" +
+                      (c.model.state == "belief_position_gain" ? std::string(" or return") : std::string()) +
+                      ", this trains " + c.train.model + " (use belief)");
   }
   if (c.train.model == "diffuser" || c.train.model == "diffuser_value") s.frame_channels = 3;
   if (c.train.model == "iql") {

@@ -47,7 +47,7 @@ class ReturnFamily final : public ModelFamily {
       x = n.xt;
       t = n.t.to(torch::kFloat32);
     }
-    auto pred = model.forward(b.state, x, t);
+    auto pred = model.forward(model_state(model.spec, b.state, b.position), x, t);
     return torch::mse_loss(pred / model.target_std, b.ret / model.target_std);
   }
 

@@ -441,6 +441,18 @@ TEST(Models, GainModelsReadThePerActionGainMapsComputedFromTheBelief) {
   PlanModel p = make_model(position);
   EXPECT_TRUE(torch::equal(p.forward(state, x, t), p.forward(with_position, x, t)));
   EXPECT_EQ(ModelSpec::from_json(with.to_json()), with);
+
+  // The GAT return model reads the maps as node features; a U-Net return model does not take them.
+  ModelSpec ret = small_spec("return", "gat", rows, cols, H);
+  ret.state = "belief_position_gain";
+  ret.sigma = sigma;
+  PlanModel nu = make_model(ret);
+  EXPECT_EQ(nu.forward(state, x, t).sizes(), torch::IntArrayRef({2}));
+  EXPECT_GT((nu.forward(state, x, t) - nu.forward(flat, x, t)).abs().max().item<float>(), 1e-5)
+      << "the return model ignores the gain maps";
+  ModelSpec unet_ret = small_spec("return", "unet", rows, cols, H);
+  unet_ret.state = "belief_position_gain";
+  EXPECT_THROW(unet_ret.check(), std::invalid_argument);
 }
 
 TEST(Models, TheStateKeyRoundTripsAndOlderSpecsReadAsBelief) {

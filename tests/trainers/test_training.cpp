@@ -257,6 +257,13 @@ TEST(Training, ABeliefPositionTrajectoryModelTrainsSavesItsStateAndOnlyForTrajec
   ASSERT_GE(gain_losses.size(), 2u);
   EXPECT_LT(gain_losses.back(), gain_losses.front());
   EXPECT_EQ(load_model(gain.config.train.out, "trajectory").spec.state, "belief_position_gain");
+  TinyRun gain_return("gain_return", "return");
+  gain_return.config.model.state = "belief_position_gain";
+  gain_return.config.train.steps = 30;
+  const auto return_losses = gain_return.train_for_val_losses();
+  ASSERT_GE(return_losses.size(), 2u);
+  EXPECT_LT(return_losses.back(), return_losses.front());
+  EXPECT_EQ(load_model(gain_return.config.train.out, "return").spec.state, "belief_position_gain");
 
   TinyRun other("position_return", "return");
   other.config.model.state = "belief_position";
