@@ -10,7 +10,7 @@ CDAS=${CDAS:-build/bin/cdas}
 E=experiments/search_improved_targets/configs
 OUT=runs/lookahead
 mkdir -p "$OUT"
-scripts/generate_shards.sh $E/8x8_J3k4_sigma0.35_eig_rollout_data.yaml 10 --set threads=1
+scripts/generate_shards.sh configs/data/8x8_J3k4_sigma0.35_eig_rollout.yaml 10 --set threads=1
 for m in trajectory return; do
   [ -f "$OUT/8x8_J3k4_sigma0.35_eig_rollout_$m/checkpoint.pt" ] ||
     "$CDAS" train -q --config $E/8x8_J3k4_sigma0.35_eig_rollout_$m.yaml

@@ -1,0 +1,4 @@
+# Trains checkpoints/8x8_sigma0.35_gain_return (nu reading the per-action gain maps); see checkpoints/README.md
+base: configs/train/8x8_sigma0.35_return.yaml
+model: {state: belief_position_gain}
+train: {out: checkpoints/8x8_sigma0.35_gain_return}
