@@ -66,6 +66,19 @@ TEST(Planner, UntrainedModelsGiveValidActionsAndFiniteScores) {
   }
 }
 
+namespace {
+// A planner over `models` decides, for an agent at `position`, one of the table's actions.
+bool decides_a_valid_action(std::shared_ptr<PlannerModels> models, const ActionTable& actions, const KalmanBelief& b,
+                            const SamplerOptions& o, int position) {
+  DiffusionPlannerPolicy p(std::move(models), actions, o, 1.0);
+  const CostModel cost;
+  const AgentView v{actions, b, cost, 0, 1, position, 0.0, 0};
+  Rng rng(1);
+  const int a = p.decide(v, rng);
+  return a >= 0 && a < actions.size();
+}
+}  // namespace
+
 TEST(Planner, ATrajectoryModelWithPositionPlansFromTheAgentsCell) {
   const int rows = 8, cols = 8, H = 6;
   const ActionTable actions(Grid{rows, cols}, 3);
@@ -90,12 +103,7 @@ TEST(Planner, ATrajectoryModelWithPositionPlansFromTheAgentsCell) {
   at::Generator g1 = at::detail::createCPUGenerator(3), g2 = at::detail::createCPUGenerator(3);
   const auto from_19 = sampler.sample(state, g1), from_40 = sampler.sample(agent_state(b, Grid{rows, cols}, 40), g2);
   EXPECT_GT((from_19 - from_40).abs().max().item<float>(), 1e-4);
-  DiffusionPlannerPolicy p(models, actions, o, 1.0);
-  const CostModel cost;
-  const AgentView v{actions, b, cost, 0, 1, 19, 0.0, 0};
-  Rng rng(1);
-  const int a = p.decide(v, rng);
-  EXPECT_TRUE(a >= 0 && a < actions.size());
+  EXPECT_TRUE(decides_a_valid_action(models, actions, b, o, 19));
 }
 
 TEST(Planner, AGainModelIsHandedTheGainMapsOfTheAgentsBelief) {
@@ -120,12 +128,7 @@ TEST(Planner, AGainModelIsHandedTheGainMapsOfTheAgentsBelief) {
   SamplerOptions o;
   o.samples = 8;
   o.steps = 4;
-  DiffusionPlannerPolicy p(models, actions, o, 1.0);
-  const CostModel cost;
-  const AgentView v{actions, b, cost, 0, 1, 19, 0.0, 0};
-  Rng rng(1);
-  const int a = p.decide(v, rng);
-  EXPECT_TRUE(a >= 0 && a < actions.size());
+  EXPECT_TRUE(decides_a_valid_action(models, actions, b, o, 19));
 }
 
 TEST(Sampler, ZeroAlphaIsPlainAncestralSampling) {

@@ -237,33 +237,25 @@ TEST(Training, InitStartsFromACheckpointsWeightsAndRefusesAnotherArchitecture) {
 }
 
 TEST(Training, ABeliefPositionTrajectoryModelTrainsSavesItsStateAndOnlyForTrajectories) {
-  TinyRun run("position", "trajectory");
-  run.config.model.state = "belief_position";
-  run.config.train.steps = 30;
-  const auto losses = run.train_for_val_losses();
-  ASSERT_GE(losses.size(), 2u);
-  EXPECT_LT(losses.back(), losses.front());
-  PlanModel m = load_model(run.config.train.out, "trajectory");
-  EXPECT_EQ(m.spec.state, "belief_position");
+  // Trains a tiny model that reads `state`: its validation loss falls and its spec keeps the state.
+  auto trained = [](const std::string& name, const std::string& family, const std::string& state) {
+    TinyRun run(name, family);
+    run.config.model.state = state;
+    run.config.train.steps = 30;
+    const auto losses = run.train_for_val_losses();
+    EXPECT_GE(losses.size(), 2u) << name;
+    if (losses.size() >= 2) EXPECT_LT(losses.back(), losses.front()) << name;
+    PlanModel m = load_model(run.config.train.out, family);
+    EXPECT_EQ(m.spec.state, state) << name;
+    return m;
+  };
+  PlanModel m = trained("position", "trajectory", "belief_position");
   torch::manual_seed(3);
   auto belief = torch::rand({2, 2, 1, 16}), x = torch::randn({2, 4, 1, 16}), t = torch::tensor({1.0f, 9.0f});
   auto at_0 = append_position(belief, torch::tensor({0, 0})), at_15 = append_position(belief, torch::tensor({15, 15}));
   EXPECT_FALSE(torch::equal(m.forward(at_0, x, t), m.forward(at_15, x, t)));
-
-  TinyRun gain("gain", "trajectory");
-  gain.config.model.state = "belief_position_gain";
-  gain.config.train.steps = 30;
-  const auto gain_losses = gain.train_for_val_losses();
-  ASSERT_GE(gain_losses.size(), 2u);
-  EXPECT_LT(gain_losses.back(), gain_losses.front());
-  EXPECT_EQ(load_model(gain.config.train.out, "trajectory").spec.state, "belief_position_gain");
-  TinyRun gain_return("gain_return", "return");
-  gain_return.config.model.state = "belief_position_gain";
-  gain_return.config.train.steps = 30;
-  const auto return_losses = gain_return.train_for_val_losses();
-  ASSERT_GE(return_losses.size(), 2u);
-  EXPECT_LT(return_losses.back(), return_losses.front());
-  EXPECT_EQ(load_model(gain_return.config.train.out, "return").spec.state, "belief_position_gain");
+  trained("gain", "trajectory", "belief_position_gain");
+  trained("gain_return", "return", "belief_position_gain");
 
   TinyRun other("position_return", "return");
   other.config.model.state = "belief_position";
