@@ -484,7 +484,9 @@ std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs) {
         throw InputError(run.path + ": no policy '" + run.policy + "' (it ran " + ran + ")");
       }
       const int max_measurements = j.at("max_measurements").get<int>();
-      c.summary = summarize_policy(run.policy, trials_from_json(policies.at(run.policy).at("trials"), run.path, max_measurements));
+      const auto& policy = policies.at(run.policy);
+      const double budget = policy.contains("budgeted_cost_s") ? policy.at("budgeted_cost_s").value("budget_s", 0.0) : 0.0;
+      c.summary = summarize_policy(run.policy, trials_from_json(policy.at("trials"), run.path, max_measurements), budget);
       const std::string reference = j.value("reference", std::string());
       std::vector<TrialRecord> reference_trials;
       if (!reference.empty() && policies.contains(reference))
@@ -523,16 +525,30 @@ std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs) {
       const PairedDelta d = paired_delta(c.summary, out.front().summary);
       c.delta_measurements = d.measurements;
       c.delta_cost_s = d.cost_s;
+      c.delta_budgeted_cost_s = d.budgeted_cost_s;
     }
     out.push_back(std::move(c));
   }
   return out;
 }
 
+namespace {
+// The budget every run of a comparison shares, or 0 when one has none or another.
+double shared_budget(const std::vector<ComparedRun>& runs) {
+  for (const auto& r : runs)
+    if (!(r.summary.cost_budget_s > 0) || r.summary.cost_budget_s != runs.front().summary.cost_budget_s) return 0.0;
+  return runs.empty() ? 0.0 : runs.front().summary.cost_budget_s;
+}
+}  // namespace
+
 std::string comparison_table(const std::vector<ComparedRun>& runs) {
   std::ostringstream os;
-  os << "| run | policy | trials | censored measurements | Δ measurements vs base, paired | censored cost (s) | Δ cost vs base, paired |\n"
-     << "|---|---|---|---|---|---|---|\n";
+  const double budget = shared_budget(runs);
+  char charged[64];
+  std::snprintf(charged, sizeof charged, " | cost, a failure charged %.0f s | Δ vs base, paired", budget);
+  os << "| run | policy | trials | censored measurements | Δ measurements vs base, paired | censored cost (s) | Δ cost vs base, paired"
+     << (budget > 0 ? charged : "") << " |\n"
+     << "|---|---|---|---|---|---|---|" << (budget > 0 ? "---|---|" : "") << "\n";
   for (size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
     std::string dm = "-", dc = "-";
@@ -543,23 +559,34 @@ std::string comparison_table(const std::vector<ComparedRun>& runs) {
     }
     os << "| " << r.source.path << (i == 0 ? " (base)" : "") << " | " << r.source.policy << " | "
        << r.summary.trials.size() << " | " << pm(r.summary.censored_measurements, "%.2f ± %.2f") << " | " << dm << " | "
-       << pm(r.summary.censored_cost, "%.1f ± %.1f") << " | " << dc << " |\n";
+       << pm(r.summary.censored_cost, "%.1f ± %.1f") << " | " << dc;
+    if (budget > 0)
+      os << " | " << pm(r.summary.budgeted_cost, "%.1f ± %.1f") << " | "
+         << (i > 0 ? pm(r.delta_budgeted_cost_s, "%+.1f ± %.1f") : std::string("-"));
+    os << " |\n";
   }
   return os.str();
 }
 
 std::string comparison_json(const std::vector<ComparedRun>& runs) {
   nlohmann::json out = {{"runs", nlohmann::json::array()}};
+  const double budget = shared_budget(runs);
   for (size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
-    out["runs"].push_back({{"path", r.source.path},
-                           {"policy", r.source.policy},
-                           {"base", i == 0},
-                           {"trials", r.summary.trials.size()},
-                           {"censored_measurements", stat_json(r.summary.censored_measurements)},
-                           {"censored_cost_s", stat_json(r.summary.censored_cost)},
-                           {"delta_measurements", i == 0 ? nlohmann::json(nullptr) : stat_json(r.delta_measurements)},
-                           {"delta_cost_s", i == 0 ? nlohmann::json(nullptr) : stat_json(r.delta_cost_s)}});
+    nlohmann::json& row = out["runs"].emplace_back();
+    row = {{"path", r.source.path},
+           {"policy", r.source.policy},
+           {"base", i == 0},
+           {"trials", r.summary.trials.size()},
+           {"censored_measurements", stat_json(r.summary.censored_measurements)},
+           {"censored_cost_s", stat_json(r.summary.censored_cost)},
+           {"delta_measurements", i == 0 ? nlohmann::json(nullptr) : stat_json(r.delta_measurements)},
+           {"delta_cost_s", i == 0 ? nlohmann::json(nullptr) : stat_json(r.delta_cost_s)}};
+    if (budget > 0) {
+      row["budgeted_cost_s"] = stat_json(r.summary.budgeted_cost);
+      row["budgeted_cost_s"]["budget_s"] = budget;
+      row["delta_budgeted_cost_s"] = i == 0 ? nlohmann::json(nullptr) : stat_json(r.delta_budgeted_cost_s);
+    }
   }
   return out.dump(2) + "\n";
 }

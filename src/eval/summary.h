@@ -125,12 +125,14 @@ struct ComparedRun {
   RunPolicy source;
   PolicySummary summary;
   Stat delta_measurements, delta_cost_s;  // this run minus the first, paired (zero for the first)
+  Stat delta_budgeted_cost_s;             // the same for the budgeted cost, when every run has one budget
 };
 std::vector<ComparedRun> compare_runs(const std::vector<RunPolicy>& runs);
 std::string comparison_table(const std::vector<ComparedRun>& runs);
 // The same comparison for scripts: {"runs": [{path, policy, base, trials, censored_measurements,
 // censored_cost_s, delta_measurements, delta_cost_s}]}, each statistic {mean, se, count}; the base's
-// deltas are null.
+// deltas are null. When every run carries the same cost budget, the budgeted cost and its delta too
+// (budgeted_cost_s with its budget_s, delta_budgeted_cost_s), in the table as two more columns.
 std::string comparison_json(const std::vector<ComparedRun>& runs);
 
 }  // namespace cdas

@@ -500,6 +500,15 @@ TEST(Cli, CompareGivesPairedDifferencesAcrossRunsOfTheSameTrials) {
   EXPECT_NEAR(json["runs"][1]["delta_measurements"]["mean"].get<double>(), runs[1].delta_measurements.mean, 1e-12);
   EXPECT_NEAR(json["runs"][1]["delta_cost_s"]["se"].get<double>(), runs[1].delta_cost_s.se, 1e-12);
   EXPECT_NEAR(json["runs"][1]["censored_measurements"]["mean"].get<double>(), mb, 1e-9);
+  // The budgeted cost (a failure charged the cost horizon) compares the same way.
+  const auto& ba = a["policies"]["random"]["budgeted_cost_s"];
+  const auto& bb = b["policies"]["ts"]["budgeted_cost_s"];
+  ASSERT_GT(ba["budget_s"].get<double>(), 0);
+  EXPECT_EQ(json["runs"][0]["budgeted_cost_s"]["budget_s"], ba["budget_s"]);
+  EXPECT_TRUE(json["runs"][0]["delta_budgeted_cost_s"].is_null());
+  EXPECT_NEAR(json["runs"][1]["delta_budgeted_cost_s"]["mean"].get<double>(),
+              bb["mean"].get<double>() - ba["mean"].get<double>(), 1e-9);
+  EXPECT_NE(table.find("cost, a failure charged"), std::string::npos) << table;
   ASSERT_EQ(run_cli("compare -f json " + (dir / "a").string() + ":random " + (dir / "b").string() + ":ts", dir / "log"), 0);
   EXPECT_EQ(nlohmann::json::parse(read_file((dir / "log").string())), json);
 
