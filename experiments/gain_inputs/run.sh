@@ -22,6 +22,10 @@ for c in 8x8_sigma0.35_gain_trajectory 8x8_sigma0.35_gain_return 8x8_sigma0.5_ga
          ${J}_eig_rollout_gain_trajectory; do
   [ -f "checkpoints/$c/checkpoint.pt" ] || "$CDAS" train -q --config "configs/train/$c.yaml"
 done
+for s in 8x8_sigma0.35 8x8_sigma0.5; do  # twice the training budget
+  [ -f "$OUT/${s}_gain16k_trajectory/checkpoint.pt" ] || "$CDAS" train -q --config "configs/train/${s}_gain_trajectory.yaml" \
+    --set train.steps=16000 --set train.out="$OUT/${s}_gain16k_trajectory"
+done
 for c in ${J}_eig_gain_trajectory ${J}_gain_return; do
   [ -f "$OUT/$c/checkpoint.pt" ] || "$CDAS" train -q --config "$E/$c.yaml"
 done
@@ -44,6 +48,7 @@ for s in 8x8_sigma0.35 8x8_sigma0.5; do
   run "${s}_seed1" $C "${alone[@]}" --set "eval.policies=[das,eig_bernoulli]"
   run "${s}_gain_seed1" $C "${alone[@]}" "${only[@]}" "${rho[@]}"
   run "${s}_gain_steps32_seed1" $C "${alone[@]}" "${only[@]}" "${rho[@]}" --set planner.das.steps=32
+  run "${s}_gain16k_seed1" $C "${alone[@]}" "${only[@]}" --set planner.trajectory=$OUT/${s}_gain16k_trajectory
   run "alg1_${s}_shipped_seed1" $C "${alg1[@]}" "${only[@]}"
   run "alg1_${s}_gain_nu_seed1" $C "${alg1[@]}" "${only[@]}" "${rho[@]}" "${nu[@]}"
   extra=()
@@ -53,7 +58,8 @@ for s in 8x8_sigma0.35 8x8_sigma0.5; do
     run "das_${s}_gain_seed1" $C "${only[@]}" "${rho[@]}"
     extra=("alg1_${s}_gain_seed1:das" "das_${s}_shipped_seed1:das" "das_${s}_gain_seed1:das")
   fi
-  rows "${s}_seed1:eig_bernoulli" "${s}_seed1:das" "${s}_gain_seed1:das" "${s}_gain_steps32_seed1:das" "alg1_${s}_shipped_seed1:das" \
+  rows "${s}_seed1:eig_bernoulli" "${s}_seed1:das" "${s}_gain_seed1:das" "${s}_gain_steps32_seed1:das" "${s}_gain16k_seed1:das" \
+       "alg1_${s}_shipped_seed1:das" \
        "alg1_${s}_gain_nu_seed1:das" "${extra[@]}"
 done
 
