@@ -23,8 +23,8 @@ struct ModelSpec {
   int frame_channels = 1;         // channels per plan frame: 3 for the diffuser families
   // What the network sees of the world: belief (mean, var), belief_position (plus the acting
   // agent's cell, one-hot) or belief_position_gain (plus the four per-action gain maps of
-  // policies/gain_maps.h); the last two for trajectory U-Nets only. Older checkpoints have no
-  // such key: belief.
+  // policies/gain_maps.h); belief_position for trajectory U-Nets only, belief_position_gain for
+  // them and return GATs. Older checkpoints have no such key: belief.
   std::string state = "belief";
   std::vector<int> mlp;           // iql: hidden widths
   UNetConfig unet;
