@@ -5,7 +5,7 @@
 #include <map>
 #include <mutex>
 #include <tuple>
-
+#include <vector>
 
 namespace cdas {
 
@@ -39,9 +39,9 @@ void GainMaps::log_odds(const float* mean, const float* var, double* out) const 
 
 void GainMaps::compute(const float* mean, const float* var, float* out) const {
   const int n = actions_.grid().cells();
-  std::vector<double> lo(static_cast<size_t>(n)), cell_gain(static_cast<size_t>(n));
-  log_odds(mean, var, lo.data());
-  for (int i = 0; i < n; ++i) cell_gain[static_cast<size_t>(i)] = (*table_)(lo[static_cast<size_t>(i)]);
+  std::vector<double> cell_gain(static_cast<size_t>(n));  // the log-odds, then each cell's gain in place
+  log_odds(mean, var, cell_gain.data());
+  for (double& g : cell_gain) g = (*table_)(g);
   std::vector<double> gain(static_cast<size_t>(actions_.size()));
   double best = 0;
   for (int a = 0; a < actions_.size(); ++a) {
