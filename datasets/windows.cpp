@@ -1,15 +1,27 @@
 #include "datasets/windows.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
+#include "core/parallel.h"
 #include "core/rng.h"
+#include "policies/gain_maps.h"
+#include "policies/plan_gain.h"
 #include "sim/actions.h"
 #include "sim/grid.h"
 
 namespace cdas {
+
+ReturnTarget parse_return_target(const std::string& name) {
+  if (name == "realised") return ReturnTarget::kRealised;
+  if (name == "plan_gain") return ReturnTarget::kPlanGain;
+  if (name == "rollout") return ReturnTarget::kRollout;
+  throw std::invalid_argument("return target '" + name + "': expected realised, plan_gain or rollout");
+}
 
 EpisodeSplit split_episodes(std::int64_t episodes, double val_fraction, std::uint64_t seed) {
   std::vector<std::int64_t> order(static_cast<size_t>(episodes));
@@ -67,10 +79,90 @@ WindowIndex::WindowIndex(std::shared_ptr<const EpisodeFile> file, std::vector<st
       for (int k = 0; k + o.horizon <= count; ++k) starts_.push_back({lists_.size() - 1, k});
     }
   }
+  if (o.search.target != ReturnTarget::kRealised) compute_search_targets();
+}
+
+void WindowIndex::compute_search_targets() {
+  const SearchTargetOptions& o = opt_.search;
+  if (o.alternatives < 0) throw std::invalid_argument("search targets: alternatives must be >= 0");
+  if (o.centre && o.alternatives == 0)
+    throw std::invalid_argument("search targets: centring needs alternatives (with none every value is 0)");
+  const EpisodeShape& s = file_->shape();
+  const Grid grid{s.rows, s.cols};
+  const double sigma = file_->info().sigma;
+  const auto maps = GainMaps::shared(sigma, grid, file_->info().fov_depth);
+  const ActionTable& table = maps->actions();
+  const std::size_t V = variants(), n = static_cast<std::size_t>(s.cells());
+  first_action_.assign(starts_.size() * V, -1);
+  search_value_.assign(starts_.size() * V, 0.0f);
+  const int threads = std::max(1, o.threads);
+  // One rollout and plan scorer per worker slot; a window's numbers depend on its own seed only.
+  std::vector<std::unique_ptr<RecoveryRollout>> rollouts(static_cast<size_t>(threads));
+  std::vector<std::unique_ptr<PlanGain>> gains(static_cast<size_t>(threads));
+  std::atomic<int> next_slot{0};
+  const int H = opt_.horizon;
+  const std::int64_t blocks = static_cast<std::int64_t>(threads);
+  const std::int64_t total = static_cast<std::int64_t>(starts_.size());
+  parallel_for(0, blocks, threads, [&](std::int64_t block) {
+    const size_t slot = static_cast<size_t>(next_slot++);
+    rollouts[slot] = std::make_unique<RecoveryRollout>(table, sigma, o.rollout);
+    gains[slot] = std::make_unique<PlanGain>(EigForm::kBernoulli);
+    std::vector<double> action_gain;
+    std::vector<int> order(static_cast<size_t>(table.size())), plan(static_cast<size_t>(H));
+    for (std::int64_t w = block; w < total; w += blocks) {
+      const auto& start = starts_[static_cast<size_t>(w)];
+      const StepList& list = lists_[start.first];
+      const int t = list.steps[static_cast<size_t>(start.second)];
+      const torch::Tensor state = episode_state(*file_, list.episode, t);
+      const float* mean = state.data_ptr<float>();
+      const float* var = mean + n;
+      const KalmanBelief belief = maps->belief(mean, var);
+      for (int h = 0; h < H; ++h) {
+        const size_t step = static_cast<size_t>(list.episode) * size_t(s.steps) + size_t(list.steps[size_t(start.second + h)]);
+        plan[static_cast<size_t>(h)] = file_->all().action[step * 4 + 3];
+      }
+      const int own = plan[0];
+      std::vector<int> firsts{own};
+      if (o.alternatives > 0) {
+        maps->action_gains(mean, var, action_gain);
+        std::iota(order.begin(), order.end(), 0);
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return action_gain[size_t(a)] > action_gain[size_t(b)]; });
+        for (int a : order) {
+          if (static_cast<int>(firsts.size()) > o.alternatives) break;
+          if (a != own) firsts.push_back(a);
+        }
+        while (static_cast<int>(firsts.size()) <= o.alternatives) firsts.push_back(own);  // fewer actions than asked
+      }
+      if (o.target == ReturnTarget::kRollout) {
+        Rng rng(derive_seed(o.seed, {0x5EA7C4, static_cast<std::uint64_t>(list.episode), static_cast<std::uint64_t>(t)}));
+        rollouts[slot]->reset(belief, rng);
+      } else {
+        gains[slot]->reset();
+      }
+      for (size_t v = 0; v < firsts.size(); ++v) {
+        plan[0] = firsts[v];
+        const double value = o.target == ReturnTarget::kRollout
+                                 ? -rollouts[slot]->expected_measurements(plan[0])
+                                 : (*gains[slot])(belief, table, plan.data(), H, opt_.gamma);
+        first_action_[static_cast<size_t>(w) * V + v] = firsts[v];
+        search_value_[static_cast<size_t>(w) * V + v] = static_cast<float>(value);
+      }
+      if (o.centre) {
+        float* values = search_value_.data() + static_cast<size_t>(w) * V;
+        double mean = 0;
+        for (size_t v = 0; v < V; ++v) mean += values[v];
+        mean /= static_cast<double>(V);
+        for (size_t v = 0; v < V; ++v) values[v] = static_cast<float>(values[v] - mean);
+      }
+    }
+  });
 }
 
 PlanWindow WindowIndex::window(std::size_t i, bool with_states) const {
   const EpisodeShape& s = file_->shape();
+  if (i >= size()) throw std::out_of_range("window " + std::to_string(i) + " of " + std::to_string(size()));
+  const std::size_t variant = i;
+  i /= variants();
   const std::size_t list_index = starts_.at(i).first;
   const int offset = starts_.at(i).second;  // not a structured binding: C++17 lambdas cannot capture one
   const StepList& list = lists_[list_index];
@@ -93,7 +185,7 @@ PlanWindow WindowIndex::window(std::size_t i, bool with_states) const {
   int prev_cell = -1;
   for (int h = 0; h < H; ++h) {
     const size_t step = static_cast<size_t>(e) * size_t(s.steps) + size_t(step_at(h));
-    const int id = all.action[step * 4 + 3];
+    const int id = h == 0 && !first_action_.empty() ? first_action_[variant] : all.action[step * 4 + 3];
     const auto& m = masks_[static_cast<size_t>(id)];
     std::copy(m.begin(), m.end(), plan + h * n);
     rew[h] = all.reward[step];
@@ -106,7 +198,7 @@ PlanWindow WindowIndex::window(std::size_t i, bool with_states) const {
   }
   const int position = all.position[static_cast<size_t>(e) * size_t(s.steps + 1) + size_t(t)];
   const int first = action_cell_[static_cast<size_t>(act[0])];
-  w.ret = torch::tensor(static_cast<float>(ret));
+  w.ret = torch::tensor(search_value_.empty() ? static_cast<float>(ret) : search_value_[variant]);
   w.distance = torch::tensor(static_cast<float>(distance));
   w.first_leg = torch::tensor(static_cast<float>(grid.distance(position, first)));
   w.position = torch::tensor(static_cast<std::int64_t>(position));

@@ -14,15 +14,44 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "datasets/episodes.h"
+#include "policies/rollout.h"
 
 namespace cdas {
 
+// What a window's return R holds. kRealised: the discounted sum of the rewards the data policy
+// received (the paper's target). The search values are computed from the window's belief instead:
+// kPlanGain, the plan's expected information gain with its h-th action's marginal gain discounted
+// by gamma^h (policies/plan_gain.h); kRollout, minus the expected measurements to recovery when
+// the plan's first action is taken and greedy EIG follows (policies/rollout.h).
+enum class ReturnTarget { kRealised, kPlanGain, kRollout };
+ReturnTarget parse_return_target(const std::string& name);
+
+struct SearchTargetOptions {
+  ReturnTarget target = ReturnTarget::kRealised;
+  // Besides its own, each window is also given with its first action replaced by each of the
+  // `alternatives` actions of highest EIG under its belief (the data policy's own action
+  // excluded), with that plan's search value: a ranker must tell these apart at decision time.
+  // Only the plan's first frame, actions[0], distance, first_leg and the return change; the
+  // rewards stay those the data policy received.
+  int alternatives = 0;
+  // Each window's values minus their mean over its variants: the model then learns how the plans
+  // of one belief differ, which is all a ranker compares, and not how far along the search is.
+  bool centre = false;
+  RolloutOptions rollout;  // kRollout's draws
+  std::uint64_t seed = 0;  // the rollout draws of a window depend on (seed, episode, step) only
+  int threads = 1;
+};
+
 struct WindowOptions {
-  int horizon = 8;
-  double gamma = 0.99;
+  WindowOptions(int horizon_ = 8, double gamma_ = 0.99, SearchTargetOptions search_ = {})
+      : horizon(horizon_), gamma(gamma_), search(search_) {}
+  int horizon;
+  double gamma;
+  SearchTargetOptions search;
 };
 
 // A seeded split of episode indices into training and validation parts (by episode, so no
@@ -48,12 +77,17 @@ struct PlanWindow {
 class WindowIndex {
  public:
   WindowIndex(std::shared_ptr<const EpisodeFile> file, std::vector<std::int64_t> episodes, WindowOptions options);
-  std::size_t size() const { return starts_.size(); }
+  // With search targets and alternatives, window i is variant i % (1 + alternatives) of the
+  // cut's window i / (1 + alternatives); variant 0 is the data policy's own plan.
+  std::size_t size() const { return starts_.size() * variants(); }
   const EpisodeFile& file() const { return *file_; }
   const WindowOptions& options() const { return opt_; }
-  std::int64_t episode_of(std::size_t i) const { return lists_[starts_[i].first].episode; }
+  std::int64_t episode_of(std::size_t i) const { return lists_[starts_[i / variants()].first].episode; }
   // The episode step of the window's first action.
-  int step_of(std::size_t i) const { return lists_[starts_[i].first].steps[static_cast<size_t>(starts_[i].second)]; }
+  int step_of(std::size_t i) const {
+    const auto& s = starts_[i / variants()];
+    return lists_[s.first].steps[static_cast<size_t>(s.second)];
+  }
   // Fills one window; `with_states` adds the states along the window.
   PlanWindow window(std::size_t i, bool with_states) const;
   // A batch of windows stacked along a new first dimension.
@@ -69,8 +103,15 @@ class WindowIndex {
   };
   std::vector<StepList> lists_;
   std::vector<std::pair<std::size_t, int>> starts_;  // (list, position in the list)
+  std::size_t variants() const {
+    return opt_.search.target == ReturnTarget::kRealised ? 1 : static_cast<std::size_t>(1 + opt_.search.alternatives);
+  }
+  void compute_search_targets();
   std::vector<std::vector<float>> masks_;  // per action id, {-1,+1}
   std::vector<int> action_cell_;
+  // Search targets, per window: its first action id and the search value of the plan.
+  std::vector<int> first_action_;
+  std::vector<float> search_value_;
 };
 
 class PlanWindows : public torch::data::datasets::Dataset<PlanWindows, PlanWindow> {

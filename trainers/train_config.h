@@ -1,6 +1,7 @@
 // The training loop's config section (train.*).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,15 @@ struct TrainConfig {
   int val_windows = 2048;       // validation windows evaluated (a fixed seeded subset)
   int checkpoint_every = 500;
   bool noise_return = false;    // train nu on noised plans (paper: clean plans work better)
+  // nu's target (datasets/windows.h): realised (the teacher's discounted rewards, the paper), or a
+  // search value of the plan under the window's belief: plan_gain or rollout.
+  std::string return_target = "realised";
+  int target_alternatives = 0;  // highest-EIG first actions scored per window beside the teacher's
+  int target_samples = 64;      // rollout: belief draws per window
+  int target_horizon = 20;      // rollout: simulated measurements
+  int target_k = 0;             // rollout: 0 = each cell drawn by its probability; k = exactly k targets
+  bool target_centre = false;   // search targets: each window's values less their mean over its variants
+  std::int64_t target_episodes = 0;  // search targets: train on the file's first this many episodes (0 = all)
   // A checkpoint of the same architecture to start from (its EMA weights and output
   // normalisation) instead of random weights: fine-tuning, e.g. on a planner's own episodes.
   std::string init = "";
@@ -82,6 +92,20 @@ struct TrainConfig {
             "steps between checkpoints");
     v.field("noise_return", noise_return, any_bool(),
             "train the return model on noised plans as well");
+    v.field("return_target", return_target, one_of({"realised", "plan_gain", "rollout"}),
+            "return model target: realised (teacher's rewards), plan_gain or rollout (search values)");
+    v.field("target_alternatives", target_alternatives, int_range(0, 1000),
+            "search targets: highest-EIG first actions scored per window beside the data's");
+    v.field("target_samples", target_samples, int_range(1, 100000),
+            "rollout target: belief draws per window");
+    v.field("target_horizon", target_horizon, int_range(1, 1000),
+            "rollout target: simulated measurements per draw");
+    v.field("target_k", target_k, int_range(0, 100000),
+            "rollout target: 0 = independent cells, k = exactly k targets per draw");
+    v.field("target_centre", target_centre, any_bool(),
+            "search targets: subtract each window's mean over its first-action variants");
+    v.field("target_episodes", target_episodes, int64_range(0, std::int64_t(1) << 40),
+            "search targets: episodes of the file used (its first ones); 0 = all");
     v.field("init", init, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint, run folder or bundle path, or empty"},
             "checkpoint, run folder or bundle to fine-tune; empty = random weights");
     v.field("dist_timeout_s", dist_timeout_s, real_range(1.0, 86400.0),

@@ -140,7 +140,8 @@ void check_resume_config(const std::string& ckpt, const std::string& old_json, c
   };
   compare("", "seed");
   for (const char* key : {"model", "steps", "batch", "lr", "weight_decay", "warmup", "lr_min_ratio", "grad_clip",
-                          "ema_decay", "beta1", "beta2", "noise_return", "val_windows"})
+                          "ema_decay", "beta1", "beta2", "noise_return", "val_windows", "return_target",
+                          "target_alternatives", "target_samples", "target_horizon", "target_k", "target_centre", "target_episodes"})
     compare("train", key);
   for (const char* key : {"horizon", "gamma", "val_fraction"}) compare("windows", key);
   if (!changed.empty())
@@ -190,10 +191,34 @@ struct TrainingData {
 TrainingData open_training_data(const TrainLayerConfig& c, std::uint64_t seed) {
   TrainingData d;
   d.file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));
-  const EpisodeSplit split = split_episodes(d.file->episodes(), c.windows.val_fraction, seed);
-  const WindowOptions wopt{c.windows.horizon, c.windows.gamma};
+  WindowOptions wopt{c.windows.horizon, c.windows.gamma};
+  wopt.search.target = parse_return_target(c.train.return_target);
+  std::int64_t episodes = d.file->episodes();
+  if (wopt.search.target != ReturnTarget::kRealised && c.train.target_episodes > 0)
+    episodes = std::min(episodes, c.train.target_episodes);
+  const EpisodeSplit split = split_episodes(episodes, c.windows.val_fraction, seed);
+  if (wopt.search.target != ReturnTarget::kRealised) {
+    if (c.train.model != "return")
+      throw ConfigError(c.source + ": key 'train.return_target': '" + c.train.return_target +
+                        "' is a target of the return model; train.model is '" + c.train.model + "'");
+    wopt.search.alternatives = c.train.target_alternatives;
+    wopt.search.centre = c.train.target_centre;
+    if (c.train.target_centre && c.train.target_alternatives == 0)
+      throw ConfigError(c.source + ": key 'train.target_centre': true needs train.target_alternatives > 0 "
+                        "(with no alternatives every centred value is 0)");
+    wopt.search.rollout.samples = c.train.target_samples;
+    wopt.search.rollout.horizon = c.train.target_horizon;
+    wopt.search.rollout.targets = c.train.target_k;
+    wopt.search.seed = seed;
+    wopt.search.threads = c.resolved_threads();
+  }
+  const auto started = std::chrono::steady_clock::now();
   d.train = std::make_shared<const WindowIndex>(d.file, split.train, wopt);
   d.val = std::make_shared<const WindowIndex>(d.file, split.val, wopt);
+  if (wopt.search.target != ReturnTarget::kRealised)
+    spdlog::info("train: {} targets of {} + {} windows ({} per window) in {:.1f} s", c.train.return_target,
+                 d.train->size(), d.val->size(), 1 + wopt.search.alternatives,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   if (d.train->size() == 0) throw ConfigError(c.source + ": key 'train.data': no training windows in '" + c.train.data + "'");
   return d;
 }

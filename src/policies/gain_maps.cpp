@@ -37,19 +37,34 @@ void GainMaps::log_odds(const float* mean, const float* var, double* out) const 
   }
 }
 
-void GainMaps::compute(const float* mean, const float* var, float* out) const {
+void GainMaps::action_gains(const float* mean, const float* var, std::vector<double>& gain) const {
   const int n = actions_.grid().cells();
-  std::vector<double> cell_gain(static_cast<size_t>(n));  // the log-odds, then each cell's gain in place
+  std::vector<double> cell_gain(static_cast<size_t>(n));
   log_odds(mean, var, cell_gain.data());
   for (double& g : cell_gain) g = (*table_)(g);
-  std::vector<double> gain(static_cast<size_t>(actions_.size()));
-  double best = 0;
-  for (int a = 0; a < actions_.size(); ++a) {
-    double g = 0;
-    for (int c : actions_.cells(a)) g += cell_gain[static_cast<size_t>(c)];
-    gain[static_cast<size_t>(a)] = g;
-    best = std::max(best, g);
+  gain.assign(static_cast<size_t>(actions_.size()), 0.0);
+  for (int a = 0; a < actions_.size(); ++a)
+    for (int c : actions_.cells(a)) gain[static_cast<size_t>(a)] += cell_gain[static_cast<size_t>(c)];
+}
+
+KalmanBelief GainMaps::belief(const float* mean, const float* var) const {
+  const int n = actions_.grid().cells();
+  const double sigma = table_->sigma(), s2 = sigma * sigma, prior = 1.0 / n;
+  KalmanBelief b(n, sigma);
+  for (int i = 0; i < n; ++i) {
+    const int looks = static_cast<int>(std::max(0.0, std::round(s2 / static_cast<double>(var[i]) - 1.0)));
+    if (looks == 0) continue;
+    const double y = (static_cast<double>(mean[i]) * (1.0 + looks) - prior) / looks;
+    for (int k = 0; k < looks; ++k) b.observe(i, y);
   }
+  return b;
+}
+
+void GainMaps::compute(const float* mean, const float* var, float* out) const {
+  const int n = actions_.grid().cells();
+  std::vector<double> gain;
+  action_gains(mean, var, gain);
+  const double best = gain.empty() ? 0.0 : *std::max_element(gain.begin(), gain.end());
   std::fill(out, out + kChannels * n, 0.0f);
   if (!(best > kNothingToGain)) return;
   for (int a = 0; a < actions_.size(); ++a) {

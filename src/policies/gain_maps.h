@@ -15,6 +15,7 @@
 
 #include "policies/rollout.h"
 #include "sim/actions.h"
+#include "sim/belief.h"
 
 namespace cdas {
 
@@ -28,6 +29,11 @@ class GainMaps {
   void compute(const float* mean, const float* var, float* out) const;
   // The log-odds the Kalman statistics imply, per cell (what KalmanBelief::log_odds holds).
   void log_odds(const float* mean, const float* var, double* out) const;
+  // The bernoulli EIG of every action (by action id, in nats), unnormalised.
+  void action_gains(const float* mean, const float* var, std::vector<double>& out) const;
+  // The KalmanBelief with these statistics: each cell's looks replayed with their mean observation,
+  // so its mean, variance and log-odds are the ones the floats imply (to float precision).
+  KalmanBelief belief(const float* mean, const float* var) const;
   const ActionTable& actions() const { return actions_; }
 
  private:

@@ -1,12 +1,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "config/config.h"
 #include "datasets/generate.h"
 #include "datasets/windows.h"
 #include "policies/builtin.h"
+#include "policies/gain_maps.h"
+#include "policies/plan_gain.h"
 
 using namespace cdas;
 namespace fs = std::filesystem;
@@ -146,4 +149,72 @@ TEST(Windows, TeamWindowsFollowOneAgentsOwnActions) {
     EXPECT_EQ(w.position.item<std::int64_t>(), d.position[static_cast<size_t>(e * (T + 1) + t)]);
     EXPECT_TRUE(torch::equal(w.state, episode_state(*f, e, t)));
   }
+}
+
+TEST(Windows, SearchTargetsScoreTheTeachersPlanAndTheHighestEigAlternatives) {
+  auto f = small_file("search", 8, 8, 3, 10);
+  const int H = 4, K = 2;
+  const std::vector<std::int64_t> episodes{0, 1, 2};
+  const WindowIndex realised(f, episodes, {H, 0.9});
+  WindowOptions o{H, 0.9};
+  o.search.target = ReturnTarget::kRollout;
+  o.search.alternatives = K;
+  o.search.rollout.samples = 2000;
+  o.search.rollout.targets = 1;
+  o.search.seed = 7;
+  o.search.threads = 2;
+  const WindowIndex rollout(f, episodes, o);
+  o.search.threads = 1;
+  const WindowIndex rollout_one_thread(f, episodes, o);
+  o.search.target = ReturnTarget::kPlanGain;
+  const WindowIndex plan_gain(f, episodes, o);
+  ASSERT_EQ(rollout.size(), realised.size() * (K + 1));
+  ASSERT_EQ(plan_gain.size(), rollout.size());
+
+  const auto maps = GainMaps::shared(f->info().sigma, Grid{8, 8}, f->info().fov_depth);
+  const ActionTable& table = maps->actions();
+  for (size_t b = 0; b < realised.size(); b += 3) {
+    const PlanWindow own = realised.window(b, false);
+    const float* mean = own.state.data_ptr<float>();
+    const KalmanBelief belief = maps->belief(mean, mean + 64);
+    std::vector<double> gain;
+    maps->action_gains(mean, mean + 64, gain);
+    std::vector<int> firsts;
+    RecoveryRollout independent(table, f->info().sigma, {4000, 20, 1});
+    Rng rng(99 + b);
+    independent.reset(belief, rng);
+    for (int v = 0; v <= K; ++v) {
+      const size_t i = b * (K + 1) + static_cast<size_t>(v);
+      EXPECT_EQ(rollout.episode_of(i), realised.episode_of(b));
+      EXPECT_EQ(rollout.step_of(i), realised.step_of(b));
+      const PlanWindow w = rollout.window(i, false);
+      EXPECT_TRUE(torch::equal(w.state, own.state));
+      EXPECT_TRUE(torch::equal(w.plan.slice(0, 1), own.plan.slice(0, 1)));
+      EXPECT_TRUE(torch::equal(w.actions.slice(0, 1), own.actions.slice(0, 1)));
+      const int first = static_cast<int>(w.actions[0].item<std::int64_t>());
+      firsts.push_back(first);
+      std::vector<float> mask = table.mask(first);
+      for (float& x : mask) x = 2.0f * x - 1.0f;
+      EXPECT_TRUE(torch::equal(w.plan[0].flatten(), torch::tensor(mask)));
+      EXPECT_EQ(w.ret.item<float>(), rollout_one_thread.window(i, false).ret.item<float>()) << "threads change the targets";
+      EXPECT_NEAR(w.ret.item<float>(), -independent.expected_measurements(first), 0.6) << "window " << b << " variant " << v;
+      std::vector<int> actions(static_cast<size_t>(H));
+      for (int h = 0; h < H; ++h) actions[size_t(h)] = static_cast<int>(w.actions[h].item<std::int64_t>());
+      PlanGain scorer(EigForm::kBernoulli);
+      EXPECT_FLOAT_EQ(plan_gain.window(i, false).ret.item<float>(),
+                      static_cast<float>(scorer(belief, table, actions.data(), H, 0.9)));
+    }
+    EXPECT_EQ(firsts[0], own.actions[0].item<std::int64_t>());
+    double weakest_alternative = 1e300;
+    for (int v = 1; v <= K; ++v) {
+      EXPECT_NE(firsts[size_t(v)], firsts[0]);
+      weakest_alternative = std::min(weakest_alternative, gain[size_t(firsts[size_t(v)])]);
+    }
+    EXPECT_NE(firsts[1], firsts[2]);
+    for (int a = 0; a < table.size(); ++a)
+      if (std::find(firsts.begin(), firsts.end(), a) == firsts.end()) {
+        EXPECT_LE(gain[size_t(a)], weakest_alternative) << a;
+      }
+  }
+  EXPECT_THROW(parse_return_target("returns"), std::invalid_argument);
 }

@@ -70,3 +70,22 @@ TEST(GainMaps, AWorldIsBuiltOnceAndACertainBeliefGivesZeros) {
   GainMaps::shared(0.35, grid, 3)->compute(mean.data(), var.data(), out.data());
   for (float g : out) EXPECT_EQ(g, 0.0f);
 }
+
+TEST(GainMaps, TheBeliefRebuiltFromTheFloatsHasTheKalmanStatistics) {
+  const Grid grid{8, 8};
+  for (double sigma : {0.0625, 0.35, 0.5}) {
+    for (int looks : {0, 12, 60}) {
+      const KalmanBelief b = test_util::observed_belief(64, sigma, 17 + looks, looks, /*target=*/40);
+      const auto mean = as_floats(b.mean()), var = as_floats(b.var());
+      const KalmanBelief rebuilt = GainMaps(sigma, grid, 3).belief(mean.data(), var.data());
+      ASSERT_EQ(rebuilt.cells(), 64);
+      EXPECT_EQ(rebuilt.sigma(), sigma);
+      for (int i = 0; i < 64; ++i) {
+        EXPECT_EQ(rebuilt.looks(i), b.looks(i)) << i;
+        EXPECT_NEAR(rebuilt.var()[i], b.var()[i], 1e-6 * b.var()[i]) << i;
+        EXPECT_NEAR(rebuilt.mean()[i], b.mean()[i], 1e-5) << i;
+        EXPECT_NEAR(rebuilt.log_odds(i), b.log_odds(i), 1e-3 * (1 + std::abs(b.log_odds(i)))) << i;
+      }
+    }
+  }
+}

@@ -268,3 +268,39 @@ TEST(Training, ABeliefPositionTrajectoryModelTrainsSavesItsStateAndOnlyForTrajec
   }
   EXPECT_FALSE(fs::exists(other.config.train.out + "/checkpoint.pt"));
 }
+
+TEST(Training, AReturnModelLearnsSearchValuesAndOnlyAReturnModelDoes) {
+  for (const std::string target : {"rollout", "plan_gain"}) {
+    TinyRun run("search_" + target, "return");
+    run.config.train.return_target = target;
+    run.config.train.target_alternatives = 2;
+    run.config.train.target_samples = 16;
+    run.config.train.target_horizon = 10;
+    run.config.train.target_k = 1;
+    run.config.train.target_episodes = 40;
+    run.config.train.target_centre = target == "rollout";
+    run.config.train.steps = 30;
+    const auto losses = run.train_for_val_losses();
+    ASSERT_GE(losses.size(), 2u) << target;
+    EXPECT_LT(losses.back(), losses.front()) << target;
+    std::ifstream in(run.config.train.out + "/config.json");
+    const auto saved = nlohmann::json::parse(in);
+    EXPECT_EQ(saved["train"]["return_target"], target);
+  }
+  auto refused = [](const std::string& family, int alternatives, const std::string& key) {
+    TinyRun other("search_refused", family);
+    other.config.train.return_target = "rollout";
+    other.config.train.target_alternatives = alternatives;
+    other.config.train.target_centre = true;
+    other.config.train.steps = 2;
+    try {
+      other.train_for_val_losses();
+      ADD_FAILURE() << "trained a " << family << " model with " << alternatives << " alternatives";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("key '" + key + "'"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(other.config.train.out + "/checkpoint.pt"));
+  };
+  refused("trajectory", 2, "train.return_target");
+  refused("return", 0, "train.target_centre");
+}
