@@ -1,9 +1,7 @@
 #include "datasets/windows.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <memory>
 #include <numeric>
 #include <stdexcept>
 
@@ -96,17 +94,14 @@ void WindowIndex::compute_search_targets() {
   first_action_.assign(starts_.size() * V, -1);
   search_value_.assign(starts_.size() * V, 0.0f);
   const int threads = std::max(1, o.threads);
-  // One rollout and plan scorer per worker slot; a window's numbers depend on its own seed only.
-  std::vector<std::unique_ptr<RecoveryRollout>> rollouts(static_cast<size_t>(threads));
-  std::vector<std::unique_ptr<PlanGain>> gains(static_cast<size_t>(threads));
-  std::atomic<int> next_slot{0};
   const int H = opt_.horizon;
   const std::int64_t blocks = static_cast<std::int64_t>(threads);
   const std::int64_t total = static_cast<std::int64_t>(starts_.size());
+  // One block of windows per thread, each with its own rollout and plan scorer; a window's numbers
+  // depend on its own seed only, so not on the thread that computes them.
   parallel_for(0, blocks, threads, [&](std::int64_t block) {
-    const size_t slot = static_cast<size_t>(next_slot++);
-    rollouts[slot] = std::make_unique<RecoveryRollout>(table, sigma, o.rollout);
-    gains[slot] = std::make_unique<PlanGain>(EigForm::kBernoulli);
+    RecoveryRollout rollout(table, sigma, o.rollout);
+    PlanGain plan_gain(EigForm::kBernoulli);
     std::vector<double> action_gain;
     std::vector<int> order(static_cast<size_t>(table.size())), plan(static_cast<size_t>(H));
     for (std::int64_t w = block; w < total; w += blocks) {
@@ -135,24 +130,24 @@ void WindowIndex::compute_search_targets() {
       }
       if (o.target == ReturnTarget::kRollout) {
         Rng rng(derive_seed(o.seed, {0x5EA7C4, static_cast<std::uint64_t>(list.episode), static_cast<std::uint64_t>(t)}));
-        rollouts[slot]->reset(belief, rng);
+        rollout.reset(belief, rng);
       } else {
-        gains[slot]->reset();
+        plan_gain.reset();
       }
       for (size_t v = 0; v < firsts.size(); ++v) {
         plan[0] = firsts[v];
         const double value = o.target == ReturnTarget::kRollout
-                                 ? -rollouts[slot]->expected_measurements(plan[0])
-                                 : (*gains[slot])(belief, table, plan.data(), H, opt_.gamma);
+                                 ? -rollout.expected_measurements(plan[0])
+                                 : plan_gain(belief, table, plan.data(), H, opt_.gamma);
         first_action_[static_cast<size_t>(w) * V + v] = firsts[v];
         search_value_[static_cast<size_t>(w) * V + v] = static_cast<float>(value);
       }
       if (o.centre) {
         float* values = search_value_.data() + static_cast<size_t>(w) * V;
-        double mean = 0;
-        for (size_t v = 0; v < V; ++v) mean += values[v];
-        mean /= static_cast<double>(V);
-        for (size_t v = 0; v < V; ++v) values[v] = static_cast<float>(values[v] - mean);
+        double average = 0;
+        for (size_t v = 0; v < V; ++v) average += values[v];
+        average /= static_cast<double>(V);
+        for (size_t v = 0; v < V; ++v) values[v] = static_cast<float>(values[v] - average);
       }
     }
   });
