@@ -185,42 +185,52 @@ std::unique_ptr<ProcessGroup> join_group(const TrainLayerConfig& c, const Distri
 // The episode file and its training and validation windows (split by episode).
 struct TrainingData {
   std::shared_ptr<const EpisodeFile> file;
+  EpisodeSplit split;
   std::shared_ptr<const WindowIndex> train, val;
 };
 
-TrainingData open_training_data(const TrainLayerConfig& c, std::uint64_t seed) {
-  TrainingData d;
-  d.file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));
+// The windows' options, the search targets' keys checked (train.model, train.target_centre).
+WindowOptions window_options(const TrainLayerConfig& c, std::uint64_t seed) {
   WindowOptions wopt{c.windows.horizon, c.windows.gamma};
   wopt.search.target = parse_return_target(c.train.return_target);
+  if (wopt.search.target == ReturnTarget::kRealised) return wopt;
+  if (c.train.model != "return")
+    throw ConfigError(c.source + ": key 'train.return_target': '" + c.train.return_target +
+                      "' is a target of the return model; train.model is '" + c.train.model + "'");
+  if (c.train.target_centre && c.train.target_alternatives == 0)
+    throw ConfigError(c.source + ": key 'train.target_centre': true needs train.target_alternatives > 0 "
+                      "(with no alternatives every centred value is 0)");
+  wopt.search.alternatives = c.train.target_alternatives;
+  wopt.search.centre = c.train.target_centre;
+  wopt.search.rollout.samples = c.train.target_samples;
+  wopt.search.rollout.horizon = c.train.target_horizon;
+  wopt.search.rollout.targets = c.train.target_k;
+  wopt.search.seed = seed;
+  wopt.search.threads = c.resolved_threads();
+  return wopt;
+}
+
+// The episode file and its split; the windows come later (cut_windows), after every config check,
+// since search targets take minutes to compute.
+TrainingData open_training_data(const TrainLayerConfig& c, const WindowOptions& wopt, std::uint64_t seed) {
+  TrainingData d;
+  d.file = std::make_shared<const EpisodeFile>(EpisodeFile::open(c.train.data));
   std::int64_t episodes = d.file->episodes();
   if (wopt.search.target != ReturnTarget::kRealised && c.train.target_episodes > 0)
     episodes = std::min(episodes, c.train.target_episodes);
-  const EpisodeSplit split = split_episodes(episodes, c.windows.val_fraction, seed);
-  if (wopt.search.target != ReturnTarget::kRealised) {
-    if (c.train.model != "return")
-      throw ConfigError(c.source + ": key 'train.return_target': '" + c.train.return_target +
-                        "' is a target of the return model; train.model is '" + c.train.model + "'");
-    wopt.search.alternatives = c.train.target_alternatives;
-    wopt.search.centre = c.train.target_centre;
-    if (c.train.target_centre && c.train.target_alternatives == 0)
-      throw ConfigError(c.source + ": key 'train.target_centre': true needs train.target_alternatives > 0 "
-                        "(with no alternatives every centred value is 0)");
-    wopt.search.rollout.samples = c.train.target_samples;
-    wopt.search.rollout.horizon = c.train.target_horizon;
-    wopt.search.rollout.targets = c.train.target_k;
-    wopt.search.seed = seed;
-    wopt.search.threads = c.resolved_threads();
-  }
+  d.split = split_episodes(episodes, c.windows.val_fraction, seed);
+  return d;
+}
+
+void cut_windows(TrainingData& d, const TrainLayerConfig& c, const WindowOptions& wopt) {
   const auto started = std::chrono::steady_clock::now();
-  d.train = std::make_shared<const WindowIndex>(d.file, split.train, wopt);
-  d.val = std::make_shared<const WindowIndex>(d.file, split.val, wopt);
+  d.train = std::make_shared<const WindowIndex>(d.file, d.split.train, wopt);
+  d.val = std::make_shared<const WindowIndex>(d.file, d.split.val, wopt);
   if (wopt.search.target != ReturnTarget::kRealised)
     spdlog::info("train: {} targets of {} + {} windows ({} per window) in {:.1f} s", c.train.return_target,
                  d.train->size(), d.val->size(), 1 + wopt.search.alternatives,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   if (d.train->size() == 0) throw ConfigError(c.source + ": key 'train.data': no training windows in '" + c.train.data + "'");
-  return d;
 }
 
 // The identity of the training data stored in the checkpoint (and checked on --resume).
@@ -399,10 +409,12 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   const std::unique_ptr<ProcessGroup> group = join_group(c, dist, device);
   const bool writer = dist.rank == 0;  // only rank 0 writes checkpoints, metrics and configs
   const auto seed = static_cast<std::uint64_t>(c.seed);
-  const TrainingData data = open_training_data(c, seed);
+  const WindowOptions wopt = window_options(c, seed);
+  TrainingData data = open_training_data(c, wopt, seed);
   const EpisodeFileInfo& info = data.file->info();
 
   const ModelSpec spec = spec_from_config(c, info.shape.rows, info.shape.cols, info.sigma);
+  cut_windows(data, c, wopt);
   torch::manual_seed(derive_seed(seed, {kInitStream}));  // initial weights depend on the seed alone
   PlanModel model = make_model(spec), ema = make_model(spec);
   auto family = make_family(c);
