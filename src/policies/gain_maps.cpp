@@ -25,15 +25,26 @@ std::shared_ptr<const GainMaps> GainMaps::shared(double sigma, const Grid& grid,
   return slot;
 }
 
+namespace {
+// A cell's Kalman statistics from its float mean and variance: k looks with observations summing to S.
+struct CellLooks {
+  double looks;  // a whole number
+  double sum_y;
+};
+CellLooks cell_looks(float mean, float var, double s2, double prior) {
+  const double looks = std::max(0.0, std::round(s2 / static_cast<double>(var) - 1.0));
+  return {looks, static_cast<double>(mean) * (1.0 + looks) - prior};
+}
+}  // namespace
+
 void GainMaps::log_odds(const float* mean, const float* var, double* out) const {
   const int n = actions_.grid().cells();
   const double s2 = table_->sigma() * table_->sigma();
   const double prior = 1.0 / n;
   const double logit_prior = std::log(prior / (1.0 - prior));
   for (int i = 0; i < n; ++i) {
-    const double looks = std::max(0.0, std::round(s2 / static_cast<double>(var[i]) - 1.0));
-    const double sum_y = static_cast<double>(mean[i]) * (1.0 + looks) - prior;
-    out[i] = logit_prior + (sum_y - 0.5 * looks) / s2;
+    const CellLooks c = cell_looks(mean[i], var[i], s2, prior);
+    out[i] = logit_prior + (c.sum_y - 0.5 * c.looks) / s2;
   }
 }
 
@@ -52,10 +63,8 @@ KalmanBelief GainMaps::belief(const float* mean, const float* var) const {
   const double sigma = table_->sigma(), s2 = sigma * sigma, prior = 1.0 / n;
   KalmanBelief b(n, sigma);
   for (int i = 0; i < n; ++i) {
-    const int looks = static_cast<int>(std::max(0.0, std::round(s2 / static_cast<double>(var[i]) - 1.0)));
-    if (looks == 0) continue;
-    const double y = (static_cast<double>(mean[i]) * (1.0 + looks) - prior) / looks;
-    for (int k = 0; k < looks; ++k) b.observe(i, y);
+    const CellLooks c = cell_looks(mean[i], var[i], s2, prior);
+    for (int k = 0; k < c.looks; ++k) b.observe(i, c.sum_y / c.looks);
   }
   return b;
 }
