@@ -103,7 +103,7 @@ cdas_layer(cdas_sim FOLDERS src/sim
 # policies: the search policies that need only the simulator (random, EIG, TS, CAST).
 cdas_layer(cdas_policies FOLDERS src/policies
   SOURCES src/policies/registry.cpp src/policies/random.cpp src/policies/eig.cpp src/policies/ts.cpp
-          src/policies/cast.cpp src/policies/plan_gain.cpp src/policies/rollout.cpp src/policies/gain_maps.cpp
+          src/policies/cast.cpp src/policies/plan_gain.cpp src/policies/rollout.cpp src/policies/lookahead.cpp src/policies/gain_maps.cpp
   DEPS cdas_sim)
 
 # eval: trials of any registered policy, the censored metrics and paired differences.

@@ -25,7 +25,7 @@ endfunction()
 
 cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_process.cpp core/test_shipped_configs.cpp core/test_stats.cpp core/test_zip_check.cpp)
 cdas_layer_test(sim LIBS cdas_sim cdas_policies SOURCES sim/test_actions.cpp sim/test_belief.cpp sim/test_team.cpp)
-cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp policies/test_plan_gain.cpp policies/test_rollout.cpp
+cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp policies/test_plan_gain.cpp policies/test_rollout.cpp policies/test_lookahead.cpp
                 policies/test_gain_maps.cpp)
 cdas_layer_test(eval LIBS cdas_eval SOURCES eval/test_evaluate.cpp)
 cdas_layer_test(datasets TORCH LIBS cdas_datasets cdas_windows SOURCES datasets/test_data.cpp datasets/test_select.cpp datasets/test_windows.cpp datasets/test_hostile_inputs.cpp

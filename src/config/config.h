@@ -26,6 +26,7 @@ struct Config final : TrainLayerConfig, PlannerLayerConfig, EvalLayerConfig {
     v.section("ts", ts);
     v.section("cast", cast);
     v.section("rollout", rollout);
+    v.section("lookahead", lookahead);
     v.section("data", data);
     v.section("label", label);
     v.section("windows", windows);

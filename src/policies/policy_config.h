@@ -1,4 +1,4 @@
-// The search policies' config sections (eig.*, ts.*, cast.*, rollout.*).
+// The search policies' config sections (eig.*, ts.*, cast.*, rollout.*, lookahead.*).
 #pragma once
 
 #include <string>
@@ -101,6 +101,21 @@ struct RolloutConfig {
   }
 };
 
+// eig_lookahead: a two-step search, slow by design (see policies/lookahead.h).
+struct LookaheadConfig {
+  int first = 8;      // highest-EIG first actions searched
+  int outcomes = 16;  // truths drawn per decision; each first action's observation is simulated under each
+  int second = 8;     // highest-EIG second actions rolled out after each simulated observation
+  template <class V>
+  void visit(V& v) {
+    v.field("first", first, int_range(1, 100000), "eig_lookahead: highest-EIG first actions searched");
+    v.field("outcomes", outcomes, int_range(1, 100000),
+            "eig_lookahead: truths drawn per decision, each first action's observation simulated under each");
+    v.field("second", second, int_range(1, 100000),
+            "eig_lookahead: highest-EIG second actions rolled out (rollout.samples draws) after each observation");
+  }
+};
+
 struct PolicyLayerConfig : virtual SimLayerConfig {
   PolicyLayerConfig() = default;
   PolicyLayerConfig(const PolicyLayerConfig&) = default;  // copied, never moved (see CoreLayerConfig)
@@ -109,6 +124,7 @@ struct PolicyLayerConfig : virtual SimLayerConfig {
   TsConfig ts;
   CastConfig cast;
   RolloutConfig rollout;
+  LookaheadConfig lookahead;
 };
 
 }  // namespace cdas

@@ -8,6 +8,7 @@ void register_search_policies(PolicyRegistry& registry) {
   register_ts_policy(registry);
   register_cast_policy(registry);
   register_rollout_policy(registry);
+  register_lookahead_policy(registry);
 }
 
 }  // namespace cdas

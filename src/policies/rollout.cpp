@@ -139,30 +139,35 @@ EigRolloutPolicy::EigRolloutPolicy(const ActionTable& actions, double sigma, Rol
   if (!(margin >= 0.0)) throw std::invalid_argument("EigRolloutPolicy: margin must be non-negative");
 }
 
-int EigRolloutPolicy::decide(const AgentView& view, Rng& rng) {
-  rollout_.reset(view.belief, rng);
-  const auto& gain = rollout_.gains();
-  const int A = view.actions.size();
-  score_.resize(static_cast<size_t>(A));
+void highest_eig_actions(const ActionTable& actions, const std::vector<double>& gain, int count, Rng& rng,
+                         std::vector<int>& out) {
+  const int A = actions.size();
+  std::vector<double> score(static_cast<size_t>(A));
   for (int a = 0; a < A; ++a) {
     double s = 0;
-    for (int c : view.actions.cells(a)) s += gain[static_cast<size_t>(c)];
-    score_[static_cast<size_t>(a)] = s;
+    for (int c : actions.cells(a)) s += gain[static_cast<size_t>(c)];
+    score[static_cast<size_t>(a)] = s;
   }
-  // Equal EIG is broken at random, as eig_bernoulli does: teammates with one belief (the prior,
-  // a lossless channel) would otherwise all take the lowest-id action and look at the same cells.
-  tie_key_.resize(static_cast<size_t>(A));
-  for (auto& k : tie_key_) k = rng.next_u64();
-  order_.resize(static_cast<size_t>(A));
-  std::iota(order_.begin(), order_.end(), 0);
-  const size_t C = std::min(static_cast<size_t>(candidates_), order_.size());
-  std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(C), order_.end(), [&](int a, int b) {
-    const double sa = score_[static_cast<size_t>(a)], sb = score_[static_cast<size_t>(b)];
+  std::vector<std::uint64_t> tie_key(static_cast<size_t>(A));
+  for (auto& k : tie_key) k = rng.next_u64();
+  std::vector<int> order(static_cast<size_t>(A));
+  std::iota(order.begin(), order.end(), 0);
+  const size_t C = std::min(static_cast<size_t>(std::max(count, 0)), order.size());
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(C), order.end(), [&](int a, int b) {
+    const double sa = score[static_cast<size_t>(a)], sb = score[static_cast<size_t>(b)];
     if (sa != sb) return sa > sb;
-    const auto ka = tie_key_[static_cast<size_t>(a)], kb = tie_key_[static_cast<size_t>(b)];
+    const auto ka = tie_key[static_cast<size_t>(a)], kb = tie_key[static_cast<size_t>(b)];
     return ka != kb ? ka < kb : a < b;
   });
-  last_.candidates.assign(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(C));
+  out.assign(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(C));
+}
+
+int EigRolloutPolicy::decide(const AgentView& view, Rng& rng) {
+  rollout_.reset(view.belief, rng);
+  // Equal EIG is broken at random, as eig_bernoulli does: teammates with one belief (the prior,
+  // a lossless channel) would otherwise all take the lowest-id action and look at the same cells.
+  highest_eig_actions(view.actions, rollout_.gains(), candidates_, rng, last_.candidates);
+  const size_t C = last_.candidates.size();
   last_.expected.resize(C);
   last_.paired_se.assign(C, 0.0);
   last_.best = 0;

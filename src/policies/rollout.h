@@ -70,6 +70,16 @@ class RecoveryRollout {
   // The tabulated per-cell gain of one more look under the belief of the last reset.
   const std::vector<double>& gains() const { return gain0_; }
   const RolloutOptions& options() const { return options_; }
+  // Draw m of the last reset: whether cell i holds a target, and the noise of its look-th look
+  // (look < horizon), so a caller can simulate the same observations the rollouts see.
+  bool drawn_target(int draw, int cell) const {
+    return truth_[static_cast<size_t>(draw) * static_cast<size_t>(n_) + static_cast<size_t>(cell)] != 0;
+  }
+  double drawn_noise(int draw, int cell, int look) const {
+    const size_t H = static_cast<size_t>(options_.horizon);
+    return noise_[(static_cast<size_t>(draw) * static_cast<size_t>(n_) + static_cast<size_t>(cell)) * H +
+                  static_cast<size_t>(look)];
+  }
 
  private:
   int rollout(int first, int draw);
@@ -114,11 +124,13 @@ class EigRolloutPolicy final : public Policy {
   double margin_;
   std::vector<int> greedy_draws_, draws_;
   std::vector<double> paired_;  // one candidate's per-draw difference from candidates[0]
-  std::vector<double> score_;
-  std::vector<std::uint64_t> tie_key_;
-  std::vector<int> order_;
   Decision last_;
 };
+
+// The `count` actions of highest summed per-cell `gain` (the tabulated bernoulli EIG), highest first;
+// equal scores in the order of one fresh key per action from `rng`.
+void highest_eig_actions(const ActionTable& actions, const std::vector<double>& gain, int count, Rng& rng,
+                         std::vector<int>& out);
 
 struct PolicyLayerConfig;
 // rollout.samples and rollout.horizon; throws ConfigError unless recovery.rule is probability.

@@ -280,12 +280,13 @@ TEST(Registry, KnowsTheSearchPolicies) {
   EXPECT_TRUE(r.contains("random"));
   EXPECT_TRUE(r.contains("eig_bernoulli"));
   EXPECT_TRUE(r.contains("eig_travel"));
+  EXPECT_TRUE(r.contains("eig_lookahead"));
   const Config c;
   const ActionTable t(Grid{1, 16}, 3);
   try {
     r.create("nope", PolicyContext{c, t});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("known policies: cast, eig, eig_bernoulli, eig_rollout, eig_travel, random, ts"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("known policies: cast, eig, eig_bernoulli, eig_lookahead, eig_rollout, eig_travel, random, ts"), std::string::npos) << e.what();
   }
 }
