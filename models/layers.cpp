@@ -122,7 +122,7 @@ template <int S, bool kResidual>
 __attribute__((always_inline)) inline void norm_mish_sample(const float* x, float* y, const float* res, int64_t C,
                                                             int64_t G, int64_t spatial, const float* gamma,
                                                             const float* beta, const float* scale, const float* shift,
-                                                            float eps) {
+                                                            float eps, float* stats) {
   const int64_t sp = S > 0 ? S : spatial, per = C / G, count = per * sp;
   for (int64_t g = 0; g < G; ++g) {
     const float* xg = x + g * count;
@@ -134,6 +134,10 @@ __attribute__((always_inline)) inline void norm_mish_sample(const float* x, floa
 #pragma omp simd reduction(+ : sq)
     for (int64_t i = 0; i < count; ++i) sq += (xg[i] - mean) * (xg[i] - mean);
     const float rstd = 1.0f / std::sqrt(sq / static_cast<float>(count) + eps);
+    if (stats) {
+      stats[2 * g] = mean;
+      stats[2 * g + 1] = rstd;
+    }
     for (int64_t c = g * per; c < (g + 1) * per; ++c) {
       const float ac = rstd * gamma[c], bc = beta[c] - mean * ac;
       const float sc = scale ? scale[c] : 1.0f, sh = shift ? shift[c] : 0.0f;
@@ -156,59 +160,241 @@ template <bool kResidual>
 CDAS_VECTOR_CLONES void group_norm_mish_samples(int64_t begin, int64_t end, const float* x, float* y, const float* res,
                                                 int64_t C, int64_t G, int64_t spatial, const float* gamma,
                                                 const float* beta, const float* scale, const float* shift,
-                                                int64_t ss_stride, float eps) {
+                                                int64_t ss_stride, float eps, float* stats) {
   for (int64_t b = begin; b < end; ++b) {
     const int64_t off = b * C * spatial;
     const float* r = kResidual ? res + off : nullptr;
     const float* sc = scale ? scale + b * ss_stride : nullptr;
     const float* sh = shift ? shift + b * ss_stride : nullptr;
+    float* st = stats ? stats + b * 2 * G : nullptr;
     switch (spatial) {
-      case 8: norm_mish_sample<8, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps); break;
-      case 16: norm_mish_sample<16, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps); break;
-      case 64: norm_mish_sample<64, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps); break;
-      default: norm_mish_sample<0, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps);
+      case 8: norm_mish_sample<8, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps, st); break;
+      case 16: norm_mish_sample<16, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps, st); break;
+      case 64: norm_mish_sample<64, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps, st); break;
+      default: norm_mish_sample<0, kResidual>(x + off, y + off, r, C, G, spatial, gamma, beta, sc, sh, eps, st);
     }
   }
 }
+
+// The backward of one batch element. With v = a_c x + b_c (the normalised, affine input),
+// m = mish(v) and y = m * scale_c + shift_c + residual: d shift_c = sum dy, d scale_c = sum dy m,
+// dv = dy scale_c mish'(v), d gamma_c = sum dv xhat, d beta_c = sum dv, and per group
+// dx = rstd (dxhat - mean(dxhat) - xhat mean(dxhat xhat)) with dxhat = dv gamma_c (so the group
+// sums are sum_c gamma_c d beta_c and sum_c gamma_c d gamma_c).
+// mish'(v) = t + v (1 - t^2) s, t = n / (n + 2) = tanh(softplus v), s = e / (1 + e) = sigmoid v,
+// both from one reciprocal.
+template <int S, bool kFilm>
+__attribute__((always_inline)) inline void norm_mish_backward_sample(
+    const float* x, const float* dy, float* dx, int64_t C, int64_t G, int64_t spatial, const float* gamma,
+    const float* beta, const float* scale, const float* stats, float* dgamma, float* dbeta, float* dscale,
+    float* dshift) {
+  const int64_t sp = S > 0 ? S : spatial, per = C / G, count = per * sp;
+  const float inv_count = 1.0f / static_cast<float>(count);
+  for (int64_t g = 0; g < G; ++g) {
+    const float mean = stats[2 * g], rstd = stats[2 * g + 1];
+    float s1 = 0, s2 = 0;
+    for (int64_t c = g * per; c < (g + 1) * per; ++c) {
+      const float ac = rstd * gamma[c], bc = beta[c] - mean * ac;
+      const float sc = kFilm ? scale[c] : 1.0f;
+      const float* xc = x + c * sp;
+      const float* dyc = dy + c * sp;
+      float* dvc = dx + c * sp;
+      float sum_dy = 0, sum_dym = 0, sum_dv = 0, sum_dvx = 0;
+#pragma omp simd reduction(+ : sum_dy, sum_dym, sum_dv, sum_dvx)
+      for (int64_t i = 0; i < sp; ++i) {
+        const float v = xc[i] * ac + bc;
+        const float e = exp_upto20(v < 20.0f ? v : 20.0f);
+        const float n = e * (e + 2.0f);
+        const float r = 1.0f / ((n + 2.0f) * (1.0f + e));
+        const float t = n * (1.0f + e) * r;
+        const float sig = e * (n + 2.0f) * r;
+        const float d = t + v * (1.0f - t * t) * sig;
+        const float dv = dyc[i] * sc * d;
+        if constexpr (kFilm) {
+          sum_dy += dyc[i];
+          sum_dym += dyc[i] * v * t;
+        }
+        sum_dv += dv;
+        sum_dvx += dv * (xc[i] - mean);
+        dvc[i] = dv;
+      }
+      sum_dvx *= rstd;
+      dgamma[c] = sum_dvx;
+      dbeta[c] = sum_dv;
+      if constexpr (kFilm) {
+        dscale[c] = sum_dym;
+        dshift[c] = sum_dy;
+      }
+      s1 += gamma[c] * sum_dv;
+      s2 += gamma[c] * sum_dvx;
+    }
+    const float m1 = s1 * inv_count, m2 = s2 * inv_count * rstd;
+    for (int64_t c = g * per; c < (g + 1) * per; ++c) {
+      const float gc = rstd * gamma[c], off = rstd * (m1 - mean * m2), slope = rstd * m2;
+      const float* xc = x + c * sp;
+      float* dxc = dx + c * sp;
+#pragma omp simd
+      for (int64_t i = 0; i < sp; ++i) dxc[i] = gc * dxc[i] - off - slope * xc[i];
+    }
+  }
+}
+
+template <bool kFilm>
+CDAS_VECTOR_CLONES void group_norm_mish_backward_samples(int64_t begin, int64_t end, const float* x, const float* dy,
+                                                         float* dx, int64_t C, int64_t G, int64_t spatial,
+                                                         const float* gamma, const float* beta, const float* scale,
+                                                         const float* stats, float* dgamma, float* dbeta, float* dscale,
+                                                         float* dshift) {
+  for (int64_t b = begin; b < end; ++b) {
+    const int64_t off = b * C * spatial;
+    const float* sc = kFilm ? scale + b * C : nullptr;
+    const float* st = stats + b * 2 * G;
+    float* dg = dgamma + b * C;
+    float* db = dbeta + b * C;
+    float* dsc = kFilm ? dscale + b * C : nullptr;
+    float* dsh = kFilm ? dshift + b * C : nullptr;
+    switch (spatial) {
+      case 8: norm_mish_backward_sample<8, kFilm>(x + off, dy + off, dx + off, C, G, spatial, gamma, beta, sc, st, dg, db, dsc, dsh); break;
+      case 16: norm_mish_backward_sample<16, kFilm>(x + off, dy + off, dx + off, C, G, spatial, gamma, beta, sc, st, dg, db, dsc, dsh); break;
+      case 64: norm_mish_backward_sample<64, kFilm>(x + off, dy + off, dx + off, C, G, spatial, gamma, beta, sc, st, dg, db, dsc, dsh); break;
+      default: norm_mish_backward_sample<0, kFilm>(x + off, dy + off, dx + off, C, G, spatial, gamma, beta, sc, st, dg, db, dsc, dsh);
+    }
+  }
+}
+
+struct NormMishInputs {
+  torch::Tensor x, scale, shift, residual, gamma, beta;  // contiguous; scale / shift [B, C] or one row
+  int64_t B = 0, C = 0, S = 0, G = 0, ss_stride = 0;
+  float eps = 1e-5f;
+};
+
+NormMishInputs norm_mish_inputs(const torch::Tensor& x, const torch::Tensor& gamma, const torch::Tensor& beta,
+                                int64_t groups, double eps, const torch::Tensor& scale, const torch::Tensor& shift,
+                                const torch::Tensor& residual) {
+  NormMishInputs in;
+  in.x = x.contiguous();
+  in.B = in.x.size(0);
+  in.C = in.x.size(1);
+  in.S = in.x.numel() / std::max<int64_t>(1, in.B * in.C);
+  in.G = groups;
+  // scale and shift rows may be one row broadcast along the batch (stride 0): read it in place
+  const bool shared = scale.defined() && in.B > 1 && scale.stride(0) == 0 && shift.stride(0) == 0;
+  in.scale = !scale.defined() ? scale : shared ? scale.select(0, 0).contiguous() : scale.contiguous();
+  in.shift = !shift.defined() ? shift : shared ? shift.select(0, 0).contiguous() : shift.contiguous();
+  in.ss_stride = shared ? 0 : in.C;
+  in.residual = residual.defined() ? residual.contiguous() : residual;
+  in.gamma = gamma.contiguous();
+  in.beta = beta.contiguous();
+  in.eps = static_cast<float>(eps);
+  return in;
+}
+
+// The fused forward; with `stats` ([B, G, 2] floats) it also keeps each group's mean and 1 / std.
+torch::Tensor norm_mish_forward(const NormMishInputs& in, float* stats) {
+  auto y = torch::empty_like(in.x);
+  const float* X = in.x.data_ptr<float>();
+  const float* R = in.residual.defined() ? in.residual.data_ptr<float>() : nullptr;
+  const float* SC = in.scale.defined() ? in.scale.data_ptr<float>() : nullptr;
+  const float* SH = in.shift.defined() ? in.shift.data_ptr<float>() : nullptr;
+  float* Y = y.data_ptr<float>();
+  const float* gm = in.gamma.data_ptr<float>();
+  const float* bt = in.beta.data_ptr<float>();
+  const int64_t C = in.C, G = in.G, S = in.S, ss = in.ss_stride;
+  const float eps = in.eps;
+  at::parallel_for(0, in.B, 1, [&](int64_t begin, int64_t end) {
+    if (R)
+      group_norm_mish_samples<true>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, ss, eps, stats);
+    else
+      group_norm_mish_samples<false>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, ss, eps, stats);
+  });
+  return y;
+}
+
+// Training: the fused forward, and a fused backward for x, gamma, beta, scale, shift and the residual
+// (first-order only).
+class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunction> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
+                               const torch::Tensor& gamma, const torch::Tensor& beta, const torch::Tensor& scale,
+                               const torch::Tensor& shift, const torch::Tensor& residual, int64_t groups, double eps) {
+    const bool has_scale = scale.numel() > 0, has_residual = residual.numel() > 0;
+    const torch::Tensor absent;
+    const NormMishInputs in = norm_mish_inputs(x, gamma, beta, groups, eps, has_scale ? scale : absent,
+                                               has_scale ? shift : absent, has_residual ? residual : absent);
+    auto stats = torch::empty({in.B, in.G, 2}, in.x.options());
+    auto y = norm_mish_forward(in, stats.data_ptr<float>());
+    ctx->save_for_backward({in.x, in.gamma, in.beta, has_scale ? scale.contiguous() : scale, stats});
+    ctx->saved_data["groups"] = groups;
+    ctx->saved_data["scale"] = has_scale;
+    ctx->saved_data["residual"] = has_residual;
+    return y;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grad) {
+    RECORD_FUNCTION("cdas::group_norm_mish_backward", c10::ArrayRef<const c10::IValue>{});
+    const auto saved = ctx->get_saved_variables();
+    const auto &x = saved[0], &gamma = saved[1], &beta = saved[2], &scale = saved[3], &stats = saved[4];
+    const bool has_scale = ctx->saved_data["scale"].toBool(), has_residual = ctx->saved_data["residual"].toBool();
+    const int64_t G = ctx->saved_data["groups"].toInt();
+    const auto dy = grad[0].contiguous();
+    const int64_t B = x.size(0), C = x.size(1), S = x.numel() / std::max<int64_t>(1, B * C);
+    auto dx = torch::empty_like(x);
+    auto dgamma = torch::empty({B, C}, x.options()), dbeta = torch::empty({B, C}, x.options());
+    torch::Tensor dscale, dshift;
+    if (has_scale) {
+      dscale = torch::empty({B, C}, x.options());
+      dshift = torch::empty({B, C}, x.options());
+    }
+    const float* X = x.data_ptr<float>();
+    const float* DY = dy.data_ptr<float>();
+    float* DX = dx.data_ptr<float>();
+    const float* gm = gamma.data_ptr<float>();
+    const float* bt = beta.data_ptr<float>();
+    const float* SC = has_scale ? scale.data_ptr<float>() : nullptr;
+    const float* ST = stats.data_ptr<float>();
+    float* DG = dgamma.data_ptr<float>();
+    float* DB = dbeta.data_ptr<float>();
+    float* DSC = has_scale ? dscale.data_ptr<float>() : nullptr;
+    float* DSH = has_scale ? dshift.data_ptr<float>() : nullptr;
+    at::parallel_for(0, B, 1, [&](int64_t begin, int64_t end) {
+      if (has_scale)
+        group_norm_mish_backward_samples<true>(begin, end, X, DY, DX, C, G, S, gm, bt, SC, ST, DG, DB, DSC, DSH);
+      else
+        group_norm_mish_backward_samples<false>(begin, end, X, DY, DX, C, G, S, gm, bt, SC, ST, DG, DB, DSC, DSH);
+    });
+    return {dx, dgamma.sum(0), dbeta.sum(0), dscale, dshift, has_residual ? dy : torch::Tensor(), torch::Tensor(),
+            torch::Tensor()};
+  }
+};
 
 }  // namespace
 
 torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNormImpl& norm, const torch::Tensor& scale,
                               const torch::Tensor& shift, const torch::Tensor& residual) {
-  const bool fused = x.device().is_cpu() && x.scalar_type() == torch::kFloat32 && !torch::GradMode::is_enabled() &&
-                     norm.options.affine();
-  if (!fused) {
-    auto h = cdas::mish(torch::group_norm(x, norm.options.num_groups(), norm.weight, norm.bias, norm.options.eps()));
-    if (scale.defined()) h = h * scale.unsqueeze(2).unsqueeze(3) + shift.unsqueeze(2).unsqueeze(3);
-    return residual.defined() ? h + residual : h;
+  const bool cpu_float = x.device().is_cpu() && x.scalar_type() == torch::kFloat32 && norm.options.affine();
+  const int64_t groups = norm.options.num_groups();
+  if (cpu_float && !torch::GradMode::is_enabled()) {
+    RECORD_FUNCTION("cdas::group_norm_mish", c10::ArrayRef<const c10::IValue>{});
+    return norm_mish_forward(norm_mish_inputs(x, norm.weight, norm.bias, groups, norm.options.eps(), scale, shift, residual),
+                             nullptr);
   }
-  RECORD_FUNCTION("cdas::group_norm_mish", c10::ArrayRef<const c10::IValue>{});
-  const auto xc = x.contiguous();
-  const int64_t B = xc.size(0), C = xc.size(1), S = xc.numel() / std::max<int64_t>(1, B * C);
-  const int64_t G = norm.options.num_groups();
-  // scale and shift rows may be one row broadcast along the batch (stride 0): read it in place
-  const bool shared = scale.defined() && B > 1 && scale.stride(0) == 0 && shift.stride(0) == 0;
-  const auto sc = !scale.defined() ? scale : shared ? scale.select(0, 0).contiguous() : scale.contiguous();
-  const auto sh = !shift.defined() ? shift : shared ? shift.select(0, 0).contiguous() : shift.contiguous();
-  const int64_t ss_stride = shared ? 0 : C;
-  const auto rs = residual.defined() ? residual.contiguous() : residual;
-  const auto gamma = norm.weight.contiguous(), beta = norm.bias.contiguous();
-  auto y = torch::empty_like(xc);
-  const float* X = xc.data_ptr<float>();
-  const float* R = rs.defined() ? rs.data_ptr<float>() : nullptr;
-  const float* SC = sc.defined() ? sc.data_ptr<float>() : nullptr;
-  const float* SH = sh.defined() ? sh.data_ptr<float>() : nullptr;
-  float* Y = y.data_ptr<float>();
-  const float eps = static_cast<float>(norm.options.eps());
-  const float* gm = gamma.data_ptr<float>();
-  const float* bt = beta.data_ptr<float>();
-  at::parallel_for(0, B, 1, [&](int64_t begin, int64_t end) {
-    if (R)
-      group_norm_mish_samples<true>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, ss_stride, eps);
-    else
-      group_norm_mish_samples<false>(begin, end, X, Y, R, C, G, S, gm, bt, SC, SH, ss_stride, eps);
-  });
-  return y;
+  // Training (the weights take gradients): the fused training kernels. Guidance through a loaded
+  // model (gradients to the plans only) keeps the ATen operations, so the planners' outputs stay
+  // bit for bit those of the operations they were recorded with.
+  if (cpu_float && norm.weight.requires_grad()) {
+    RECORD_FUNCTION("cdas::group_norm_mish", c10::ArrayRef<const c10::IValue>{});
+    // scale [B, C] (possibly one row expanded) as the fused kernels read it: [B, C] with stride C
+    // (autograd functions take no undefined tensors: an absent one is passed as an empty tensor)
+    const auto none = torch::empty({0}, x.options());
+    const auto sc = scale.defined() ? scale.expand({x.size(0), x.size(1)}) : none;
+    const auto sh = shift.defined() ? shift.expand({x.size(0), x.size(1)}) : none;
+    return GroupNormMishFunction::apply(x, norm.weight, norm.bias, sc, sh, residual.defined() ? residual : none, groups,
+                                        norm.options.eps());
+  }
+  auto h = cdas::mish(torch::group_norm(x, groups, norm.weight, norm.bias, norm.options.eps()));
+  if (scale.defined()) h = h * scale.unsqueeze(2).unsqueeze(3) + shift.unsqueeze(2).unsqueeze(3);
+  return residual.defined() ? h + residual : h;
 }
 
 torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tensor& x) {
@@ -221,7 +407,11 @@ torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tenso
                         o.groups() == 1 && o.dilation()->at(0) == 1 && o.dilation()->at(1) == 1 &&
                         o.output_padding()->at(0) == 0 && o.output_padding()->at(1) == 0;
   if (!expected) throw std::invalid_argument("upsample_2x: expected a ConvTranspose2d with kernel 4, stride 2, padding 1");
-  if (torch::GradMode::is_enabled() || !x.device().is_cpu() || x.scalar_type() != torch::kFloat32) return up.forward(x);
+  // Guidance through a loaded model (gradients on, the weights fixed) keeps the module's forward, so
+  // the planners' outputs stay those they were recorded with; training differentiates the
+  // sub-pixel form below (its weights are gathered from the module's, so their gradients flow back).
+  const bool guidance = torch::GradMode::is_enabled() && !up.weight.requires_grad();
+  if (guidance || !x.device().is_cpu() || x.scalar_type() != torch::kFloat32) return up.forward(x);
   RECORD_FUNCTION("cdas::upsample_2x", c10::ArrayRef<const c10::IValue>{});
   // Output 2m takes input m with kernel tap 1 and input m - 1 with tap 3; output 2m + 1 takes m + 1
   // with tap 0 and m with tap 2. As a 3-tap convolution centred on m (offsets -1, 0, +1):

@@ -78,9 +78,11 @@ torch::Tensor scaled_belief(const torch::Tensor& state, double sigma);
 torch::Tensor mish(const torch::Tensor& x);
 
 // mish(GroupNorm(x)) * scale + shift + residual (scale/shift [B, C] and residual optional:
-// undefined tensors). Without gradients on the CPU (the planner's trajectory forward) one fused pass
-// per sample instead of five to eight ATen passes; otherwise the ATen operations (the same arithmetic
-// as mish(norm(x)) * scale + shift + residual).
+// undefined tensors). On the CPU, without gradients (the planner's trajectory forward), one fused pass
+// per sample instead of five to eight ATen passes; in training (the norm's weights take gradients),
+// the same pass keeping each group's statistics and one fused backward pass for every input.
+// Otherwise (CUDA; guidance gradients through a loaded model) the ATen operations, the same arithmetic
+// as mish(norm(x)) * scale + shift + residual.
 torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNormImpl& norm, const torch::Tensor& scale,
                               const torch::Tensor& shift, const torch::Tensor& residual);
 
@@ -89,7 +91,8 @@ torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNorm
 // with one output channel per (channel, sub-pixel phase) followed by a pixel shuffle: the same
 // sums (each output takes two taps per upsampled axis), but through oneDNN's batched convolution
 // where LibTorch 1.13 takes its per-sample slow_conv_transpose2d for float transposed
-// convolutions. Otherwise (training) the module's own forward.
+// convolutions. Training (the module's weights take gradients) differentiates the same form;
+// guidance through a loaded model and CUDA take the module's own forward.
 torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tensor& x);
 
 // Largest divisor of `channels` that is <= `groups` (GroupNorm needs a divisor).

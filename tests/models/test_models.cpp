@@ -249,7 +249,7 @@ TEST(Models, FusedGroupNormMishEqualsTheReferenceOperations) {
       torch::NoGradGuard no_grad;
       fused = m.forward(state, x, t);
     }
-    reference = m.forward(state, x, t).detach();  // with gradients on: ATen's group norm and Mish
+    reference = m.forward(state, x, t).detach();  // with gradients on: the training kernels
     EXPECT_TRUE(torch::allclose(fused, reference, 1e-4, 1e-4))
         << rows << "x" << cols << ": max difference " << (fused - reference).abs().max().item<float>();
   }
@@ -260,6 +260,64 @@ TEST(Models, FusedGroupNormMishEqualsTheReferenceOperations) {
                    shift.view({3, 8, 1, 1}) + res).detach();
   torch::NoGradGuard no_grad;
   EXPECT_TRUE(torch::allclose(group_norm_mish(h, *norm, scale, shift, res), expected, 1e-5, 1e-5));
+}
+
+TEST(Models, FusedGroupNormMishTrainsLikeTheReferenceOperations) {
+  // Values and every gradient (input, gamma, beta, FiLM scale and shift, residual) of the training
+  // kernels against autograd through ATen's group norm and Mish: 16, 8, 64 and 10 values per
+  // channel, with and without FiLM and residual, and a FiLM row shared by the batch.
+  torch::manual_seed(5);
+  struct Case {
+    std::vector<int64_t> shape;
+    int64_t groups;
+    bool film, residual, shared;
+  };
+  const std::vector<Case> cases = {{{4, 8, 1, 16}, 4, true, false, false},
+                                   {{3, 16, 8, 8}, 8, false, true, false},
+                                   {{2, 4, 2, 4}, 2, true, true, false},
+                                   {{3, 6, 2, 5}, 3, true, true, true}};
+  for (const Case& k : cases) {
+    const int64_t B = k.shape[0], C = k.shape[1];
+    torch::nn::GroupNorm norm(torch::nn::GroupNormOptions(k.groups, C));
+    {
+      torch::NoGradGuard no_grad;
+      norm->weight.copy_(1 + 0.5 * torch::randn({C}));
+      norm->bias.copy_(0.5 * torch::randn({C}));
+    }
+    const auto x0 = 4 * torch::randn(k.shape) + 1;
+    const auto scale0 = torch::randn({k.shared ? 1 : B, C}), shift0 = torch::randn({k.shared ? 1 : B, C});
+    const auto res0 = torch::randn(k.shape), dy = torch::randn(k.shape);
+    auto run = [&](bool fused) {
+      auto x = x0.clone().requires_grad_(true);
+      auto scale = scale0.clone().requires_grad_(true), shift = shift0.clone().requires_grad_(true);
+      auto res = res0.clone().requires_grad_(true);
+      norm->weight.mutable_grad() = torch::Tensor();
+      norm->bias.mutable_grad() = torch::Tensor();
+      const auto sc = k.film ? scale.expand({B, C}) : torch::Tensor(), sh = k.film ? shift.expand({B, C}) : torch::Tensor();
+      torch::Tensor y;
+      if (fused) {
+        y = group_norm_mish(x, *norm, sc, sh, k.residual ? res : torch::Tensor());
+      } else {
+        y = torch::mish(torch::group_norm(x, k.groups, norm->weight, norm->bias, 1e-5));
+        if (k.film) y = y * sc.unsqueeze(2).unsqueeze(3) + sh.unsqueeze(2).unsqueeze(3);
+        if (k.residual) y = y + res;
+      }
+      (y * dy).sum().backward();
+      std::vector<torch::Tensor> out = {y.detach(), x.grad(), norm->weight.grad().clone(), norm->bias.grad().clone()};
+      if (k.film) out.insert(out.end(), {scale.grad(), shift.grad()});
+      if (k.residual) out.push_back(res.grad());
+      return out;
+    };
+    const auto fused = run(true), reference = run(false);
+    ASSERT_EQ(fused.size(), reference.size());
+    const char* names[] = {"y", "dx", "dgamma", "dbeta", "dscale or dres", "dshift", "dres"};
+    for (size_t i = 0; i < fused.size(); ++i) {
+      ASSERT_TRUE(fused[i].defined()) << names[i];
+      EXPECT_EQ(fused[i].sizes(), reference[i].sizes()) << names[i];
+      EXPECT_TRUE(torch::allclose(fused[i], reference[i], 1e-4, 1e-4))
+          << names[i] << " of " << k.shape << ": max difference " << (fused[i] - reference[i]).abs().max().item<float>();
+    }
+  }
 }
 
 TEST(Models, BroadcastBeliefAndStepGiveThePerSampleOutputs) {
@@ -302,6 +360,32 @@ TEST(Models, SubPixelUpsampleEqualsTheTransposedConvolution) {
   }
   torch::nn::ConvTranspose2d other(torch::nn::ConvTranspose2dOptions(2, 2, 3).stride(2).padding(1));
   EXPECT_THROW(upsample_2x(*other, torch::randn({1, 2, 4, 4})), std::invalid_argument);
+}
+
+TEST(Models, SubPixelUpsampleTrainsLikeTheTransposedConvolution) {
+  // In training the sub-pixel form is differentiated: the input's, weights' and bias's gradients
+  // equal the transposed convolution's.
+  torch::manual_seed(8);
+  for (bool row : {true, false}) {
+    auto opt = row ? torch::nn::ConvTranspose2dOptions(6, 5, {1, 4}).stride({1, 2}).padding({0, 1})
+                   : torch::nn::ConvTranspose2dOptions(6, 5, 4).stride(2).padding(1);
+    torch::nn::ConvTranspose2d up(opt);
+    const auto x0 = torch::randn({3, 6, row ? 1 : 4, 4});
+    const auto dy = torch::randn_like(up->forward(x0)).detach();
+    auto run = [&](bool sub_pixel) {
+      auto x = x0.clone().requires_grad_(true);
+      up->weight.mutable_grad() = torch::Tensor();
+      up->bias.mutable_grad() = torch::Tensor();
+      auto y = sub_pixel ? upsample_2x(*up, x) : up->forward(x);
+      (y * dy).sum().backward();
+      return std::vector<torch::Tensor>{y.detach(), x.grad(), up->weight.grad().clone(), up->bias.grad().clone()};
+    };
+    const auto got = run(true), expected = run(false);
+    const char* names[] = {"y", "dx", "dweight", "dbias"};
+    for (size_t i = 0; i < got.size(); ++i)
+      EXPECT_TRUE(torch::allclose(got[i], expected[i], 1e-4, 1e-4))
+          << (row ? "1-row " : "2-d ") << names[i] << ": max difference " << (got[i] - expected[i]).abs().max().item<float>();
+  }
 }
 
 TEST(Models, MishMatchesTorchMishAndItsGradient) {
