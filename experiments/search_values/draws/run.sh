@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Are the search-value targets too noisy? J3 k4 sigma 0.35's nu (centred rollout values of eight first
+# actions per window, 4,000 episodes) with 64 and with 256 belief draws per target, each ranking the
+# gain-map rho's plans in Algorithm 1 on tuning trials (seed 1, 100), paired with the shipped D-AS
+# and eig_bernoulli of experiments/search_values/run.sh (run here when missing). SEED=0 / 2 runs the
+# same on test / fresh trials. Times on 2 cores: 4 min (64 draws) and 15 min (256) of targets, 6 min
+# of training each, 2-3 min per evaluation.
+set -euo pipefail
+cd "$(dirname "$0")/../../.."
+CDAS=${CDAS:-build/bin/cdas}
+SEED=${SEED:-1}
+E=experiments/search_values/draws
+OUT=runs/search_values/draws
+J=8x8_J3k4_sigma0.35
+mkdir -p "$OUT"
+for d in 64 256; do
+  c=${J}_centred8_4k_draws${d}_return
+  [ -f "$OUT/$c/checkpoint.pt" ] || "$CDAS" train -q --config "$E/$c.yaml"
+done
+run() {  # name, config, then cdas evaluate options
+  local name=$1 config=$2; shift 2
+  [ -f "$OUT/$name/results.json" ] ||
+    "$CDAS" evaluate -q --config "$config" --set seed="$SEED" --set eval.plots=false --set eval.out_dir="$OUT/$name" "$@" > /dev/null
+}
+run "${J}_seed$SEED" configs/eval/${J}_gain.yaml --set "eval.policies=[eig_bernoulli,das]"
+run "alg1_${J}_shipped_seed$SEED" configs/eval/${J}_search_nu.yaml --set "eval.policies=[das]"
+rows=("$OUT/${J}_seed$SEED:eig_bernoulli" "$OUT/${J}_seed$SEED:das" "$OUT/alg1_${J}_shipped_seed$SEED:das")
+for d in 64 256; do
+  run "alg1_${J}_draws${d}_seed$SEED" configs/eval/${J}_search_nu.yaml --set "eval.policies=[das]" \
+    --set planner.return="$OUT/${J}_centred8_4k_draws${d}_return"
+  rows+=("$OUT/alg1_${J}_draws${d}_seed$SEED:das")
+done
+echo "## $J, seed $SEED"
+"$CDAS" compare "${rows[@]}"
