@@ -91,6 +91,12 @@ class Rng {
 
   double normal(double mean, double stddev) { return mean + stddev * normal(); }
 
+  // Same state: the two streams continue with the same numbers.
+  bool operator==(const Rng& o) const {
+    return s_[0] == o.s_[0] && s_[1] == o.s_[1] && s_[2] == o.s_[2] && s_[3] == o.s_[3] &&
+           has_spare_ == o.has_spare_ && (!has_spare_ || spare_ == o.spare_);
+  }
+
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];

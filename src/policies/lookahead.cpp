@@ -32,24 +32,21 @@ EigLookaheadPolicy::EigLookaheadPolicy(const ActionTable& actions, double sigma,
 int EigLookaheadPolicy::decide(const AgentView& view, Rng& rng) {
   const KalmanBelief& belief = view.belief;
   outcomes_.reset(belief, rng);
-  highest_eig_actions(actions_, outcomes_.gains(), options_.first, rng, last_.candidates);
+  highest_eig_actions(actions_, outcomes_.gains(), options_.first, rng, last_.candidates, scratch_);
   const int M = options_.outcomes;
   seeds_.resize(static_cast<size_t>(M));
   for (auto& s : seeds_) s = rng.next_u64();
-  std::vector<char> recovered(static_cast<size_t>(M), 1);
-  for (int m = 0; m < M; ++m)
-    for (int c = 0; c < belief.cells() && recovered[static_cast<size_t>(m)]; ++c)
-      if ((belief.log_odds(c) > 0.0) != outcomes_.drawn_target(m, c)) recovered[static_cast<size_t>(m)] = 0;
 
   const size_t C = last_.candidates.size();
   last_.expected.assign(C, 0.0);
-  last_.best = 0;
-  for (size_t i = 0; i < C; ++i) {
-    const int first = last_.candidates[i];
-    const CellSpan cells = actions_.cells(first);
-    double total = 0;
-    for (int m = 0; m < M; ++m) {
-      if (recovered[static_cast<size_t>(m)]) continue;
+  for (int m = 0; m < M; ++m) {
+    if (outcomes_.drawn_recovered(m)) continue;
+    // Outcome m's posterior rollouts share one seed. Their truths take a fixed count of numbers
+    // from it, so the noise drawn after them is the same for every first action: drawn once.
+    bool have_noise = false;
+    Rng after_truths, after_noise;
+    for (size_t i = 0; i < C; ++i) {
+      const CellSpan cells = actions_.cells(last_.candidates[i]);
       KalmanBelief after = belief;
       y_.resize(static_cast<size_t>(cells.size));
       for (int k = 0; k < cells.size; ++k)
@@ -57,13 +54,24 @@ int EigLookaheadPolicy::decide(const AgentView& view, Rng& rng) {
             (outcomes_.drawn_target(m, cells[k]) ? 1.0 : 0.0) + sigma_ * outcomes_.drawn_noise(m, cells[k], 0);
       after.update(cells, y_.data());
       Rng inner(seeds_[static_cast<size_t>(m)]);
-      posterior_.reset(after, inner);
-      highest_eig_actions(actions_, posterior_.gains(), options_.second, inner, second_);
+      posterior_.draw_truths(after, inner);
+      if (have_noise && inner == after_truths) {
+        inner = after_noise;
+      } else {
+        after_truths = inner;
+        posterior_.draw_noise(inner);
+        after_noise = inner;
+        have_noise = true;
+      }
+      highest_eig_actions(actions_, posterior_.gains(), options_.second, inner, second_, scratch_);
       double fewest = std::numeric_limits<double>::infinity();
       for (int a : second_) fewest = std::min(fewest, posterior_.expected_measurements(a));
-      total += 1.0 + fewest;
+      last_.expected[i] += 1.0 + fewest;
     }
-    last_.expected[i] = total / M;
+  }
+  last_.best = 0;
+  for (size_t i = 0; i < C; ++i) {
+    last_.expected[i] /= M;
     if (last_.expected[i] < last_.expected[static_cast<size_t>(last_.best)]) last_.best = static_cast<int>(i);
   }
   return last_.candidates[static_cast<size_t>(last_.best)];

@@ -47,6 +47,7 @@ class EigLookaheadPolicy final : public Policy {
   std::vector<std::uint64_t> seeds_;
   std::vector<int> second_;
   std::vector<double> y_;
+  EigOrderScratch scratch_;
   Decision last_;
 };
 

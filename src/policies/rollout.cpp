@@ -42,10 +42,9 @@ RecoveryRollout::RecoveryRollout(const ActionTable& actions, double sigma, Rollo
   if (options.horizon < 1) throw std::invalid_argument("RecoveryRollout: horizon must be at least 1");
 }
 
-void RecoveryRollout::reset(const KalmanBelief& belief, Rng& rng) {
+void RecoveryRollout::draw_truths(const KalmanBelief& belief, Rng& rng) {
   if (belief.cells() != n_) throw std::invalid_argument("RecoveryRollout: belief and action table differ in cells");
-  const size_t n = static_cast<size_t>(n_), M = static_cast<size_t>(options_.samples),
-               H = static_cast<size_t>(options_.horizon);
+  const size_t n = static_cast<size_t>(n_), M = static_cast<size_t>(options_.samples);
   log_odds0_.resize(n);
   gain0_.resize(n);
   for (size_t i = 0; i < n; ++i) {
@@ -81,7 +80,10 @@ void RecoveryRollout::reset(const KalmanBelief& belief, Rng& rng) {
     }
     for (size_t i = 0; i < n; ++i) mismatch0_[m] += (log_odds0_[i] > 0.0) != (truth[i] != 0);
   }
-  noise_.resize(M * n * H);
+}
+
+void RecoveryRollout::draw_noise(Rng& rng) {
+  noise_.resize(static_cast<size_t>(options_.samples) * static_cast<size_t>(n_) * static_cast<size_t>(options_.horizon));
   for (double& z : noise_) z = rng.normal();
 }
 
@@ -124,7 +126,7 @@ int RecoveryRollout::rollout(int first, int draw) {
 double RecoveryRollout::expected_measurements(int first) { return expected_measurements(first, scratch_); }
 
 double RecoveryRollout::expected_measurements(int first, std::vector<int>& per_draw) {
-  if (truth_.empty()) throw std::logic_error("RecoveryRollout: reset() before expected_measurements()");
+  if (truth_.empty() || noise_.empty()) throw std::logic_error("RecoveryRollout: reset() before expected_measurements()");
   if (first < 0 || first >= actions_.size()) throw std::out_of_range("RecoveryRollout: no action " + std::to_string(first));
   per_draw.resize(static_cast<size_t>(options_.samples));
   long total = 0;
@@ -140,17 +142,20 @@ EigRolloutPolicy::EigRolloutPolicy(const ActionTable& actions, double sigma, Rol
 }
 
 void highest_eig_actions(const ActionTable& actions, const std::vector<double>& gain, int count, Rng& rng,
-                         std::vector<int>& out) {
+                         std::vector<int>& out, EigOrderScratch& scratch) {
   const int A = actions.size();
-  std::vector<double> score(static_cast<size_t>(A));
+  auto& score = scratch.score;
+  score.resize(static_cast<size_t>(A));
   for (int a = 0; a < A; ++a) {
     double s = 0;
     for (int c : actions.cells(a)) s += gain[static_cast<size_t>(c)];
     score[static_cast<size_t>(a)] = s;
   }
-  std::vector<std::uint64_t> tie_key(static_cast<size_t>(A));
+  auto& tie_key = scratch.tie_key;
+  tie_key.resize(static_cast<size_t>(A));
   for (auto& k : tie_key) k = rng.next_u64();
-  std::vector<int> order(static_cast<size_t>(A));
+  auto& order = scratch.order;
+  order.resize(static_cast<size_t>(A));
   std::iota(order.begin(), order.end(), 0);
   const size_t C = std::min(static_cast<size_t>(std::max(count, 0)), order.size());
   std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(C), order.end(), [&](int a, int b) {
@@ -166,7 +171,7 @@ int EigRolloutPolicy::decide(const AgentView& view, Rng& rng) {
   rollout_.reset(view.belief, rng);
   // Equal EIG is broken at random, as eig_bernoulli does: teammates with one belief (the prior,
   // a lossless channel) would otherwise all take the lowest-id action and look at the same cells.
-  highest_eig_actions(view.actions, rollout_.gains(), candidates_, rng, last_.candidates);
+  highest_eig_actions(view.actions, rollout_.gains(), candidates_, rng, last_.candidates, scratch_);
   const size_t C = last_.candidates.size();
   last_.expected.resize(C);
   last_.paired_se.assign(C, 0.0);

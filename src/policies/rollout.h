@@ -60,8 +60,17 @@ class RecoveryRollout {
  public:
   RecoveryRollout(const ActionTable& actions, double sigma, RolloutOptions options);
 
-  // New draws and noise for a decision under `belief` (its cells must match the action table's grid).
-  void reset(const KalmanBelief& belief, Rng& rng);
+  // New draws and noise for a decision under `belief` (its cells must match the action table's grid):
+  // draw_truths, then draw_noise, from the same stream.
+  void reset(const KalmanBelief& belief, Rng& rng) {
+    draw_truths(belief, rng);
+    draw_noise(rng);
+  }
+  // The two halves of reset(). The truths take a fixed count of numbers from `rng` whatever the
+  // belief, so a caller that redraws only the truths for another belief from the same stream state
+  // may keep the noise (see EigLookaheadPolicy).
+  void draw_truths(const KalmanBelief& belief, Rng& rng);
+  void draw_noise(Rng& rng);
   // Mean over the draws of the measurements to recovery when `first` is taken now and greedy EIG
   // (bernoulli, ties to the lowest action id) after it; 0 for a draw the belief already recovers.
   double expected_measurements(int first);
@@ -75,6 +84,8 @@ class RecoveryRollout {
   bool drawn_target(int draw, int cell) const {
     return truth_[static_cast<size_t>(draw) * static_cast<size_t>(n_) + static_cast<size_t>(cell)] != 0;
   }
+  // Whether the belief of the last reset already recovers draw m (its value is then 0).
+  bool drawn_recovered(int draw) const { return mismatch0_[static_cast<size_t>(draw)] == 0; }
   double drawn_noise(int draw, int cell, int look) const {
     const size_t H = static_cast<size_t>(options_.horizon);
     return noise_[(static_cast<size_t>(draw) * static_cast<size_t>(n_) + static_cast<size_t>(cell)) * H +
@@ -97,6 +108,17 @@ class RecoveryRollout {
   std::vector<int> looks_;
   std::vector<int> scratch_;  // per-draw values the one-argument expected_measurements discards
 };
+
+// The `count` actions of highest summed per-cell `gain` (the tabulated bernoulli EIG), highest first;
+// equal scores in the order of one fresh key per action from `rng`. `scratch` is reused between
+// calls, so a decision allocates nothing.
+struct EigOrderScratch {
+  std::vector<double> score;
+  std::vector<std::uint64_t> tie_key;
+  std::vector<int> order;
+};
+void highest_eig_actions(const ActionTable& actions, const std::vector<double>& gain, int count, Rng& rng,
+                         std::vector<int>& out, EigOrderScratch& scratch);
 
 // eig_rollout: the rollout improvement of the observation-aware EIG. The `candidates` actions of
 // highest EIG (equal EIG in random order, from the agent's stream) are each rolled out; the one
@@ -124,13 +146,10 @@ class EigRolloutPolicy final : public Policy {
   double margin_;
   std::vector<int> greedy_draws_, draws_;
   std::vector<double> paired_;  // one candidate's per-draw difference from candidates[0]
+  EigOrderScratch scratch_;
   Decision last_;
 };
 
-// The `count` actions of highest summed per-cell `gain` (the tabulated bernoulli EIG), highest first;
-// equal scores in the order of one fresh key per action from `rng`.
-void highest_eig_actions(const ActionTable& actions, const std::vector<double>& gain, int count, Rng& rng,
-                         std::vector<int>& out);
 
 struct PolicyLayerConfig;
 // rollout.samples and rollout.horizon; throws ConfigError unless recovery.rule is probability.

@@ -54,10 +54,9 @@ TEST(EigLookaheadPolicy, TwoDecidingLooksMatchTheClosedForm) {
 
 TEST(EigLookaheadPolicy, MoreSecondActionsNeverScoreAFirstActionWorse) {
   // The second actions of a wider search include the narrower one's, under the same draws.
-  const ActionTable t(Grid{8, 8}, 3);
-  const CostModel cost;
-  const KalmanBelief b = test_util::observed_belief(64, 0.35, 6, 10, /*target=*/50);
-  const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
+  const test_util::ObservedView s;
+  const ActionTable& t = s.t;
+  const AgentView& v = s.v;
   RolloutOptions rollout;
   rollout.samples = 16;
   rollout.horizon = 30;

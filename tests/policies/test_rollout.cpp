@@ -130,13 +130,7 @@ TEST(EigRolloutPolicy, OneCandidateIsGreedyEig) {
   EXPECT_NEAR(eig.score(v, chosen), eig.score(v, best), 1e-4);  // the table's interpolation error
 }
 
-// An 8x8 view after ten noisy looks (sigma 0.35), one target at cell 50.
-struct ObservedView {
-  const ActionTable t{Grid{8, 8}, 3};
-  const CostModel cost;
-  const KalmanBelief b = test_util::observed_belief(64, 0.35, 6, 10, /*target=*/50);
-  const AgentView v{t, b, cost, 0, 1, 0, 0.0, 0};
-};
+using test_util::ObservedView;
 
 TEST(EigRolloutPolicy, TakesTheCandidateWithTheFewestExpectedMeasurements) {
   const ObservedView s;
