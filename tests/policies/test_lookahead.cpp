@@ -106,3 +106,48 @@ TEST(EigLookaheadPolicy, OneFirstActionIsGreedyEig) {
   EXPECT_NEAR(eig.score(v, chosen), top, 1e-4);  // the gain table's interpolation error
   EXPECT_THROW(EigLookaheadPolicy(t, 0.35, rollout, LookaheadOptions{0, 2, 2}), std::invalid_argument);
 }
+
+TEST(EigLookaheadPolicy, ValuesEqualAFreshRolloutPerFirstActionAndOutcome) {
+  // The policy draws an outcome's posterior noise once for all first actions; recomputed here with a
+  // full reset per (first action, outcome), from the same stream, every value is the same.
+  const test_util::ObservedView s;
+  const ActionTable& t = s.t;
+  RolloutOptions rollout;
+  rollout.samples = 12;
+  rollout.horizon = 25;
+  rollout.targets = 1;
+  LookaheadOptions o{5, 6, 3};
+  EigLookaheadPolicy p(t, 0.35, rollout, o);
+  Rng rng(17);
+  p.decide(s.v, rng);
+  Rng same(17);
+  RolloutOptions first = rollout;
+  first.samples = o.outcomes;
+  first.horizon = 1;
+  RecoveryRollout outcomes(t, 0.35, first), posterior(t, 0.35, rollout);
+  outcomes.reset(s.b, same);
+  EigOrderScratch scratch;
+  std::vector<int> candidates, second;
+  highest_eig_actions(t, outcomes.gains(), o.first, same, candidates, scratch);
+  ASSERT_EQ(candidates, p.last().candidates);
+  std::vector<std::uint64_t> seeds(static_cast<size_t>(o.outcomes));
+  for (auto& x : seeds) x = same.next_u64();
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    double total = 0;
+    for (int m = 0; m < o.outcomes; ++m) {
+      if (outcomes.drawn_recovered(m)) continue;
+      KalmanBelief after = s.b;
+      const CellSpan cells = t.cells(candidates[i]);
+      std::vector<double> y;
+      for (int c : cells) y.push_back((outcomes.drawn_target(m, c) ? 1.0 : 0.0) + 0.35 * outcomes.drawn_noise(m, c, 0));
+      after.update(cells, y.data());
+      Rng inner(seeds[static_cast<size_t>(m)]);
+      posterior.reset(after, inner);
+      highest_eig_actions(t, posterior.gains(), o.second, inner, second, scratch);
+      double fewest = 1e300;
+      for (int a : second) fewest = std::min(fewest, posterior.expected_measurements(a));
+      total += 1.0 + fewest;
+    }
+    EXPECT_EQ(p.last().expected[i], total / o.outcomes) << "first action " << candidates[i];
+  }
+}
