@@ -53,6 +53,11 @@ std::unique_ptr<ModelFamily> make_family(const TrainLayerConfig& config);
 torch::Tensor iql_expectile_loss(const torch::Tensor& u, double tau);
 torch::Tensor iql_advantage_weights(const torch::Tensor& advantage, double beta, double cap);
 
+// The listwise loss of nu over groups of `group` consecutive windows (one window's variants):
+// the mean over groups of KL(softmax(target / T) || softmax(pred / T)); T broadcasts (a scalar tensor).
+torch::Tensor listwise_return_loss(const torch::Tensor& pred, const torch::Tensor& target, int64_t group,
+                                   const torch::Tensor& temperature);
+
 // Mean and standard deviation of a scalar target over (up to 20000 evenly spaced) windows.
 std::pair<double, double> target_stats(const WindowIndex& windows, bool distance);
 void set_target_normalisation(PlanModel& model, double mean, double std);

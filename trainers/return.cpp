@@ -1,5 +1,6 @@
 // nu_psi: the discounted return R_t of a plan, ||R - nu(s, tau, 0)||^2 on clean plans by default
-// (train.noise_return: true trains on noised plans at their step, as in Diffuser's value model).
+// (train.noise_return: true trains on noised plans at their step, as in Diffuser's value model),
+// or with train.return_loss: listwise the divergence between the rankings of each window's variants.
 #include <cmath>
 
 #include "trainers/family.h"
@@ -30,12 +31,25 @@ void set_target_normalisation(PlanModel& model, double mean, double std) {
   model.target_std.fill_(std);
 }
 
+torch::Tensor listwise_return_loss(const torch::Tensor& pred, const torch::Tensor& target, int64_t group,
+                                   const torch::Tensor& temperature) {
+  TORCH_CHECK(group > 0 && pred.numel() == target.numel() && pred.numel() % group == 0,
+              "listwise_return_loss: ", pred.numel(), " predictions and ", target.numel(),
+              " targets are not whole groups of ", group);
+  const torch::Tensor p = torch::softmax(target.reshape({-1, group}) / temperature, 1);
+  const torch::Tensor log_q = torch::log_softmax(pred.reshape({-1, group}) / temperature, 1);
+  return (torch::xlogy(p, p) - p * log_q).sum(1).mean();
+}
+
 namespace {
 
 class ReturnFamily final : public ModelFamily {
  public:
   explicit ReturnFamily(const TrainLayerConfig& c)
-      : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)), noise_(c.train.noise_return) {}
+      : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)),
+        noise_(c.train.noise_return),
+        group_(c.train.return_loss == "listwise" ? 1 + c.train.target_alternatives : 0),
+        temperature_(c.train.rank_temperature) {}
   void fit_targets(PlanModel& model, const WindowIndex& train) const override {
     const auto [mean, std] = target_stats(train, false);
     set_target_normalisation(model, mean, std);
@@ -48,12 +62,15 @@ class ReturnFamily final : public ModelFamily {
       t = n.t.to(torch::kFloat32);
     }
     auto pred = model.forward(model_state(model.spec, b.state, b.position), x, t);
+    if (group_ > 0) return listwise_return_loss(pred, b.ret, group_, model.target_std * temperature_);
     return torch::mse_loss(pred / model.target_std, b.ret / model.target_std);
   }
 
  private:
   NoiseSchedule schedule_;
   bool noise_;
+  int64_t group_;  // the variants per window of the listwise loss; 0: mse
+  double temperature_;
 };
 
 }  // namespace

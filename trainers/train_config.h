@@ -46,6 +46,11 @@ struct TrainConfig {
   int target_k = 0;             // rollout: 0 = each cell drawn by its probability; k = exactly k targets
   bool target_centre = false;   // search targets: each window's values less their mean over its variants
   std::int64_t target_episodes = 0;  // search targets: train on the file's first this many episodes (0 = all)
+  // nu's loss: mse (regression onto the target), or listwise: over the 1 + target_alternatives
+  // variants of each window, the KL divergence from softmax(target / T) to softmax(nu / T), which
+  // weighs the variants a ranker would pick and is least at nu = target + a constant per window.
+  std::string return_loss = "mse";
+  double rank_temperature = 1.0;  // listwise: T in units of the targets' standard deviation
   // A checkpoint of the same architecture to start from (its EMA weights and output
   // normalisation) instead of random weights: fine-tuning, e.g. on a planner's own episodes.
   std::string init = "";
@@ -106,6 +111,10 @@ struct TrainConfig {
             "search targets: subtract each window's mean over its first-action variants");
     v.field("target_episodes", target_episodes, int64_range(0, std::int64_t(1) << 40),
             "search targets: episodes of the file used (its first ones); 0 = all");
+    v.field("return_loss", return_loss, one_of({"mse", "listwise"}),
+            "return model loss: mse, or listwise over each window's variants (needs target_alternatives)");
+    v.field("rank_temperature", rank_temperature, real_range(1e-3, 1e3),
+            "listwise loss: softmax temperature in units of the targets' standard deviation");
     v.field("init", init, Constraint<std::string>{[](const std::string&) { return true; }, "a checkpoint, run folder or bundle path, or empty"},
             "checkpoint, run folder or bundle to fine-tune; empty = random weights");
     v.field("dist_timeout_s", dist_timeout_s, real_range(1.0, 86400.0),

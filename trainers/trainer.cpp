@@ -18,6 +18,7 @@
 #include "core/progress.h"
 #include "core/rng.h"
 #include "datasets/windows.h"
+#include "trainers/batch_order.h"
 #include "trainers/checkpoint.h"
 #include "trainers/distributed.h"
 #include "trainers/family.h"
@@ -38,7 +39,7 @@ double learning_rate(const TrainConfig& t, std::int64_t step) {
 
 namespace {
 
-constexpr std::uint64_t kBatchStream = 0xBA7C4, kNoiseStream = 0x4015E, kValStream = 0x7A1, kInitStream = 0x1417;
+constexpr std::uint64_t kNoiseStream = 0x4015E, kValStream = 0x7A1, kInitStream = 0x1417;
 
 // The dataset identity stored in every shipped checkpoint (and checked by --resume) was first made
 // with an offset basis that lacks the last digit of FNV-1a's; it stays so that they still resume.
@@ -50,35 +51,6 @@ PlanWindow to_device(PlanWindow b, torch::Device d) {
   if (b.states.defined()) b.states = b.states.to(d);
   return b;
 }
-
-// The windows of step k: positions [k*B, (k+1)*B) of the endless sequence of seeded epoch
-// permutations, so a resumed run sees the batches an uninterrupted one would.
-class BatchOrder {
- public:
-  BatchOrder(std::size_t size, std::uint64_t seed) : size_(size), seed_(seed) {}
-  std::vector<std::size_t> batch(std::int64_t step, int B) {
-    std::vector<std::size_t> out;
-    for (std::int64_t pos = step * B; pos < (step + 1) * B; ++pos) {
-      const std::int64_t epoch = pos / static_cast<std::int64_t>(size_);
-      if (epoch != epoch_) shuffle(epoch);
-      out.push_back(perm_[static_cast<std::size_t>(pos % static_cast<std::int64_t>(size_))]);
-    }
-    return out;
-  }
-
- private:
-  void shuffle(std::int64_t epoch) {
-    perm_.resize(size_);
-    std::iota(perm_.begin(), perm_.end(), 0);
-    Rng rng(derive_seed(seed_, {kBatchStream, static_cast<std::uint64_t>(epoch)}));
-    for (std::size_t i = size_ - 1; i > 0; --i) std::swap(perm_[i], perm_[rng.below(i + 1)]);
-    epoch_ = epoch;
-  }
-  std::size_t size_;
-  std::uint64_t seed_;
-  std::int64_t epoch_ = -1;
-  std::vector<std::size_t> perm_;
-};
 
 void copy_weights(PlanModel& to, const PlanModel& from) {
   torch::NoGradGuard g;
@@ -141,7 +113,8 @@ void check_resume_config(const std::string& ckpt, const std::string& old_json, c
   compare("", "seed");
   for (const char* key : {"model", "steps", "batch", "lr", "weight_decay", "warmup", "lr_min_ratio", "grad_clip",
                           "ema_decay", "beta1", "beta2", "noise_return", "val_windows", "return_target",
-                          "target_alternatives", "target_samples", "target_horizon", "target_k", "target_centre", "target_episodes"})
+                          "target_alternatives", "target_samples", "target_horizon", "target_k", "target_centre", "target_episodes",
+                          "return_loss", "rank_temperature"})
     compare("train", key);
   for (const char* key : {"horizon", "gamma", "val_fraction"}) compare("windows", key);
   if (!changed.empty())
@@ -193,6 +166,12 @@ struct TrainingData {
 WindowOptions window_options(const TrainLayerConfig& c, std::uint64_t seed) {
   WindowOptions wopt{c.windows.horizon, c.windows.gamma};
   wopt.search.target = parse_return_target(c.train.return_target);
+  if (c.train.return_loss == "listwise" && c.train.model != "return")
+    throw ConfigError(c.source + ": key 'train.return_loss': listwise is a loss of the return model; train.model is '" +
+                      c.train.model + "'");
+  if (wopt.search.target == ReturnTarget::kRealised && c.train.return_loss == "listwise")
+    throw ConfigError(c.source + ": key 'train.return_loss': listwise needs a search target (train.return_target "
+                      "plan_gain or rollout, with train.target_alternatives > 0); train.return_target is 'realised'");
   if (wopt.search.target == ReturnTarget::kRealised) return wopt;
   if (c.train.model != "return")
     throw ConfigError(c.source + ": key 'train.return_target': '" + c.train.return_target +
@@ -200,6 +179,16 @@ WindowOptions window_options(const TrainLayerConfig& c, std::uint64_t seed) {
   if (c.train.target_centre && c.train.target_alternatives == 0)
     throw ConfigError(c.source + ": key 'train.target_centre': true needs train.target_alternatives > 0 "
                       "(with no alternatives every centred value is 0)");
+  if (c.train.return_loss == "listwise") {
+    const int group = 1 + c.train.target_alternatives;
+    if (c.train.target_alternatives == 0)
+      throw ConfigError(c.source + ": key 'train.return_loss': listwise needs train.target_alternatives > 0 "
+                        "(it compares the variants of each window)");
+    if (c.train.batch % group != 0)
+      throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch) +
+                        " is not a multiple of 1 + train.target_alternatives = " + std::to_string(group) +
+                        " (the listwise loss takes each window's variants together)");
+  }
   wopt.search.alternatives = c.train.target_alternatives;
   wopt.search.centre = c.train.target_centre;
   wopt.search.rollout.samples = c.train.target_samples;
@@ -208,6 +197,11 @@ WindowOptions window_options(const TrainLayerConfig& c, std::uint64_t seed) {
   wopt.search.seed = seed;
   wopt.search.threads = c.resolved_threads();
   return wopt;
+}
+
+// The run of consecutive windows a batch keeps whole: a window's variants under the listwise loss.
+std::size_t batch_group(const TrainLayerConfig& c) {
+  return c.train.return_loss == "listwise" ? static_cast<std::size_t>(1 + c.train.target_alternatives) : 1;
 }
 
 // The episode file and its split; the windows come later (cut_windows), after every config check,
@@ -314,13 +308,18 @@ CheckpointMeta resume_run(const TrainLayerConfig& c, const std::string& ckpt, co
 // fixed noise, so that losses are comparable across steps; -1 without validation windows.
 class Validator {
  public:
-  Validator(const TrainLayerConfig& c, std::shared_ptr<const WindowIndex> windows, std::uint64_t seed, torch::Device device)
+  // With group > 1 the subset is of whole runs of `group` windows, at least one, and batches keep them whole.
+  Validator(const TrainLayerConfig& c, std::shared_ptr<const WindowIndex> windows, std::uint64_t seed, torch::Device device,
+            std::size_t group)
       : windows_(std::move(windows)), seed_(seed), batch_(static_cast<std::size_t>(c.train.batch)), device_(device) {
-    subset_.resize(windows_->size());
-    std::iota(subset_.begin(), subset_.end(), 0);
+    std::vector<std::size_t> groups(windows_->size() / group);
+    std::iota(groups.begin(), groups.end(), 0);
     Rng rng(derive_seed(seed, {kValStream}));
-    for (std::size_t i = subset_.size(); i > 1; --i) std::swap(subset_[i - 1], subset_[rng.below(i)]);
-    if (subset_.size() > static_cast<std::size_t>(c.train.val_windows)) subset_.resize(static_cast<std::size_t>(c.train.val_windows));
+    for (std::size_t i = groups.size(); i > 1; --i) std::swap(groups[i - 1], groups[rng.below(i)]);
+    const std::size_t kept = std::max<std::size_t>(1, static_cast<std::size_t>(c.train.val_windows) / group);
+    if (groups.size() > kept) groups.resize(kept);
+    for (const std::size_t g : groups)
+      for (std::size_t j = 0; j < group; ++j) subset_.push_back(g * group + j);
   }
 
   double loss(PlanModel& ema, ModelFamily& family) const {
@@ -440,7 +439,12 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   }
 
   TrainSummary summary = start_summary(ckpt, step, model, data);
-  const Validator validator(c, data.val, seed, device);
+  const std::size_t variants = batch_group(c);
+  if (variants > 1 && (c.train.batch / dist.world) % static_cast<int>(variants) != 0)
+    throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch / dist.world) +
+                      " windows per process (of " + std::to_string(dist.world) + ") are not whole groups of " +
+                      std::to_string(variants) + " variants for the listwise loss");
+  const Validator validator(c, data.val, seed, device, variants);
 
   if (data.train->size() > 0) {  // a lower bound of a step's memory: the batch's tensors, and as much again for their gradients
     const PlanWindow one = data.train->window(0, family->with_states());
@@ -451,7 +455,7 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
     check_memory(2.0 * bytes * c.train.batch / dist.world,
                  "a training batch of train.batch = " + std::to_string(c.train.batch) + " windows", "a smaller train.batch");
   }
-  BatchOrder order(data.train->size(), seed);
+  BatchOrder order(data.train->size(), seed, variants);
   const std::int64_t end = o.stop_after >= 0 ? std::min<std::int64_t>(o.stop_after, c.train.steps) : c.train.steps;
   Progress progress("train " + spec.family, std::max<std::int64_t>(0, end - step), "steps");
   std::ofstream metrics;

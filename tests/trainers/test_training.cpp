@@ -2,7 +2,10 @@
 // runs that would overwrite or mismatch are refused by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "cli.h"
 #include "config/config.h"
@@ -10,6 +13,8 @@
 #include "models/checkpoint.h"
 #include "tiny_models.h"
 #include "tiny_run.h"
+#include "trainers/batch_order.h"
+#include "trainers/family.h"
 #include "trainers/trainer.h"
 
 using namespace cdas;
@@ -303,4 +308,80 @@ TEST(Training, AReturnModelLearnsSearchValuesAndOnlyAReturnModelDoes) {
   };
   refused("trajectory", 2, "train.return_target");
   refused("return", 0, "train.target_centre");
+}
+
+TEST(Training, ListwiseReturnLossIsTheDivergenceOfEachWindowsRanking) {
+  // Two windows of two variants, T = 2: targets (0, 2 ln 3) put 1/4 and 3/4 on the variants;
+  // predictions (5, 5) put 1/2 on each: KL = 1/4 ln(1/2) + 3/4 ln(3/2). The second window's
+  // predictions are its targets shifted by a constant: KL 0.
+  const double ln3 = std::log(3.0);
+  auto pred = torch::tensor({5.0f, 5.0f, 1.5f, -0.5f}, torch::requires_grad());
+  const auto target = torch::tensor({0.0f, float(2 * ln3), 4.0f, 2.0f});
+  const auto temperature = torch::tensor({2.0f});
+  const torch::Tensor loss = listwise_return_loss(pred, target, 2, temperature);
+  const double first = 0.25 * std::log(0.5) + 0.75 * std::log(1.5);
+  EXPECT_NEAR(loss.item<double>(), first / 2, 1e-6);
+  loss.backward();
+  // d/dpred = (q - p) / (T * groups): (1/2 - 1/4) / 4 for the first variant, 0 for the second window.
+  const auto g = pred.grad();
+  EXPECT_NEAR(g[0].item<double>(), 0.0625, 1e-6);
+  EXPECT_NEAR(g[1].item<double>(), -0.0625, 1e-6);
+  EXPECT_NEAR(g[2].item<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(g[3].item<double>(), 0.0, 1e-6);
+  EXPECT_THROW(listwise_return_loss(torch::zeros({3}), torch::zeros({3}), 2, temperature), c10::Error);
+}
+
+TEST(Training, GroupedBatchOrderKeepsEachWindowsVariantsTogetherAndCoversAnEpoch) {
+  BatchOrder order(12, 7, 3);
+  std::vector<int> seen(12, 0);
+  for (std::int64_t step = 0; step < 2; ++step) {
+    const auto b = order.batch(step, 6);
+    ASSERT_EQ(b.size(), 6u);
+    for (std::size_t i = 0; i < b.size(); i += 3) {
+      EXPECT_EQ(b[i] % 3, 0u);
+      EXPECT_EQ(b[i + 1], b[i] + 1);
+      EXPECT_EQ(b[i + 2], b[i] + 2);
+    }
+    for (const auto w : b) ++seen[w];
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), 12);  // two batches of 6: one epoch, each window once
+  BatchOrder again(12, 7, 3);
+  EXPECT_EQ(again.batch(1, 6), order.batch(1, 6));  // a resumed run sees the same batch
+  EXPECT_THROW(BatchOrder(10, 7, 3), std::invalid_argument);
+}
+
+TEST(Training, AListwiseReturnModelLearnsToRankVariantsAndIsRefusedWithoutThem) {
+  TinyRun run("listwise", "return");
+  run.config.train.return_target = "rollout";
+  run.config.train.return_loss = "listwise";
+  run.config.train.target_alternatives = 3;
+  run.config.train.target_samples = 16;
+  run.config.train.target_horizon = 10;
+  run.config.train.target_k = 1;
+  run.config.train.target_episodes = 40;
+  run.config.train.target_centre = true;
+  run.config.train.steps = 40;
+  const auto losses = run.train_for_val_losses();
+  ASSERT_GE(losses.size(), 2u);
+  EXPECT_GE(losses.back(), 0.0);  // a divergence
+  EXPECT_LT(losses.back(), losses.front());
+  auto refused = [&](const std::string& key, const std::function<void(Config&)>& change) {
+    TinyRun other("listwise_refused", "return");
+    other.config.train = run.config.train;
+    other.config.train.data = other.config.data.out;
+    other.config.train.out = (other.dir / "run").string();
+    other.config.train.steps = 2;
+    change(other.config);
+    try {
+      other.train_for_val_losses();
+      ADD_FAILURE() << "trained with a listwise loss it cannot take; expected an error naming " << key;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("key '" + key + "'"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(other.config.train.out + "/checkpoint.pt"));
+  };
+  refused("train.return_loss", [](Config& c) { c.train.return_target = "realised"; c.train.target_centre = false; });
+  refused("train.return_loss", [](Config& c) { c.train.target_alternatives = 0; c.train.target_centre = false; });
+  refused("train.return_loss", [](Config& c) { c.train.model = "trajectory"; });
+  refused("train.batch", [](Config& c) { c.train.batch = 18; });
 }
