@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/limits.h"
+#include "core/parallel.h"
 #include "planner/planner_config.h"
 #include "planner/learned.h"
 #include "models/checkpoint.h"
@@ -131,15 +132,37 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
     if (!rollout_) rollout_ = std::make_unique<RecoveryRollout>(view.actions, view.belief.sigma(), ranking_.rollout);
     rollout_->reset(view.belief, rng);
     // The rollout depends on the first action alone: one per distinct first action.
-    std::map<int, double> by_first;
+    std::map<int, size_t> slot_of_first;
+    std::vector<int> firsts;
+    for (int p = 0; p < N; ++p) {
+      const int first = last_.actions[static_cast<size_t>(p) * static_cast<size_t>(H)];
+      if (slot_of_first.emplace(first, firsts.size()).second) firsts.push_back(first);
+    }
+    // On the sampler's workers, in blocks of draws of one action taken in turn (rollouts differ in
+    // length); the sum of the integer counts is the same in any order.
+    const int64_t M = rollout_->options().samples, F = static_cast<int64_t>(firsts.size());
+    constexpr int64_t kDrawsPerBlock = 8;
+    const int64_t blocks_per_first = (M + kDrawsPerBlock - 1) / kDrawsPerBlock;
+    std::vector<int> per_draw(static_cast<size_t>(F * M));
+    parallel_for(0, F * blocks_per_first, sampler_.options().workers, [&](int64_t block) {
+      RolloutScratch scratch;
+      const int64_t f = block / blocks_per_first, m0 = (block % blocks_per_first) * kDrawsPerBlock;
+      for (int64_t m = m0; m < std::min(M, m0 + kDrawsPerBlock); ++m)
+        per_draw[static_cast<size_t>(f * M + m)] =
+            rollout_->measurements_of_draw(firsts[static_cast<size_t>(f)], static_cast<int>(m), scratch);
+    });
+    std::vector<double> measurements(static_cast<size_t>(F));
+    for (int64_t f = 0; f < F; ++f) {
+      long total = 0;
+      for (int64_t m = 0; m < M; ++m) total += per_draw[static_cast<size_t>(f * M + m)];
+      measurements[static_cast<size_t>(f)] = static_cast<double>(total) / static_cast<double>(M);
+    }
     last_.rollout_measurements.resize(static_cast<size_t>(N));
     for (int p = 0; p < N; ++p) {
       const size_t at = static_cast<size_t>(p);
-      const int first = last_.actions[at * static_cast<size_t>(H)];
-      auto it = by_first.find(first);
-      if (it == by_first.end()) it = by_first.emplace(first, rollout_->expected_measurements(first)).first;
-      last_.rollout_measurements[at] = it->second;
-      last_.scores[at] -= ranking_.rollout_weight * it->second;
+      const double m = measurements[slot_of_first[last_.actions[at * static_cast<size_t>(H)]]];
+      last_.rollout_measurements[at] = m;
+      last_.scores[at] -= ranking_.rollout_weight * m;
     }
   }
   last_.best = select_by_vote(last_.scores, last_.actions, H, ranking_.vote_top);

@@ -87,35 +87,38 @@ void RecoveryRollout::draw_noise(Rng& rng) {
   for (double& z : noise_) z = rng.normal();
 }
 
-int RecoveryRollout::rollout(int first, int draw) {
+int RecoveryRollout::rollout(int first, int draw, RolloutScratch& s) const {
   const size_t n = static_cast<size_t>(n_), H = static_cast<size_t>(options_.horizon);
   int mismatch = mismatch0_[static_cast<size_t>(draw)];
   if (mismatch == 0) return 0;
   const std::uint8_t* truth = truth_.data() + static_cast<size_t>(draw) * n;
   const double* noise = noise_.data() + static_cast<size_t>(draw) * n * H;
-  log_odds_ = log_odds0_;
-  gain_ = gain0_;
-  looks_.assign(n, 0);
+  std::vector<double>& log_odds = s.log_odds;
+  std::vector<double>& gain = s.gain;
+  std::vector<int>& looks = s.looks;
+  log_odds = log_odds0_;
+  gain = gain0_;
+  looks.assign(n, 0);
   const double inv_s2 = 1.0 / (sigma_ * sigma_);
   int action = first;
   for (int t = 1; t <= options_.horizon; ++t) {
     for (int c : actions_.cells(action)) {
       const size_t u = static_cast<size_t>(c);
-      const double y = truth[u] + sigma_ * noise[u * H + static_cast<size_t>(looks_[u]++)];
+      const double y = truth[u] + sigma_ * noise[u * H + static_cast<size_t>(looks[u]++)];
       const bool target = truth[u] != 0;
-      const bool was_wrong = (log_odds_[u] > 0.0) != target;
-      log_odds_[u] += (y - 0.5) * inv_s2;
-      mismatch += static_cast<int>((log_odds_[u] > 0.0) != target) - static_cast<int>(was_wrong);
-      gain_[u] = (*table_)(log_odds_[u]);
+      const bool was_wrong = (log_odds[u] > 0.0) != target;
+      log_odds[u] += (y - 0.5) * inv_s2;
+      mismatch += static_cast<int>((log_odds[u] > 0.0) != target) - static_cast<int>(was_wrong);
+      gain[u] = (*table_)(log_odds[u]);
     }
     if (mismatch == 0) return t;
     if (t == options_.horizon) break;
     double best = -1.0;
     for (int a = 0; a < actions_.size(); ++a) {
-      double s = 0;
-      for (int c : actions_.cells(a)) s += gain_[static_cast<size_t>(c)];
-      if (s > best) {
-        best = s;
+      double sum = 0;
+      for (int c : actions_.cells(a)) sum += gain[static_cast<size_t>(c)];
+      if (sum > best) {
+        best = sum;
         action = a;
       }
     }
@@ -123,14 +126,24 @@ int RecoveryRollout::rollout(int first, int draw) {
   return options_.horizon + 1;
 }
 
+void RecoveryRollout::check_first(int first) const {
+  if (truth_.empty() || noise_.empty()) throw std::logic_error("RecoveryRollout: reset() before expected_measurements()");
+  if (first < 0 || first >= actions_.size()) throw std::out_of_range("RecoveryRollout: no action " + std::to_string(first));
+}
+
 double RecoveryRollout::expected_measurements(int first) { return expected_measurements(first, scratch_); }
 
 double RecoveryRollout::expected_measurements(int first, std::vector<int>& per_draw) {
-  if (truth_.empty() || noise_.empty()) throw std::logic_error("RecoveryRollout: reset() before expected_measurements()");
-  if (first < 0 || first >= actions_.size()) throw std::out_of_range("RecoveryRollout: no action " + std::to_string(first));
-  per_draw.resize(static_cast<size_t>(options_.samples));
+  const double mean = expected_measurements(first, scratch_);
+  per_draw = scratch_.per_draw;
+  return mean;
+}
+
+double RecoveryRollout::expected_measurements(int first, RolloutScratch& scratch) const {
+  check_first(first);
+  scratch.per_draw.resize(static_cast<size_t>(options_.samples));
   long total = 0;
-  for (int m = 0; m < options_.samples; ++m) total += per_draw[static_cast<size_t>(m)] = rollout(first, m);
+  for (int m = 0; m < options_.samples; ++m) total += scratch.per_draw[static_cast<size_t>(m)] = rollout(first, m, scratch);
   return static_cast<double>(total) / options_.samples;
 }
 

@@ -56,6 +56,13 @@ class BernoulliGainTable {
   std::vector<double> gain_;
 };
 
+// One rollout's working copy of the belief; a caller that scores first actions on several threads
+// gives each thread its own.
+struct RolloutScratch {
+  std::vector<double> log_odds, gain;
+  std::vector<int> looks, per_draw;
+};
+
 class RecoveryRollout {
  public:
   RecoveryRollout(const ActionTable& actions, double sigma, RolloutOptions options);
@@ -76,6 +83,16 @@ class RecoveryRollout {
   double expected_measurements(int first);
   // The same, with each draw's measurements to recovery in `per_draw` (one entry per sample).
   double expected_measurements(int first, std::vector<int>& per_draw);
+  // The same on the caller's scratch (per_draw in scratch.per_draw): calls on distinct scratches may
+  // run at once, and give the values of the calls above.
+  double expected_measurements(int first, RolloutScratch& scratch) const;
+  // Draw m's measurements to recovery alone (per_draw[m] above), on the caller's scratch: a caller
+  // may spread the draws of one action over threads; the mean of the integer counts over the
+  // draws, in any order, is expected_measurements.
+  int measurements_of_draw(int first, int draw, RolloutScratch& scratch) const {
+    check_first(first);
+    return rollout(first, draw, scratch);
+  }
   // The tabulated per-cell gain of one more look under the belief of the last reset.
   const std::vector<double>& gains() const { return gain0_; }
   const RolloutOptions& options() const { return options_; }
@@ -93,7 +110,8 @@ class RecoveryRollout {
   }
 
  private:
-  int rollout(int first, int draw);
+  int rollout(int first, int draw, RolloutScratch& s) const;
+  void check_first(int first) const;
   const ActionTable& actions_;
   double sigma_;
   RolloutOptions options_;
@@ -104,9 +122,7 @@ class RecoveryRollout {
   std::vector<int> mismatch0_;             // per draw: cells whose sign disagrees with the draw
   std::vector<double> odds_;               // targets > 0: each cell's odds, scaled by the largest
   std::vector<double> noise_;              // [(draw * n + cell) * horizon + look]
-  std::vector<double> log_odds_, gain_;    // one rollout's working copy
-  std::vector<int> looks_;
-  std::vector<int> scratch_;  // per-draw values the one-argument expected_measurements discards
+  RolloutScratch scratch_;  // the working copy of the calls without a scratch
 };
 
 // The `count` actions of highest summed per-cell `gain` (the tabulated bernoulli EIG), highest first;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "planner/decode.h"
 #include "planner/guided_sampler.h"
@@ -354,13 +355,14 @@ struct RankedDecision {
   KalmanBelief belief{64, 0.35};
   int action = -1;
   DiffusionPlannerPolicy::Decision decision;
-  explicit RankedDecision(const PlanRanking& ranking) {
+  explicit RankedDecision(const PlanRanking& ranking, int workers = 1) {
     for (int c = 0; c < 32; ++c) belief.observe(c, 0.0);
     const CostModel cost;
     const AgentView v{actions, belief, cost, 0, 1, 3, 0.0, 0};
     SamplerOptions o;
     o.samples = 16;
     o.steps = 4;
+    o.workers = workers;
     DiffusionPlannerPolicy p(tiny_models(8, 8, 6), actions, o, 1.0, ranking);
     Rng rng(2);
     action = p.decide(v, rng);
@@ -409,4 +411,20 @@ TEST(Planner, RolloutRankingExecutesThePlanWhoseFirstActionRecoversSoonest) {
   }
   EXPECT_EQ(d.best, select_best(d.scores));
   EXPECT_EQ(a, d.actions[size_t(d.best) * 6]);
+}
+
+TEST(Planner, RolloutRankingScoresTheSameOnOneAndOnThreeWorkers) {
+  // The rollouts of the distinct first actions are spread over the sampler's workers; each count
+  // depends only on the action, the draw and the decision's draws, so the decision is the one of
+  // a single worker.
+  PlanRanking ranking;
+  ranking.return_weight = 0.0;
+  ranking.rollout_weight = 1.0;
+  ranking.rollout.samples = 20;  // not a whole number of the workers' blocks
+  const RankedDecision one(ranking, 1), three(ranking, 3);
+  EXPECT_EQ(one.decision.actions, three.decision.actions);
+  EXPECT_EQ(one.decision.rollout_measurements, three.decision.rollout_measurements);
+  EXPECT_EQ(one.action, three.action);
+  std::set<double> distinct(one.decision.rollout_measurements.begin(), one.decision.rollout_measurements.end());
+  EXPECT_GT(distinct.size(), 1u) << "the plans' first actions should differ in value";
 }

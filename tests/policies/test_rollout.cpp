@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/config_fields.h"
@@ -113,6 +114,38 @@ TEST(RecoveryRollout, CandidatesShareTheDrawsAndTheSameSeedGivesTheSameValues) {
     EXPECT_GE(v, 0.0);
     EXPECT_LE(v, o.horizon + 1.0);
   }
+}
+
+TEST(RecoveryRollout, ValuesOnTheCallersScratchEqualTheOwnOnesFromConcurrentThreads) {
+  const ActionTable t(Grid{8, 8}, 3);
+  const KalmanBelief b = test_util::observed_belief(64, 0.35, 3, 12, /*target=*/20);
+  RolloutOptions o;
+  o.samples = 32;
+  RecoveryRollout r(t, 0.35, o);
+  Rng rng(4);
+  r.reset(b, rng);
+  std::vector<double> own;
+  std::vector<std::vector<int>> own_draws;
+  for (int x = 0; x < t.size(); ++x) {
+    own_draws.emplace_back();
+    own.push_back(r.expected_measurements(x, own_draws.back()));
+  }
+  std::vector<double> shared(own.size());
+  std::vector<std::vector<int>> shared_draws(own.size());
+  std::vector<std::thread> pool;
+  for (int w = 0; w < 3; ++w)
+    pool.emplace_back([&, w] {
+      RolloutScratch scratch;
+      for (int x = w; x < t.size(); x += 3) {
+        shared[static_cast<size_t>(x)] = r.expected_measurements(x, scratch);
+        shared_draws[static_cast<size_t>(x)] = scratch.per_draw;
+      }
+    });
+  for (auto& th : pool) th.join();
+  EXPECT_EQ(shared, own);
+  EXPECT_EQ(shared_draws, own_draws);
+  RolloutScratch scratch;
+  EXPECT_THROW(r.expected_measurements(t.size(), scratch), std::out_of_range);
 }
 
 TEST(EigRolloutPolicy, OneCandidateIsGreedyEig) {
