@@ -17,6 +17,6 @@ name = sys.argv[1]
 for r in json.load(sys.stdin)["rows"]:
     if r["test"] == "decision":
         ok = "yes" if r["ms_mean"] <= 250 else "**no**"
-        print(f"| {name} | {r[\"policy\"]} | {r[\"setting\"]} | {r[\"ms_mean\"]:.1f} ± {r[\"ms_std\"]:.1f} | {ok} |")
+        print("| %s | %s | %s | %.1f ± %.1f | %s |" % (name, r["policy"], r["setting"], r["ms_mean"], r["ms_std"], ok))
 ' "$(basename "$c" .yaml)"
 done
