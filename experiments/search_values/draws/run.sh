@@ -17,16 +17,11 @@ for d in 64 256; do
   c=${J}_centred8_4k_draws${d}_return
   [ -f "$OUT/$c/checkpoint.pt" ] || "$CDAS" train -q --config "$E/$c.yaml"
 done
-run() {  # name, config, then cdas evaluate options
-  local name=$1 config=$2; shift 2
-  [ -f "$OUT/$name/results.json" ] ||
-    "$CDAS" evaluate -q --config "$config" --set seed="$SEED" --set eval.plots=false --set eval.out_dir="$OUT/$name" "$@" > /dev/null
-}
-run "${J}_seed$SEED" configs/eval/${J}_gain.yaml --set "eval.policies=[eig_bernoulli,das]"
-run "alg1_${J}_shipped_seed$SEED" configs/eval/${J}_search_nu.yaml --set "eval.policies=[das]"
-rows=("$OUT/${J}_seed$SEED:eig_bernoulli" "$OUT/${J}_seed$SEED:das" "$OUT/alg1_${J}_shipped_seed$SEED:das")
+. experiments/search_values/alg1.sh
+rows=()
+baseline_rows "$J"
 for d in 64 256; do
-  run "alg1_${J}_draws${d}_seed$SEED" configs/eval/${J}_search_nu.yaml --set "eval.policies=[das]" \
+  evaluate_once "alg1_${J}_draws${d}_seed$SEED" configs/eval/${J}_search_nu.yaml --set "eval.policies=[das]" \
     --set planner.return="$OUT/${J}_centred8_4k_draws${d}_return"
   rows+=("$OUT/alg1_${J}_draws${d}_seed$SEED:das")
 done
