@@ -409,6 +409,11 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   const bool writer = dist.rank == 0;  // only rank 0 writes checkpoints, metrics and configs
   const auto seed = static_cast<std::uint64_t>(c.seed);
   const WindowOptions wopt = window_options(c, seed);
+  const std::size_t variants = batch_group(c);  // checked before the search targets take their minutes
+  if (variants > 1 && (c.train.batch / dist.world) % static_cast<int>(variants) != 0)
+    throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch / dist.world) +
+                      " windows per process (of " + std::to_string(dist.world) + ") are not whole groups of " +
+                      std::to_string(variants) + " variants for the listwise loss");
   TrainingData data = open_training_data(c, wopt, seed);
   const EpisodeFileInfo& info = data.file->info();
 
@@ -439,11 +444,6 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   }
 
   TrainSummary summary = start_summary(ckpt, step, model, data);
-  const std::size_t variants = batch_group(c);
-  if (variants > 1 && (c.train.batch / dist.world) % static_cast<int>(variants) != 0)
-    throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch / dist.world) +
-                      " windows per process (of " + std::to_string(dist.world) + ") are not whole groups of " +
-                      std::to_string(variants) + " variants for the listwise loss");
   const Validator validator(c, data.val, seed, device, variants);
 
   if (data.train->size() > 0) {  // a lower bound of a step's memory: the batch's tensors, and as much again for their gradients
