@@ -23,6 +23,7 @@
 #include "eval/evaluate.h"
 #include "eval/summary.h"
 #include "planner/catalog.h"
+#include "planner/diffusion_planner.h"
 #include "policies/builtin.h"
 #include "sim/team.h"
 
@@ -302,6 +303,30 @@ class PolicyHandle {
     return action;
   }
   const std::string& name() const { return name_; }
+  // das / cdas: the plans of the last decision and what ranked them.
+  py::dict last_plans() const {
+    const auto* planner = dynamic_cast<const DiffusionPlannerPolicy*>(policy_.get());
+    if (!planner)
+      throw std::invalid_argument("policy '" + name_ + "' keeps no plans; last_plans() is for the diffusion planners (das, cdas)");
+    const DiffusionPlannerPolicy::Decision& d = planner->last();
+    if (d.best < 0) throw std::invalid_argument("policy '" + name_ + "' has not decided yet; call decide(obs) first");
+    const auto N = static_cast<py::ssize_t>(d.scores.size()), H = static_cast<py::ssize_t>(d.actions.size()) / N;
+    py::array_t<int> actions({N, H});
+    std::copy(d.actions.begin(), d.actions.end(), actions.mutable_data());
+    const auto vector_or_none = [](const std::vector<double>& v) -> py::object {
+      if (v.empty()) return py::none();
+      return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+    };
+    py::dict out;
+    out["actions"] = actions;
+    out["scores"] = vector_or_none(d.scores);
+    out["travel_cells"] = vector_or_none(d.travel_cells);
+    out["gains"] = vector_or_none(d.gains);
+    out["rollout_measurements"] = vector_or_none(d.rollout_measurements);
+    out["best"] = d.best;
+    out["ranking"] = describe_ranking(planner->ranking());
+    return out;
+  }
 
  private:
   std::string name_;
@@ -625,6 +650,10 @@ PYBIND11_MODULE(_core, m) {
   py::class_<PolicyHandle>(m, "Policy", "A registered policy for one agent; decide(obs) gives its action")
       .def(py::init<const std::string&, std::shared_ptr<const Config>>(), py::arg("name"), py::arg("config"))
       .def("decide", &PolicyHandle::decide, py::arg("obs"))
+      .def("last_plans", &PolicyHandle::last_plans,
+           "das / cdas: the last decision's plans, actions [N, H], with scores, travel_cells, gains and "
+           "rollout_measurements [N] (None where the ranking has no such term), the executed plan `best` "
+           "and the ranking's description")
       .def_property_readonly("name", &PolicyHandle::name);
 
   m.def("_policy_names", [] {

@@ -220,3 +220,27 @@ def test_generated_episodes_read_back_as_numpy(tmp_path):
     (tmp_path / "bad.h5").write_bytes(b"garbage")
     with pytest.raises(ValueError, match="bad.h5"):
         cdas.read_episodes(str(tmp_path / "bad.h5"))
+
+
+def test_a_planners_last_plans_are_its_decision_and_other_policies_have_none():
+    config = cdas.load_config(os.path.join(ROOT, "configs/eval/8x8_J3k4_sigma0.35_gain.yaml"),
+                              {"planner.samples": 12, "rollout.samples": 16})
+    env = cdas.Env(config, seed=1)
+    obs, info = env.reset()
+    das = cdas.make_policy("das", env.config)
+    with pytest.raises(ValueError, match="has not decided yet"):
+        das.last_plans()
+    action = das.decide(obs[info["acting"][0]])
+    plans = das.last_plans()
+    assert plans["actions"].ndim == 2 and plans["actions"].shape[0] == 12
+    assert plans["actions"][plans["best"], 0] == action
+    assert ((plans["actions"] >= 0) & (plans["actions"] < len(env.actions))).all()
+    assert plans["ranking"].startswith("rollout(16 draws")
+    # The rollout ranker: each score is minus the plan's rollout value, the same for plans that share a first action.
+    assert np.array_equal(plans["scores"], -plans["rollout_measurements"])
+    first = plans["actions"][:, 0]
+    for a in np.unique(first):
+        assert np.unique(plans["rollout_measurements"][first == a]).size == 1
+    assert plans["gains"] is None
+    with pytest.raises(ValueError, match="keeps no plans"):
+        cdas.make_policy("eig", env.config).last_plans()
