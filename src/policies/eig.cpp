@@ -42,16 +42,18 @@ double EigPolicy::bernoulli_cell_gain(double log_odds, double sigma) {
 
 void EigPolicy::refresh(const KalmanBelief& belief) {
   const int n = belief.cells();
-  if (static_cast<int>(gain_.size()) != n) {
+  if (static_cast<int>(gain_.size()) != n || belief.sigma() != cached_sigma_) {
+    cached_sigma_ = belief.sigma();
     gain_.assign(static_cast<size_t>(n), 0.0);
-    cached_var_.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
+    cached_key_.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
   }
   const double inv_s2 = 1.0 / (belief.sigma() * belief.sigma());
   const auto& var = belief.var();
   for (int i = 0; i < n; ++i) {
     const size_t u = static_cast<size_t>(i);
-    if (var[i] == cached_var_[u]) continue;  // NaN never compares equal, so the first call fills all
-    cached_var_[u] = var[i];
+    const double key = form_ == EigForm::kGaussian ? var[i] : belief.log_odds(i);
+    if (key == cached_key_[u]) continue;  // NaN never compares equal, so the first call fills all
+    cached_key_[u] = key;
     gain_[u] = form_ == EigForm::kGaussian ? 0.5 * std::log1p(var[i] * inv_s2)
                                            : bernoulli_cell_gain(belief.log_odds(i), belief.sigma());
   }

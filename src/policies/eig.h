@@ -28,7 +28,10 @@ class EigPolicy final : public Policy {
   EigForm form_;
   double travel_weight_;
   std::vector<double> gain_;
-  std::vector<double> cached_var_;
+  // Per cell, what its cached gain was computed from: the variance (gaussian) or the log odds
+  // (bernoulli, whose gain depends on the observations, not only on how many there were).
+  std::vector<double> cached_key_;
+  double cached_sigma_ = 0.0;
 };
 
 }  // namespace cdas

@@ -154,6 +154,29 @@ TEST(Eig, CacheFollowsBeliefChanges) {
   }
 }
 
+TEST(Eig, BernoulliCacheFollowsTheObservationsNotOnlyTheirCount) {
+  // Two beliefs with the same looks, so the same variances, but other observations: a policy reused
+  // from one to the other (a new episode, as a Python user may step it) scores as a fresh one does.
+  const ActionTable t(Grid{8, 8}, 3);
+  const CostModel cost;
+  KalmanBelief seen_empty(64, 0.35), seen_target(64, 0.35), other_sigma(64, 0.2);
+  for (int c = 0; c < 12; ++c) {
+    seen_empty.observe(c, 0.0);
+    seen_target.observe(c, c == 5 ? 1.0 : 0.0);
+    other_sigma.observe(c, 0.0);
+  }
+  ASSERT_EQ(seen_empty.var()[5], seen_target.var()[5]);
+  EigPolicy reused(EigForm::kBernoulli);
+  Rng rng(1);
+  const AgentView empty_view{t, seen_empty, cost, 0, 1, 0, 0.0, 0};
+  reused.decide(empty_view, rng);
+  for (const KalmanBelief* b : {&seen_target, &other_sigma}) {
+    const AgentView v{t, *b, cost, 0, 1, 0, 0.0, 0};
+    EigPolicy fresh(EigForm::kBernoulli);
+    for (int a = 0; a < t.size(); ++a) EXPECT_DOUBLE_EQ(reused.score(v, a), fresh.score(v, a)) << "action " << a;
+  }
+}
+
 TEST(Eig, BernoulliGainMatchesMonteCarlo) {
   for (double sigma : {0.0625, 0.2, 0.5}) {
     for (double lo : {-3.0, 0.0, 1.5}) {

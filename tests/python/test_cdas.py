@@ -92,6 +92,37 @@ def test_a_numpy_eig_chooses_as_the_cpp_eig_on_1000_beliefs():
         checked += 1
 
 
+def numpy_bernoulli_eig_scores(obs, points=801):
+    """Each action's observation-aware EIG: per cell, the mutual information between its target
+    indicator and y = indicator + sigma * N(0, 1), by quadrature."""
+    p, sigma = np.asarray(obs.probability).ravel(), obs.sigma
+    y = np.linspace(-8 * sigma, 1 + 8 * sigma, points)
+    n0, n1 = (np.exp(-0.5 * ((y - m) / sigma) ** 2) / (sigma * np.sqrt(2 * np.pi)) for m in (0.0, 1.0))
+    f = p[:, None] * n1 + (1 - p[:, None]) * n0
+    gain = -(f * np.log(np.maximum(f, 1e-300))).sum(1) * (y[1] - y[0]) - 0.5 * np.log(2 * np.pi * np.e * sigma ** 2)
+    return obs.actions.sensed().astype(np.float64) @ gain
+
+
+def test_one_eig_bernoulli_reused_across_episodes_chooses_as_the_closed_form():
+    config = cdas.load_config(os.path.join(ROOT, "configs/eval/8x8_sigma0.35.yaml"), {"eval.max_measurements": 25})
+    env = cdas.Env(config, seed=3)
+    eig = cdas.make_policy("eig_bernoulli", config)
+    rng = np.random.default_rng(0)
+    checked = 0
+    while checked < 200:
+        obs, _ = env.reset()
+        for _ in range(int(rng.integers(0, 15))):
+            if env.done:
+                break
+            obs, *_ = env.step(int(rng.integers(len(env.actions))))
+        if env.done:
+            continue
+        scores = numpy_bernoulli_eig_scores(obs)
+        chosen = eig.decide(obs)
+        assert scores[chosen] >= scores.max() * (1 - 1e-9), (scores[chosen], scores.max())
+        checked += 1
+
+
 class PyRandom:
     def decide(self, obs):
         return obs.rng.below(len(obs.actions))
