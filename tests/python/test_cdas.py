@@ -66,6 +66,22 @@ def test_env_steps_equal_the_simulators_trace(tmp_path, config, policy):
         assert terminated == expected[trial][-1]["recovered"]
 
 
+def random_beliefs(env, rng, count, max_looks):
+    """`count` beliefs of `env`'s episodes, each after a random number of random looks (below
+    `max_looks`) that did not end its episode."""
+    produced = 0
+    while produced < count:
+        obs, _ = env.reset()
+        for _ in range(int(rng.integers(0, max_looks))):
+            if env.done:
+                break
+            obs, *_ = env.step(int(rng.integers(len(env.actions))))
+        if env.done:
+            continue
+        yield obs
+        produced += 1
+
+
 def numpy_eig_scores(obs):
     gain = 0.5 * np.log1p(obs.var.ravel() / obs.sigma ** 2)
     return obs.actions.sensed().astype(np.float64) @ gain
@@ -75,21 +91,11 @@ def test_a_numpy_eig_chooses_as_the_cpp_eig_on_1000_beliefs():
     config = cdas.load_config(CONFIG_8X8, {"eig.travel_weight": 0.0, "eval.max_measurements": 25})
     env = cdas.Env(config, seed=3)
     eig = cdas.make_policy("eig", config)
-    rng = np.random.default_rng(0)
-    checked = 0
-    while checked < 1000:
-        obs, _ = env.reset()
-        for _ in range(int(rng.integers(0, 20))):  # a random belief: random looks
-            if env.done:
-                break
-            obs, *_ = env.step(int(rng.integers(len(env.actions))))
-        if env.done:
-            continue
+    for obs in random_beliefs(env, np.random.default_rng(0), 1000, 20):
         scores = numpy_eig_scores(obs)
         best = scores.max()
         chosen = eig.decide(obs)
         assert scores[chosen] >= best - 1e-12 * abs(best), (scores[chosen], best)
-        checked += 1
 
 
 def numpy_bernoulli_eig_scores(obs, points=801):
@@ -107,20 +113,10 @@ def test_one_eig_bernoulli_reused_across_episodes_chooses_as_the_closed_form():
     config = cdas.load_config(os.path.join(ROOT, "configs/eval/8x8_sigma0.35.yaml"), {"eval.max_measurements": 25})
     env = cdas.Env(config, seed=3)
     eig = cdas.make_policy("eig_bernoulli", config)
-    rng = np.random.default_rng(0)
-    checked = 0
-    while checked < 200:
-        obs, _ = env.reset()
-        for _ in range(int(rng.integers(0, 15))):
-            if env.done:
-                break
-            obs, *_ = env.step(int(rng.integers(len(env.actions))))
-        if env.done:
-            continue
+    for obs in random_beliefs(env, np.random.default_rng(0), 200, 15):
         scores = numpy_bernoulli_eig_scores(obs)
         chosen = eig.decide(obs)
         assert scores[chosen] >= scores.max() * (1 - 1e-9), (scores[chosen], scores.max())
-        checked += 1
 
 
 class PyRandom:
