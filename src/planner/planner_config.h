@@ -153,7 +153,7 @@ struct PlannerConfig {
     v.field("t_stopgrad", t_stopgrad, int_range(0, 10000),
             "no guidance below this diffusion step");
     v.field("workers", workers, int_range(1, 256),
-            "threads sharing one decision's plans");
+            "threads sharing one decision's plans and its rollout ranking");
     v.field("vote_top", vote_top, int_range(0, 10000000),
             "execute the first action most of the K best plans share; 0 = the best plan's");
     v.field("return_weight", return_weight, real_range(0.0, 1e9),
