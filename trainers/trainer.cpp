@@ -179,16 +179,9 @@ WindowOptions window_options(const TrainLayerConfig& c, std::uint64_t seed) {
   if (c.train.target_centre && c.train.target_alternatives == 0)
     throw ConfigError(c.source + ": key 'train.target_centre': true needs train.target_alternatives > 0 "
                       "(with no alternatives every centred value is 0)");
-  if (c.train.return_loss == "listwise") {
-    const int group = 1 + c.train.target_alternatives;
-    if (c.train.target_alternatives == 0)
-      throw ConfigError(c.source + ": key 'train.return_loss': listwise needs train.target_alternatives > 0 "
-                        "(it compares the variants of each window)");
-    if (c.train.batch % group != 0)
-      throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch) +
-                        " is not a multiple of 1 + train.target_alternatives = " + std::to_string(group) +
-                        " (the listwise loss takes each window's variants together)");
-  }
+  if (c.train.return_loss == "listwise" && c.train.target_alternatives == 0)
+    throw ConfigError(c.source + ": key 'train.return_loss': listwise needs train.target_alternatives > 0 "
+                      "(it compares the variants of each window)");
   wopt.search.alternatives = c.train.target_alternatives;
   wopt.search.centre = c.train.target_centre;
   wopt.search.rollout.samples = c.train.target_samples;
@@ -412,8 +405,9 @@ TrainSummary train_model(const TrainLayerConfig& c, const TrainOptions& o) {
   const std::size_t variants = batch_group(c);  // checked before the search targets take their minutes
   if (variants > 1 && (c.train.batch / dist.world) % static_cast<int>(variants) != 0)
     throw ConfigError(c.source + ": key 'train.batch': " + std::to_string(c.train.batch / dist.world) +
-                      " windows per process (of " + std::to_string(dist.world) + ") are not whole groups of " +
-                      std::to_string(variants) + " variants for the listwise loss");
+                      " windows per process (" + std::to_string(dist.world) + " process(es)) is not a multiple of " +
+                      "1 + train.target_alternatives = " + std::to_string(variants) +
+                      " (the listwise loss takes each window's variants together)");
   TrainingData data = open_training_data(c, wopt, seed);
   const EpisodeFileInfo& info = data.file->info();
 
