@@ -15,17 +15,7 @@ OUT=runs/search_values/listwise
 J=8x8_J3k4_sigma0.35
 DATA=configs/data/${J}_eig_rollout.yaml
 mkdir -p "$OUT"
-out=$("$CDAS" config --config "$DATA" --key data.out)
-if [ ! -f "$out" ]; then  # the 10 shards of scripts/generate_shards.sh, two at a time
-  for i in 0 2 4 6 8; do
-    for j in $i $((i + 1)); do
-      [ -f "${out%.h5}.shard${j}of10.h5" ] ||
-        "$CDAS" generate -q --config "$DATA" --set threads=1 --shard "$j/10" -o "${out%.h5}.shard${j}of10.h5" &
-    done
-    wait
-  done
-  scripts/generate_shards.sh "$DATA" 10 --set threads=1
-fi
+JOBS=2 scripts/generate_shards.sh "$DATA" 10 --set threads=1  # skips shards and merge that exist
 losses=(4k_mse 4k_listwise_t1 4k_listwise_t0.25 4k_listwise_t0.1 8k_listwise_t0.25)
 for l in "${losses[@]}"; do
   c=${J}_centred8_${l}_return
