@@ -6,7 +6,7 @@ actions proposed, whether nu's pick has the fewest expected measurements among t
 its pick in expected measurements, and the rank correlation of nu with the rollout over the
 proposals' first actions (each first action scored by its best plan); and how many of the
 proposed first actions are among the 8 highest-EIG actions, the only first actions nu's training
-windows showed it (the teacher's and 7 alternatives; the EIG here by quadrature, ties broken by id).
+windows showed it (the teacher's and 7 alternatives; ties broken by id).
 
   PYTHONPATH=build/python /usr/bin/python3 experiments/search_values/agreement.py [--trials 40] [--seed 1]
       [--config CONFIG] [--set key=value ...]
@@ -25,18 +25,6 @@ def ranks(x):
     r = np.empty(len(x))
     r[order] = np.arange(len(x))
     return r
-
-
-def bernoulli_cell_gains(p, sigma, points=801):
-    """The observation-aware EIG of one look per cell: the mutual information between a cell's
-    target indicator (probability p) and y = indicator + sigma * N(0, 1), by quadrature."""
-    y = np.linspace(-8 * sigma, 1 + 8 * sigma, points)
-    dy = y[1] - y[0]
-    n0 = np.exp(-0.5 * (y / sigma) ** 2) / (sigma * np.sqrt(2 * np.pi))
-    n1 = np.exp(-0.5 * ((y - 1) / sigma) ** 2) / (sigma * np.sqrt(2 * np.pi))
-    f = p[:, None] * n1[None, :] + (1 - p[:, None]) * n0[None, :]
-    h_y = -(f * np.log(np.maximum(f, 1e-300))).sum(1) * dy
-    return h_y - 0.5 * np.log(2 * np.pi * np.e * sigma ** 2)
 
 
 def main():
@@ -66,7 +54,7 @@ def main():
                 picked = r[np.searchsorted(firsts, first[p["best"]])]
                 if sensed is None:
                     sensed = o.actions.sensed().astype(np.float64)
-                eig = sensed @ bernoulli_cell_gains(np.asarray(o.probability).ravel(), o.sigma)
+                eig = sensed @ o.bernoulli_gains.ravel()
                 top = set(np.argsort(-eig, kind="stable")[:TOP].tolist())
                 in_top.append(np.mean([f in top for f in firsts]))
                 best_in_top.append(int(firsts[np.argmin(r)]) in top)

@@ -25,6 +25,7 @@
 #include "planner/catalog.h"
 #include "planner/diffusion_planner.h"
 #include "policies/builtin.h"
+#include "policies/eig.h"
 #include "sim/team.h"
 
 namespace py = pybind11;
@@ -611,6 +612,12 @@ PYBIND11_MODULE(_core, m) {
         std::copy(p.data(), p.data() + p.size(), a.mutable_data());
         return a;
       }, "Each cell's posterior probability of a target")
+      .def_property_readonly("bernoulli_gains", [](const Observation& o) {
+        py::array_t<double> a({static_cast<py::ssize_t>(o.actions->grid().rows), static_cast<py::ssize_t>(o.actions->grid().cols)});
+        double* g = a.mutable_data();
+        for (int i = 0; i < o.belief.cells(); ++i) g[i] = EigPolicy::bernoulli_cell_gain(o.belief.log_odds(i), o.belief.sigma());
+        return a;
+      }, "Each cell's observation-aware EIG of one more look, as eig_bernoulli scores it [rows, cols]")
       .def_readonly("agent", &Observation::agent)
       .def_readonly("team_size", &Observation::team_size)
       .def_readonly("position", &Observation::position, "The current cell (row * cols + col)")

@@ -115,6 +115,7 @@ def test_one_eig_bernoulli_reused_across_episodes_chooses_as_the_closed_form():
     eig = cdas.make_policy("eig_bernoulli", config)
     for obs in random_beliefs(env, np.random.default_rng(0), 200, 15):
         scores = numpy_bernoulli_eig_scores(obs)
+        np.testing.assert_allclose(obs.actions.sensed() @ obs.bernoulli_gains.ravel(), scores, rtol=1e-9, atol=1e-12)
         chosen = eig.decide(obs)
         assert scores[chosen] >= scores.max() * (1 - 1e-9), (scores[chosen], scores.max())
 
