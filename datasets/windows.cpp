@@ -21,6 +21,12 @@ ReturnTarget parse_return_target(const std::string& name) {
   throw std::invalid_argument("return target '" + name + "': expected realised, plan_gain or rollout");
 }
 
+AlternativeChoice parse_alternative_choice(const std::string& name) {
+  if (name == "top_eig") return AlternativeChoice::kTopEig;
+  if (name == "sampled") return AlternativeChoice::kSampled;
+  throw std::invalid_argument("alternatives '" + name + "': expected top_eig or sampled");
+}
+
 EpisodeSplit split_episodes(std::int64_t episodes, double val_fraction, std::uint64_t seed) {
   std::vector<std::int64_t> order(static_cast<size_t>(episodes));
   std::iota(order.begin(), order.end(), 0);
@@ -85,6 +91,7 @@ void WindowIndex::compute_search_targets() {
   if (o.alternatives < 0) throw std::invalid_argument("search targets: alternatives must be >= 0");
   if (o.centre && o.alternatives == 0)
     throw std::invalid_argument("search targets: centring needs alternatives (with none every value is 0)");
+  if (!(o.temperature > 0)) throw std::invalid_argument("search targets: the alternatives' temperature must be > 0");
   const EpisodeShape& s = file_->shape();
   const Grid grid{s.rows, s.cols};
   const double sigma = file_->info().sigma;
@@ -102,7 +109,7 @@ void WindowIndex::compute_search_targets() {
   parallel_for(0, blocks, threads, [&](std::int64_t block) {
     RecoveryRollout rollout(table, sigma, o.rollout);
     PlanGain plan_gain(EigForm::kBernoulli);
-    std::vector<double> action_gain;
+    std::vector<double> action_gain, key(static_cast<size_t>(table.size()));
     std::vector<int> order(static_cast<size_t>(table.size())), plan(static_cast<size_t>(H));
     for (std::int64_t w = block; w < total; w += blocks) {
       const auto& start = starts_[static_cast<size_t>(w)];
@@ -120,8 +127,16 @@ void WindowIndex::compute_search_targets() {
       std::vector<int> firsts{own};
       if (o.alternatives > 0) {
         maps->action_gains(mean, var, action_gain);
+        key = action_gain;
+        if (o.choice == AlternativeChoice::kSampled) {
+          // Gumbel top-k: the largest log weight + Gumbel noise, a draw without replacement.
+          const double top = std::max(*std::max_element(action_gain.begin(), action_gain.end()), 1e-300);
+          Rng pick(derive_seed(o.seed, {0xA17E4, static_cast<std::uint64_t>(list.episode), static_cast<std::uint64_t>(t)}));
+          for (size_t a = 0; a < key.size(); ++a)
+            key[a] = (action_gain[a] / top - 1.0) / o.temperature - std::log(-std::log1p(-pick.uniform()));
+        }
         std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return action_gain[size_t(a)] > action_gain[size_t(b)]; });
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[size_t(a)] > key[size_t(b)]; });
         for (int a : order) {
           if (static_cast<int>(firsts.size()) > o.alternatives) break;
           if (a != own) firsts.push_back(a);

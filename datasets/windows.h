@@ -30,14 +30,23 @@ namespace cdas {
 enum class ReturnTarget { kRealised, kPlanGain, kRollout };
 ReturnTarget parse_return_target(const std::string& name);
 
+// Which actions a window's alternatives are. kTopEig: the highest-EIG ones, ties by action id.
+// kSampled: drawn without replacement with weight exp((EIG / max EIG - 1) / temperature), so that
+// they spread over the near-greedy actions a sampler proposes (many tie at the top in a team's
+// early beliefs) instead of the lowest ids among them.
+enum class AlternativeChoice { kTopEig, kSampled };
+AlternativeChoice parse_alternative_choice(const std::string& name);
+
 struct SearchTargetOptions {
   ReturnTarget target = ReturnTarget::kRealised;
-  // Besides its own, each window is also given with its first action replaced by each of the
-  // `alternatives` actions of highest EIG under its belief (the data policy's own action
-  // excluded), with that plan's search value: a ranker must tell these apart at decision time.
+  // Besides its own, each window is also given with its first action replaced by each of
+  // `alternatives` other actions (`choice`; the data policy's own action excluded), with that
+  // plan's search value: a ranker must tell these apart at decision time.
   // Only the plan's first frame, actions[0], distance, first_leg and the return change; the
   // rewards stay those the data policy received.
   int alternatives = 0;
+  AlternativeChoice choice = AlternativeChoice::kTopEig;
+  double temperature = 0.2;  // kSampled: in units of the belief's largest action EIG
   // Each window's values minus their mean over its variants: the model then learns how the plans
   // of one belief differ, which is all a ranker compares, and not how far along the search is.
   bool centre = false;

@@ -40,7 +40,11 @@ struct TrainConfig {
   // nu's target (datasets/windows.h): realised (the teacher's discounted rewards, the paper), or a
   // search value of the plan under the window's belief: plan_gain or rollout.
   std::string return_target = "realised";
-  int target_alternatives = 0;  // highest-EIG first actions scored per window beside the teacher's
+  int target_alternatives = 0;  // other first actions scored per window beside the teacher's
+  // How they are chosen (datasets/windows.h): top_eig, or sampled with weight
+  // exp((EIG / max EIG - 1) / target_alternative_temperature).
+  std::string target_alternatives_from = "top_eig";
+  double target_alternative_temperature = 0.2;
   int target_samples = 64;      // rollout: belief draws per window
   int target_horizon = 20;      // rollout: simulated measurements
   int target_k = 0;             // rollout: 0 = each cell drawn by its probability; k = exactly k targets
@@ -100,7 +104,11 @@ struct TrainConfig {
     v.field("return_target", return_target, one_of({"realised", "plan_gain", "rollout"}),
             "return model target: realised (teacher's rewards), plan_gain or rollout (search values)");
     v.field("target_alternatives", target_alternatives, int_range(0, 1000),
-            "search targets: highest-EIG first actions scored per window beside the data's");
+            "search targets: other first actions scored per window beside the data's");
+    v.field("target_alternatives_from", target_alternatives_from, one_of({"top_eig", "sampled"}),
+            "search targets: alternatives are the highest-EIG actions (top_eig) or drawn by EIG (sampled)");
+    v.field("target_alternative_temperature", target_alternative_temperature, real_range(1e-3, 1e3),
+            "sampled alternatives: weight exp((EIG / max EIG - 1) / T)");
     v.field("target_samples", target_samples, int_range(1, 100000),
             "rollout target: belief draws per window");
     v.field("target_horizon", target_horizon, int_range(1, 1000),

@@ -104,16 +104,19 @@ void check_resume_config(const std::string& ckpt, const std::string& old_json, c
   const auto old = nlohmann::json::parse(old_json, nullptr, false);
   const auto now = nlohmann::json::parse(c.to_json());
   if (old.is_discarded()) throw ConfigError("--resume: checkpoint '" + ckpt + "' holds no readable config");
+  // A key the checkpoint's config lacks was added after it was written, when it had its default.
+  const auto defaults = nlohmann::json::parse(TrainLayerConfig{}.to_json());
   std::string changed;
   auto compare = [&](const std::string& section, const std::string& key) {
-    const auto& a = section.empty() ? old.value(key, nlohmann::json()) : old.value(section, nlohmann::json::object()).value(key, nlohmann::json());
+    auto in = [&](const nlohmann::json& j) { return section.empty() ? j.value(key, nlohmann::json()) : j.value(section, nlohmann::json::object()).value(key, nlohmann::json()); };
+    const auto a = in(old).is_null() ? in(defaults) : in(old);
     const auto& b = section.empty() ? now.value(key, nlohmann::json()) : now.value(section, nlohmann::json::object()).value(key, nlohmann::json());
     if (a != b) changed += std::string(changed.empty() ? "" : ", ") + (section.empty() ? key : section + "." + key) + " " + a.dump() + " -> " + b.dump();
   };
   compare("", "seed");
   for (const char* key : {"model", "steps", "batch", "lr", "weight_decay", "warmup", "lr_min_ratio", "grad_clip",
                           "ema_decay", "beta1", "beta2", "noise_return", "val_windows", "return_target",
-                          "target_alternatives", "target_samples", "target_horizon", "target_k", "target_centre", "target_episodes",
+                          "target_alternatives", "target_alternatives_from", "target_alternative_temperature", "target_samples", "target_horizon", "target_k", "target_centre", "target_episodes",
                           "return_loss", "rank_temperature"})
     compare("train", key);
   for (const char* key : {"horizon", "gamma", "val_fraction"}) compare("windows", key);
@@ -183,6 +186,8 @@ WindowOptions window_options(const TrainLayerConfig& c, std::uint64_t seed) {
     throw ConfigError(c.source + ": key 'train.return_loss': listwise needs train.target_alternatives > 0 "
                       "(it compares the variants of each window)");
   wopt.search.alternatives = c.train.target_alternatives;
+  wopt.search.choice = parse_alternative_choice(c.train.target_alternatives_from);
+  wopt.search.temperature = c.train.target_alternative_temperature;
   wopt.search.centre = c.train.target_centre;
   wopt.search.rollout.samples = c.train.target_samples;
   wopt.search.rollout.horizon = c.train.target_horizon;

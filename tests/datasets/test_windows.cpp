@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "config/config.h"
@@ -217,4 +218,67 @@ TEST(Windows, SearchTargetsScoreTheTeachersPlanAndTheHighestEigAlternatives) {
       }
   }
   EXPECT_THROW(parse_return_target("returns"), std::invalid_argument);
+}
+
+TEST(Windows, SampledAlternativesAreDistinctSeededAndDrawnWithTheirGainWeights) {
+  auto f = small_file("sampled", 8, 8, 2, 8);
+  const int H = 4, K = 5;
+  const std::vector<std::int64_t> episodes{0, 1};
+  WindowOptions o{H, 0.9};
+  o.search.target = ReturnTarget::kPlanGain;
+  o.search.alternatives = K;
+  o.search.choice = AlternativeChoice::kSampled;
+  o.search.temperature = 0.2;
+  o.search.seed = 3;
+  o.search.threads = 2;
+  const WindowIndex sampled(f, episodes, o);
+  o.search.threads = 1;
+  const WindowIndex again(f, episodes, o);
+  o.search.seed = 4;
+  const WindowIndex other_seed(f, episodes, o);
+  const std::size_t windows = sampled.size() / (K + 1);
+  bool seed_matters = false;
+  for (size_t b = 0; b < windows; ++b) {
+    std::vector<std::int64_t> firsts;
+    for (int v = 0; v <= K; ++v) {
+      const size_t i = b * (K + 1) + static_cast<size_t>(v);
+      const std::int64_t first = sampled.window(i, false).actions[0].item<std::int64_t>();
+      EXPECT_EQ(first, again.window(i, false).actions[0].item<std::int64_t>()) << "threads change the alternatives";
+      seed_matters |= first != other_seed.window(i, false).actions[0].item<std::int64_t>();
+      EXPECT_EQ(std::count(firsts.begin(), firsts.end(), first), 0) << "window " << b << " repeats action " << first;
+      firsts.push_back(first);
+    }
+  }
+  EXPECT_TRUE(seed_matters);
+
+  // One alternative is one draw: action a != own with probability w_a / sum of w, w = exp((g / g_max - 1) / T).
+  const auto maps = GainMaps::shared(f->info().sigma, Grid{8, 8}, f->info().fov_depth);
+  auto one_window = small_file("one_window", 8, 8, 1, H);
+  const WindowIndex realised(one_window, {0}, {H, 0.9});
+  ASSERT_EQ(realised.size(), 1u);
+  const PlanWindow own = realised.window(0, false);
+  const int own_first = static_cast<int>(own.actions[0].item<std::int64_t>());
+  std::vector<double> gain;
+  maps->action_gains(own.state.data_ptr<float>(), own.state.data_ptr<float>() + 64, gain);
+  const double top = *std::max_element(gain.begin(), gain.end());
+  const double T = 0.5;
+  std::vector<double> p(gain.size());
+  double total = 0;
+  for (size_t a = 0; a < gain.size(); ++a) total += p[a] = int(a) == own_first ? 0.0 : std::exp((gain[a] / top - 1.0) / T);
+  for (double& x : p) x /= total;
+  o.search.alternatives = 1;
+  o.search.temperature = T;
+  const int draws = 3000;
+  std::vector<int> count(gain.size(), 0);
+  for (int s = 0; s < draws; ++s) {
+    o.search.seed = static_cast<std::uint64_t>(s);
+    const WindowIndex one(one_window, {0}, o);
+    ++count[static_cast<size_t>(one.window(1, false).actions[0].item<std::int64_t>())];
+  }
+  EXPECT_EQ(count[static_cast<size_t>(own_first)], 0);
+  for (size_t a = 0; a < gain.size(); ++a) {
+    const double se = std::sqrt(p[a] * (1 - p[a]) / draws) + 1e-3;
+    EXPECT_NEAR(static_cast<double>(count[a]) / draws, p[a], 5 * se) << "action " << a;
+  }
+  EXPECT_THROW(parse_alternative_choice("random"), std::invalid_argument);
 }

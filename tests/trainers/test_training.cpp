@@ -249,7 +249,9 @@ TEST(Training, ABeliefPositionTrajectoryModelTrainsSavesItsStateAndOnlyForTrajec
     run.config.train.steps = 30;
     const auto losses = run.train_for_val_losses();
     EXPECT_GE(losses.size(), 2u) << name;
-    if (losses.size() >= 2) EXPECT_LT(losses.back(), losses.front()) << name;
+    if (losses.size() >= 2) {
+      EXPECT_LT(losses.back(), losses.front()) << name;
+    }
     PlanModel m = load_model(run.config.train.out, family);
     EXPECT_EQ(m.spec.state, state) << name;
     return m;
