@@ -126,7 +126,8 @@ torch::Tensor GuidedSampler::sample(const torch::Tensor& state, at::Generator& g
       }
     });
     traj_s += std::chrono::duration<double>(clock::now() - t0).count();
-    if (guided && opt_.guidance == GuidanceMode::kPosterior) {
+    // The last step's posterior variance is 0: its gradient would be added times 0.
+    if (guided && opt_.guidance == GuidanceMode::kPosterior && var > 0) {
       const auto g0 = clock::now();
       for_slices(N, [&](int64_t b, int64_t e) {
         auto ms = mean.narrow(0, b, e - b);
