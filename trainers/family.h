@@ -57,6 +57,8 @@ torch::Tensor iql_advantage_weights(const torch::Tensor& advantage, double beta,
 // the mean over groups of KL(softmax(target / T) || softmax(pred / T)); T broadcasts (a scalar tensor).
 torch::Tensor listwise_return_loss(const torch::Tensor& pred, const torch::Tensor& target, int64_t group,
                                    const torch::Tensor& temperature);
+// The variants per window that the listwise loss compares (1 + train.target_alternatives); 0 for mse.
+inline int64_t listwise_group(const TrainConfig& t) { return t.return_loss == "listwise" ? 1 + t.target_alternatives : 0; }
 
 // Mean and standard deviation of a scalar target over (up to 20000 evenly spaced) windows.
 std::pair<double, double> target_stats(const WindowIndex& windows, bool distance);

@@ -48,7 +48,7 @@ class ReturnFamily final : public ModelFamily {
   explicit ReturnFamily(const TrainLayerConfig& c)
       : schedule_(c.diffusion.steps, parse_schedule(c.diffusion.schedule)),
         noise_(c.train.noise_return),
-        group_(c.train.return_loss == "listwise" ? 1 + c.train.target_alternatives : 0),
+        group_(listwise_group(c.train)),
         temperature_(c.train.rank_temperature) {}
   void fit_targets(PlanModel& model, const WindowIndex& train) const override {
     const auto [mean, std] = target_stats(train, false);

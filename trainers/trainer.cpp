@@ -199,7 +199,7 @@ WindowOptions window_options(const TrainLayerConfig& c, std::uint64_t seed) {
 
 // The run of consecutive windows a batch keeps whole: a window's variants under the listwise loss.
 std::size_t batch_group(const TrainLayerConfig& c) {
-  return c.train.return_loss == "listwise" ? static_cast<std::size_t>(1 + c.train.target_alternatives) : 1;
+  return static_cast<std::size_t>(std::max<int64_t>(1, listwise_group(c.train)));
 }
 
 // The episode file and its split; the windows come later (cut_windows), after every config check,
