@@ -31,8 +31,7 @@ EpisodeSplit split_episodes(std::int64_t episodes, double val_fraction, std::uin
   std::vector<std::int64_t> order(static_cast<size_t>(episodes));
   std::iota(order.begin(), order.end(), 0);
   Rng rng(derive_seed(seed, {0x5B117}));
-  for (std::int64_t i = episodes - 1; i > 0; --i)
-    std::swap(order[static_cast<size_t>(i)], order[rng.below(static_cast<std::uint64_t>(i) + 1)]);
+  shuffle(order, rng);
   std::int64_t n_val = static_cast<std::int64_t>(std::llround(val_fraction * static_cast<double>(episodes)));
   if (val_fraction > 0 && n_val == 0 && episodes > 1) n_val = 1;
   EpisodeSplit s;

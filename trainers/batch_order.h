@@ -29,7 +29,7 @@ class BatchOrder {
     std::vector<std::size_t> out;
     for (std::int64_t pos = step * B; pos < (step + 1) * B; ++pos) {
       const std::int64_t epoch = pos / static_cast<std::int64_t>(size_);
-      if (epoch != epoch_) shuffle(epoch);
+      if (epoch != epoch_) permute(epoch);
       const auto in_epoch = static_cast<std::size_t>(pos % static_cast<std::int64_t>(size_));
       out.push_back(perm_[in_epoch / group_] * group_ + in_epoch % group_);
     }
@@ -37,12 +37,12 @@ class BatchOrder {
   }
 
  private:
-  void shuffle(std::int64_t epoch) {
+  void permute(std::int64_t epoch) {
     const std::size_t groups = size_ / group_;
     perm_.resize(groups);
     std::iota(perm_.begin(), perm_.end(), 0);
     Rng rng(derive_seed(seed_, {kStream, static_cast<std::uint64_t>(epoch)}));
-    for (std::size_t i = groups; i > 1; --i) std::swap(perm_[i - 1], perm_[rng.below(i)]);
+    shuffle(perm_, rng);
     epoch_ = epoch;
   }
   std::size_t size_;

@@ -313,7 +313,7 @@ class Validator {
     std::vector<std::size_t> groups(windows_->size() / group);
     std::iota(groups.begin(), groups.end(), 0);
     Rng rng(derive_seed(seed, {kValStream}));
-    for (std::size_t i = groups.size(); i > 1; --i) std::swap(groups[i - 1], groups[rng.below(i)]);
+    shuffle(groups, rng);
     const std::size_t kept = std::max<std::size_t>(1, static_cast<std::size_t>(c.train.val_windows) / group);
     if (groups.size() > kept) groups.resize(kept);
     for (const std::size_t g : groups)

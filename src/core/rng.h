@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <utility>
+#include <vector>
 
 namespace cdas {
 
@@ -103,5 +105,12 @@ class Rng {
   double spare_ = 0.0;
   bool has_spare_ = false;
 };
+
+// Fisher-Yates: v in a uniformly random order drawn from rng, the last position first (the same
+// draws on every platform, unlike std::shuffle).
+template <class T>
+void shuffle(std::vector<T>& v, Rng& rng) {
+  for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng.below(i)]);
+}
 
 }  // namespace cdas

@@ -311,7 +311,7 @@ int CastPolicy::decide_with_sample(const AgentView& view, const std::vector<doub
   if (static_cast<int>(perm_.size()) != A) {
     perm_.resize(static_cast<size_t>(A));
     std::iota(perm_.begin(), perm_.end(), 0);
-    for (int i = A - 1; i > 0; --i) std::swap(perm_[static_cast<size_t>(i)], perm_[rng.below(static_cast<std::uint64_t>(i) + 1)]);
+    shuffle(perm_, rng);
     last_child_ = -1;
     nodes_.clear();
   }
