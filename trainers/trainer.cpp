@@ -98,19 +98,20 @@ std::string dataset_identity(const std::string& dataset_json) {
   return j.dump();
 }
 
-// --resume continues the same run: the keys that shape the batches, the schedule and the
-// optimiser must be those the checkpoint was trained with.
+}  // namespace
+
 void check_resume_config(const std::string& ckpt, const std::string& old_json, const TrainLayerConfig& c) {
   const auto old = nlohmann::json::parse(old_json, nullptr, false);
   const auto now = nlohmann::json::parse(c.to_json());
   if (old.is_discarded()) throw ConfigError("--resume: checkpoint '" + ckpt + "' holds no readable config");
-  // A key the checkpoint's config lacks was added after it was written, when it had its default.
-  const auto defaults = nlohmann::json::parse(TrainLayerConfig{}.to_json());
+  // A train key the checkpoint's config lacks was added after it was written, when it had its default.
+  TrainConfig fresh;
+  const auto defaults = nlohmann::json{{"train", nlohmann::json::parse(section_to_json(fresh))}};
   std::string changed;
   auto compare = [&](const std::string& section, const std::string& key) {
     auto in = [&](const nlohmann::json& j) { return section.empty() ? j.value(key, nlohmann::json()) : j.value(section, nlohmann::json::object()).value(key, nlohmann::json()); };
     const auto a = in(old).is_null() ? in(defaults) : in(old);
-    const auto& b = section.empty() ? now.value(key, nlohmann::json()) : now.value(section, nlohmann::json::object()).value(key, nlohmann::json());
+    const auto b = in(now);
     if (a != b) changed += std::string(changed.empty() ? "" : ", ") + (section.empty() ? key : section + "." + key) + " " + a.dump() + " -> " + b.dump();
   };
   compare("", "seed");
@@ -124,6 +125,8 @@ void check_resume_config(const std::string& ckpt, const std::string& old_json, c
     throw ConfigError("--resume: the config differs from the one checkpoint '" + ckpt + "' was trained with (" +
                       changed + "); resume with the same keys, or start again with --overwrite");
 }
+
+namespace {
 
 // Refuses to replace a finished run without --overwrite, and --resume without a checkpoint.
 void check_run_folder(const TrainLayerConfig& c, const TrainOptions& o, const std::string& ckpt) {

@@ -33,4 +33,9 @@ TrainSummary train_model(const TrainLayerConfig& config, const TrainOptions& opt
 // Learning rate at a step: linear warm-up, then cosine decay to lr * lr_min_ratio at train.steps.
 double learning_rate(const TrainConfig& t, std::int64_t step);
 
+// --resume continues the same run: the keys that shape the batches, the schedule and the optimiser
+// must be those in `old_json`, the config the checkpoint `ckpt` was trained with; a ConfigError names
+// each that differs. A key old_json lacks (written before the key existed) counts as its default.
+void check_resume_config(const std::string& ckpt, const std::string& old_json, const TrainLayerConfig& c);
+
 }  // namespace cdas

@@ -413,6 +413,9 @@ std::string CoreLayerConfig::to_yaml() const {
   return std::string(out.c_str()) + "\n";
 }
 
+std::unique_ptr<ConfigVisitor> make_json_visitor() { return std::make_unique<JsonWriter>(); }
+std::string json_of(const ConfigVisitor& json_visitor) { return dynamic_cast<const JsonWriter&>(json_visitor).json().dump(); }
+
 std::string CoreLayerConfig::to_json() const {
   JsonWriter w;
   const_cast<CoreLayerConfig&>(*this).visit(w);

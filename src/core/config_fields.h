@@ -76,6 +76,17 @@ class ConfigVisitor {
   virtual void close_section(const char* name, ConfigVisitor& inner) = 0;
 };
 
+// One section's keys and values as a JSON object (e.g. a default-constructed section's, for the
+// defaults of keys an older file lacks), through the JSON writer that to_json uses.
+std::unique_ptr<ConfigVisitor> make_json_visitor();
+std::string json_of(const ConfigVisitor& json_visitor);
+template <class S>
+std::string section_to_json(S& s) {
+  std::unique_ptr<ConfigVisitor> w = make_json_visitor();
+  s.visit(*w);
+  return json_of(*w);
+}
+
 struct LimitsConfig {
   std::int64_t max_memory_mb = 8192;  // core/limits.h: kDefaultMaxMemoryMb
   template <class V>

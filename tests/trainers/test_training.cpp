@@ -387,3 +387,25 @@ TEST(Training, AListwiseReturnModelLearnsToRankVariantsAndIsRefusedWithoutThem) 
   refused("train.return_loss", [](Config& c) { c.train.model = "trajectory"; });
   refused("train.batch", [](Config& c) { c.train.batch = 18; });
 }
+
+// A checkpoint written before a training key existed resumes when the config gives that key its
+// default, and not when it sets another value; a changed key is named.
+TEST(Training, ResumeTreatsAKeyTheCheckpointLacksAsItsDefault) {
+  TinyRun run("resume_keys", "return");
+  auto old = nlohmann::json::parse(run.config.to_json());
+  old["train"].erase("target_alternatives_from");
+  old["train"].erase("target_alternative_temperature");
+  EXPECT_NO_THROW(check_resume_config("ckpt", old.dump(), run.config));
+  Config sampled = run.config;
+  sampled.train.target_alternatives_from = "sampled";
+  try {
+    check_resume_config("ckpt", old.dump(), sampled);
+    FAIL() << "resumed a run with another alternatives choice";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("train.target_alternatives_from \"top_eig\" -> \"sampled\""), std::string::npos) << e.what();
+  }
+  Config faster = run.config;
+  faster.train.lr *= 2;
+  EXPECT_THROW(check_resume_config("ckpt", old.dump(), faster), ConfigError);
+  EXPECT_THROW(check_resume_config("ckpt", "not json", run.config), ConfigError);
+}
