@@ -23,7 +23,7 @@ function(cdas_layer_test layer)
   gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 120)
 endfunction()
 
-cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_process.cpp core/test_shipped_configs.cpp core/test_stats.cpp core/test_zip_check.cpp)
+cdas_layer_test(core LIBS cdas_core SOURCES core/test_config.cpp core/test_process.cpp core/test_shipped_configs.cpp core/test_stats.cpp core/test_zip_check.cpp core/test_parallel.cpp)
 cdas_layer_test(sim LIBS cdas_sim cdas_policies SOURCES sim/test_actions.cpp sim/test_belief.cpp sim/test_team.cpp)
 cdas_layer_test(policies LIBS cdas_policies SOURCES policies/test_policies.cpp policies/test_cast.cpp policies/test_plan_gain.cpp policies/test_rollout.cpp policies/test_lookahead.cpp
                 policies/test_gain_maps.cpp)

@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -145,18 +144,14 @@ int DiffusionPlannerPolicy::decide(const AgentView& view, Rng& rng) {
     constexpr int64_t kDrawsPerBlock = 8;
     const int64_t blocks_per_first = (M + kDrawsPerBlock - 1) / kDrawsPerBlock;
     std::vector<int> per_draw(static_cast<size_t>(F * M));
-    const int64_t blocks = F * blocks_per_first;
-    const int workers = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(sampler_.options().workers, blocks)));
-    std::atomic<int64_t> next_block{0};
-    parallel_for(0, workers, workers, [&](int64_t) {
-      RolloutScratch scratch;  // one per worker, reused across its blocks
-      for (int64_t block = next_block++; block < blocks; block = next_block++) {
-        const int64_t f = block / blocks_per_first, m0 = (block % blocks_per_first) * kDrawsPerBlock;
-        for (int64_t m = m0; m < std::min(M, m0 + kDrawsPerBlock); ++m)
-          per_draw[static_cast<size_t>(f * M + m)] =
-              rollout_->measurements_of_draw(firsts[static_cast<size_t>(f)], static_cast<int>(m), scratch);
-      }
-    });
+    parallel_for_each_with(
+        0, F * blocks_per_first, sampler_.options().workers, [] { return RolloutScratch{}; },
+        [&](int64_t block, RolloutScratch& scratch) {
+          const int64_t f = block / blocks_per_first, m0 = (block % blocks_per_first) * kDrawsPerBlock;
+          for (int64_t m = m0; m < std::min(M, m0 + kDrawsPerBlock); ++m)
+            per_draw[static_cast<size_t>(f * M + m)] =
+                rollout_->measurements_of_draw(firsts[static_cast<size_t>(f)], static_cast<int>(m), scratch);
+        });
     std::vector<double> measurements(static_cast<size_t>(F));
     for (int64_t f = 0; f < F; ++f) {
       long total = 0;
