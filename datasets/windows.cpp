@@ -101,16 +101,23 @@ void WindowIndex::compute_search_targets() {
   search_value_.assign(starts_.size() * V, 0.0f);
   const int threads = std::max(1, o.threads);
   const int H = opt_.horizon;
-  const std::int64_t blocks = static_cast<std::int64_t>(threads);
   const std::int64_t total = static_cast<std::int64_t>(starts_.size());
-  // One block of windows per thread, each with its own rollout and plan scorer; a window's numbers
-  // depend on its own seed only, so not on the thread that computes them.
-  parallel_for(0, blocks, threads, [&](std::int64_t block) {
-    RecoveryRollout rollout(table, sigma, o.rollout);
-    PlanGain plan_gain(EigForm::kBernoulli);
-    std::vector<double> action_gain, key(static_cast<size_t>(table.size()));
-    std::vector<int> order(static_cast<size_t>(table.size())), plan(static_cast<size_t>(H));
-    for (std::int64_t w = block; w < total; w += blocks) {
+  // Each thread with its own rollout, plan scorer and working vectors; a window's numbers depend on
+  // its own seed only, so not on the thread that computes them.
+  struct Worker {
+    RecoveryRollout rollout;
+    PlanGain plan_gain;
+    std::vector<double> action_gain, key;
+    std::vector<int> order, plan;
+  };
+  const auto actions = static_cast<size_t>(table.size());
+  const auto make_worker = [&] {
+    return Worker{RecoveryRollout(table, sigma, o.rollout), PlanGain(EigForm::kBernoulli), {}, std::vector<double>(actions),
+                  std::vector<int>(actions), std::vector<int>(static_cast<size_t>(H))};
+  };
+  parallel_for_each_with(0, total, threads, make_worker, [&](std::int64_t w, Worker& worker) {
+    auto& [rollout, plan_gain, action_gain, key, order, plan] = worker;
+    {
       const auto& start = starts_[static_cast<size_t>(w)];
       const StepList& list = lists_[start.first];
       const int t = list.steps[static_cast<size_t>(start.second)];
@@ -126,16 +133,18 @@ void WindowIndex::compute_search_targets() {
       std::vector<int> firsts{own};
       if (o.alternatives > 0) {
         maps->action_gains(mean, var, action_gain);
-        key = action_gain;
+        const std::vector<double>* rank_by = &action_gain;
         if (o.choice == AlternativeChoice::kSampled) {
           // Gumbel top-k: the largest log weight + Gumbel noise, a draw without replacement.
           const double top = std::max(*std::max_element(action_gain.begin(), action_gain.end()), 1e-300);
           Rng pick(derive_seed(o.seed, {0xA17E4, static_cast<std::uint64_t>(list.episode), static_cast<std::uint64_t>(t)}));
           for (size_t a = 0; a < key.size(); ++a)
             key[a] = (action_gain[a] / top - 1.0) / o.temperature - std::log(-std::log1p(-pick.uniform()));
+          rank_by = &key;
         }
+        const std::vector<double>& score = *rank_by;
         std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[size_t(a)] > key[size_t(b)]; });
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return score[size_t(a)] > score[size_t(b)]; });
         for (int a : order) {
           if (static_cast<int>(firsts.size()) > o.alternatives) break;
           if (a != own) firsts.push_back(a);
