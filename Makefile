@@ -33,7 +33,7 @@ test: build
 	cd $(BUILD_DIR) && ctest -LE slow --output-on-failure -j $(JOBS)
 
 # The default suite under ASan + UBSan (its own build folder; ccache shares the work), and the
-# threaded parts (evaluate's trial pool, generate, the planner and its rollout ranker) under TSan: only the executables
+# threaded parts (evaluate's trial pool, generate, the planner and its rollout ranker, the search targets) under TSan: only the executables
 # that hold those tests are built (the others show as *_NOT_BUILT, outside the -R filter).
 # -O1 with -g1 (line tables and function names: the sanitizers' stack traces keep file and line)
 # compiles the LibTorch sources in half the time of -O2 -g (docs/building.md).
@@ -50,7 +50,7 @@ test-tsan: deps
 	cmake -S . -B $(TSAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(SAN_FLAGS) -DCDAS_SANITIZE=thread -DCDAS_BUILD_BENCH=OFF
 	cmake --build $(TSAN_DIR) -j $(JOBS) --target cdas test_datasets test_eval test_planner test_policies
 	cd $(TSAN_DIR) && TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" ctest --output-on-failure -j $(JOBS) \
-	  -R "^(Evaluate|Protocol|Planner|Episodes\.SameFileForAnyThreadCount|Sampler\.Workers|Cli\.ThreeShards|Cli\.EvaluateWrites|RecoveryRollout\.ValuesOnTheCallersScratch)"
+	  -R "^(Evaluate|Protocol|Planner|Episodes\.SameFileForAnyThreadCount|Sampler\.Workers|Cli\.ThreeShards|Cli\.EvaluateWrites|RecoveryRollout\.ValuesOnTheCallersScratch|Windows\.Search|Windows\.Sampled)"
 
 # libFuzzer targets (clang, ASan + UBSan) over the config reader, safetensors, bundles, checkpoints
 # and episode files; `make fuzz` runs each for FUZZ_SECONDS, CI for FUZZ_CI_SECONDS. New inputs go
