@@ -160,7 +160,7 @@ cdas_torch_pch(cdas_windows)
 cdas_layer(cdas_models FOLDERS models
   SOURCES models/layers.cpp models/unet.cpp models/gat.cpp models/iql.cpp models/schedule.cpp models/spec.cpp
           models/factory.cpp models/compute.cpp models/flops.cpp models/safetensors.cpp models/bundle.cpp
-          models/checkpoint.cpp models/joint_frames.cpp models/cpu_isa.cpp
+          models/checkpoint.cpp models/joint_frames.cpp models/cpu_isa.cpp models/direct_conv.cpp
   DEPS cdas_windows)
 # The fused CPU loops are built once per instruction set up to CDAS_KERNEL_ISA and the best the CPU
 # has is picked at load time; x86-64-v3 builds the code an AVX2-only host runs, on any host.
@@ -185,7 +185,7 @@ set(CDAS_SIMD_SOURCES "")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(CDAS_SIMD_SOURCES models/gat.cpp models/layers.cpp)
 endif()
-cdas_torch_pch(cdas_models WITHOUT models/spec.cpp models/cpu_isa.cpp ${CDAS_SIMD_SOURCES})
+cdas_torch_pch(cdas_models WITHOUT models/spec.cpp models/cpu_isa.cpp models/direct_conv.cpp ${CDAS_SIMD_SOURCES})
 
 # trainers: one per model family, the training loop, checkpoint writing, data parallelism.
 cdas_layer(cdas_trainers FOLDERS trainers
@@ -244,6 +244,9 @@ cdas_torch_pch(cdas_bench WITHOUT src/bench/report.cpp)
 # selects without AVX-512's masks: with trapping maths the AVX2 clone of group norm + Mish stayed
 # scalar, 4x slower than the AVX-512 one (the values are the same; nothing here reads FP exceptions).
 set_source_files_properties(models/gat.cpp models/layers.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-trapping-math;-Wno-psabi")
+# The direct convolution's product is written as vector multiply-adds; -ffp-contract=fast lets each
+# be one FMA in the clones that have FMA (ISO C++ mode otherwise keeps a multiply and an add).
+set_source_files_properties(models/direct_conv.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast;-fno-trapping-math;-Wno-psabi")
 
 if(CDAS_BUILD_APPS)
   find_package(CLI11 REQUIRED)

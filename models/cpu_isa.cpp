@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -68,6 +69,42 @@ std::string onednn_isa() {
       return o.str();
     }
   }
+}
+
+namespace {
+struct ConvolutionChoice {
+  bool direct = false;
+  std::string why;
+};
+
+const ConvolutionChoice& convolution_choice() {
+  static const ConvolutionChoice choice = [] {
+    ConvolutionChoice c;
+    const char* forced = std::getenv("CDAS_DIRECT_CONV");
+    if (forced && (std::string(forced) == "0" || std::string(forced) == "1")) {
+      c.direct = forced[0] == '1';
+      c.why = std::string("CDAS_DIRECT_CONV=") + forced;
+      return c;
+    }
+    const std::string isa = onednn_isa();
+    if (isa != "unknown") {
+      c.direct = isa.rfind("avx512", 0) != 0;
+      c.why = "auto: oneDNN " + isa;
+    } else {
+      c.direct = cpu_level() < 4;
+      c.why = std::string("auto: oneDNN's ISA unknown, CPU ") + (c.direct ? "without" : "with") + " AVX-512";
+    }
+    return c;
+  }();
+  return choice;
+}
+}  // namespace
+
+bool direct_conv_enabled() { return convolution_choice().direct; }
+
+std::string convolution_path() {
+  const auto& c = convolution_choice();
+  return std::string(c.direct ? "cdas direct" : "oneDNN") + " (" + c.why + ")";
 }
 
 std::string cpu_vector_isa() {

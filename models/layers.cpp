@@ -7,10 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
 
+#include "models/cpu_isa.h"
+#include "models/direct_conv.h"
 #include "models/vectorize.h"
 
 namespace cdas {
@@ -433,10 +436,55 @@ torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tenso
                           .permute({1, 2, 0, 3, 4})
                           .contiguous();
   const auto bias = up.bias.defined() ? up.bias.unsqueeze(1).expand({out, P}).reshape({out * P}) : torch::Tensor();
-  auto y = torch::conv2d(x, conv_w.view({out * P, in, th, 3}), bias, 1, {th / 2, 1});
+  auto y = cdas::conv2d(x, conv_w.view({out * P, in, th, 3}), bias, {1, 1}, {th / 2, 1});
   const int64_t B = x.size(0), H = x.size(2), Wd = x.size(3);
   if (rows_too) return torch::pixel_shuffle(y, 2);  // channel c * 4 + i * 2 + j -> (c, 2h + i, 2w + j)
   return y.view({B, out, 2, H, Wd}).permute({0, 1, 3, 4, 2}).reshape({B, out, H, 2 * Wd});
+}
+
+torch::Tensor conv2d(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias,
+                     std::array<int64_t, 2> stride, std::array<int64_t, 2> padding) {
+  const bool direct = direct_conv_enabled() && !torch::GradMode::is_enabled() && x.device().is_cpu() &&
+                      x.scalar_type() == torch::kFloat32 && weight.scalar_type() == torch::kFloat32 && x.dim() == 4 &&
+                      weight.dim() == 4 && x.size(1) == weight.size(1) && (!bias.defined() || bias.numel() == weight.size(0));
+  if (!direct) return torch::conv2d(x, weight, bias, {stride[0], stride[1]}, {padding[0], padding[1]});
+  Conv2dShape s;
+  s.in_channels = x.size(1);
+  s.out_channels = weight.size(0);
+  s.height = x.size(2);
+  s.width = x.size(3);
+  s.kernel_h = weight.size(2);
+  s.kernel_w = weight.size(3);
+  s.stride_h = stride[0];
+  s.stride_w = stride[1];
+  s.pad_h = padding[0];
+  s.pad_w = padding[1];
+  if (s.out_height() < 1 || s.out_width() < 1)
+    return torch::conv2d(x, weight, bias, {stride[0], stride[1]}, {padding[0], padding[1]});
+  const auto xc = x.contiguous(), wc = weight.contiguous();
+  const auto bc = bias.defined() ? bias.contiguous() : bias;
+  RECORD_FUNCTION("cdas::direct_convolution", std::vector<c10::IValue>({xc, wc}));
+  auto y = torch::empty({x.size(0), s.out_channels, s.out_height(), s.out_width()}, x.options());
+  const float* X = xc.data_ptr<float>();
+  const float* Wt = wc.data_ptr<float>();
+  const float* Bs = bc.defined() ? bc.data_ptr<float>() : nullptr;
+  float* Y = y.data_ptr<float>();
+  const size_t scratch = conv2d_direct_scratch(s);
+  at::parallel_for(0, x.size(0), 1, [&](int64_t begin, int64_t end) {
+    thread_local std::vector<float> buffer;
+    if (buffer.size() < scratch) buffer.resize(scratch);
+    conv2d_direct(s, X, Wt, Bs, Y, begin, end, buffer.data());
+  });
+  return y;
+}
+
+torch::Tensor conv2d_forward(torch::nn::Conv2dImpl& conv, const torch::Tensor& x) {
+  const auto& o = conv.options;
+  const auto* pad = c10::get_if<torch::ExpandingArray<2>>(&o.padding());
+  const bool plain = pad && o.groups() == 1 && o.dilation()->at(0) == 1 && o.dilation()->at(1) == 1 &&
+                     c10::get_if<torch::enumtype::kZeros>(&o.padding_mode());
+  if (!plain) return conv.forward(x);
+  return conv2d(x, conv.weight, conv.bias, {o.stride()->at(0), o.stride()->at(1)}, {(*pad)->at(0), (*pad)->at(1)});
 }
 
 int64_t group_count(int64_t channels, int64_t groups) {
@@ -464,8 +512,8 @@ void ResidualBlockImpl::reset() {
 torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& cond) {
   auto ss = film->scale_shift(cond);  // [B or 1, 2, C]: one row when the condition is shared
   if (ss.size(0) != x.size(0)) ss = ss.expand({x.size(0), -1, -1});
-  auto h = group_norm_mish(conv1(x), *norm1, ss.select(1, 0), ss.select(1, 1), {});
-  return group_norm_mish(conv2(h), *norm2, {}, {}, skip ? skip(x) : x);
+  auto h = group_norm_mish(conv2d_forward(*conv1, x), *norm1, ss.select(1, 0), ss.select(1, 1), {});
+  return group_norm_mish(conv2d_forward(*conv2, h), *norm2, {}, {}, skip ? conv2d_forward(*skip, x) : x);
 }
 
 torch::Tensor scaled_belief(const torch::Tensor& state, double sigma) {

@@ -5,6 +5,7 @@
 
 #include <torch/torch.h>
 
+#include <array>
 #include <utility>
 
 namespace cdas {
@@ -94,6 +95,15 @@ torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNorm
 // convolutions. Training (the module's weights take gradients) differentiates the same form;
 // guidance through a loaded model and CUDA take the module's own forward.
 torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tensor& x);
+
+// A 2D convolution (groups 1, dilation 1, zero padding). On the CPU in float without gradients
+// (the planners' trajectory forward, the return heads' ranking) it runs cdas's direct convolution
+// (models/direct_conv.h) where direct_conv_enabled() (models/cpu_isa.h) says so; otherwise, and
+// for training and guidance gradients, torch::conv2d.
+torch::Tensor conv2d(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias,
+                     std::array<int64_t, 2> stride, std::array<int64_t, 2> padding);
+// A Conv2d module's forward through conv2d above when its options allow it (else the module's own).
+torch::Tensor conv2d_forward(torch::nn::Conv2dImpl& conv, const torch::Tensor& x);
 
 // Largest divisor of `channels` that is <= `groups` (GroupNorm needs a divisor).
 int64_t group_count(int64_t channels, int64_t groups);

@@ -109,7 +109,7 @@ torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tenso
     h = down_blocks[size_t(2 * i)]->as<ResidualBlock>()->forward(h, cond);
     h = down_blocks[size_t(2 * i + 1)]->as<ResidualBlock>()->forward(h, cond);
     skips.push_back(h);
-    if (i + 1 < L) h = down_samples[size_t(i)]->as<torch::nn::Conv2d>()->forward(h);
+    if (i + 1 < L) h = conv2d_forward(*down_samples[size_t(i)]->as<torch::nn::Conv2d>(), h);
   }
   h = mid[0]->as<ResidualBlock>()->forward(h, cond);
   h = mid[1]->as<ResidualBlock>()->forward(h, cond);
@@ -120,7 +120,7 @@ torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tenso
     h = up_blocks[size_t(2 * j + 1)]->as<ResidualBlock>()->forward(h, cond);
     if (i > 0) h = upsample_2x(*up_samples[size_t(j)]->as<torch::nn::ConvTranspose2d>(), h);
   }
-  return out_conv(group_norm_mish(final_conv(h), *final_norm, {}, {}, {}));
+  return conv2d_forward(*out_conv, group_norm_mish(conv2d_forward(*final_conv, h), *final_norm, {}, {}, {}));
 }
 
 UNetReturnImpl::UNetReturnImpl(const UNetReturnOptions& o) : options(o) { reset(); }
@@ -157,7 +157,7 @@ torch::Tensor UNetReturnImpl::forward(const torch::Tensor& state, const torch::T
   for (int64_t i = 0; i < L; ++i) {
     h = blocks[size_t(2 * i)]->as<ResidualBlock>()->forward(h, cond);
     h = blocks[size_t(2 * i + 1)]->as<ResidualBlock>()->forward(h, cond);
-    if (i + 1 < L) h = samples[size_t(i)]->as<torch::nn::Conv2d>()->forward(h);
+    if (i + 1 < L) h = conv2d_forward(*samples[size_t(i)]->as<torch::nn::Conv2d>(), h);
   }
   auto pooled = h.mean({2, 3});
   auto out = head2(cdas::mish(head1(torch::cat({pooled, cond.expand({pooled.size(0), -1})}, 1)))).squeeze(1);

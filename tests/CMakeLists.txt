@@ -60,6 +60,14 @@ if(TARGET cdas)
 endif()
 
 cdas_layer_test(models TORCH LIBS cdas_models cdas_planner SOURCES models/test_models.cpp models/test_bundle.cpp)
+# The models' and planners' suites once more with each convolution path forced (CDAS_DIRECT_CONV), so
+# that both run whichever one this host picks by default.
+foreach(path 0 1)
+  foreach(layer models planner)
+    add_test(NAME ${layer}_with_CDAS_DIRECT_CONV_${path} COMMAND test_${layer})
+    set_tests_properties(${layer}_with_CDAS_DIRECT_CONV_${path} PROPERTIES ENVIRONMENT CDAS_DIRECT_CONV=${path})
+  endforeach()
+endforeach()
 cdas_layer_test(trainers TORCH LIBS cdas_trainers SOURCES trainers/test_training.cpp trainers/test_distributed.cpp)
 cdas_layer_test(planner TORCH LIBS cdas_planner cdas_trainers SOURCES planner/test_planner.cpp planner/test_baselines.cpp)
 cdas_layer_test(explain TORCH LIBS cdas_explain cdas_trainers SOURCES explain/test_coverage_bound.cpp explain/test_optimism_bias.cpp

@@ -251,6 +251,7 @@ nlohmann::ordered_json describe_machine() {
   // ONEDNN_MAX_CPU_ISA, ATEN_CPU_CAPABILITY, OPENBLAS_CORETYPE).
   m["cpu isa"] = cpu_vector_isa();
   m["cdas kernels"] = kernel_isa();
+  m["convolutions"] = convolution_path();
   const char* onednn_cap = std::getenv("ONEDNN_MAX_CPU_ISA");
   m["oneDNN isa"] = onednn_isa() + (onednn_cap ? std::string(" (ONEDNN_MAX_CPU_ISA=") + onednn_cap + ")" : "");
   m["ATen isa"] = aten_capability();

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "models/direct_conv.h"
 #include "models/factory.h"
 #include "tiny_models.h"
 #include "models/gat.h"
@@ -386,6 +387,73 @@ TEST(Models, SubPixelUpsampleTrainsLikeTheTransposedConvolution) {
       EXPECT_TRUE(torch::allclose(got[i], expected[i], 1e-4, 1e-4))
           << (row ? "1-row " : "2-d ") << names[i] << ": max difference " << (got[i] - expected[i]).abs().max().item<float>();
   }
+}
+
+TEST(Models, DirectConvolutionMatchesLibTorchsForEveryShapeTheNetworksUse) {
+  // conv2d_direct against torch::conv2d: 3x3 at 8x8 and 4x4 (the U-Net's), stride 2 (its
+  // downsampling), 1x1 (its skips and output), (1, 3) on a one-row grid, and sizes that fill no
+  // register block (3, 17 and 40 output channels, a 5x7 input); with and without bias; only the
+  // samples [begin, end) are written.
+  struct Case { int64_t b, c, o, h, w, kh, kw, sh, sw, ph, pw; bool bias; };
+  const Case cases[] = {{5, 10, 16, 8, 8, 3, 3, 1, 1, 1, 1, true},  {4, 32, 32, 4, 4, 3, 3, 1, 1, 1, 1, true},
+                        {3, 16, 16, 8, 8, 3, 3, 2, 2, 1, 1, true},  {3, 32, 16, 8, 8, 1, 1, 1, 1, 0, 0, true},
+                        {2, 16, 10, 8, 8, 1, 1, 1, 1, 0, 0, false}, {3, 8, 16, 1, 16, 1, 3, 1, 1, 0, 1, true},
+                        {2, 6, 3, 5, 7, 3, 3, 1, 1, 1, 1, false},   {2, 7, 17, 5, 7, 3, 3, 2, 1, 1, 1, true},
+                        {2, 64, 40, 4, 4, 3, 3, 1, 1, 1, 1, true},  {1, 4, 5, 6, 6, 3, 3, 1, 1, 0, 0, true}};
+  torch::manual_seed(21);
+  for (const auto& k : cases) {
+    const auto x = torch::randn({k.b, k.c, k.h, k.w});
+    const auto w = torch::randn({k.o, k.c, k.kh, k.kw});
+    const auto bias = k.bias ? torch::randn({k.o}) : torch::Tensor();
+    const auto expected = torch::conv2d(x, w, bias, {k.sh, k.sw}, {k.ph, k.pw});
+    cdas::Conv2dShape s;
+    s.in_channels = k.c;
+    s.out_channels = k.o;
+    s.height = k.h;
+    s.width = k.w;
+    s.kernel_h = k.kh;
+    s.kernel_w = k.kw;
+    s.stride_h = k.sh;
+    s.stride_w = k.sw;
+    s.pad_h = k.ph;
+    s.pad_w = k.pw;
+    ASSERT_EQ(s.out_height(), expected.size(2));
+    ASSERT_EQ(s.out_width(), expected.size(3));
+    auto y = torch::full_like(expected, 7.0f);
+    std::vector<float> scratch(cdas::conv2d_direct_scratch(s));
+    const int64_t begin = k.b > 1 ? 1 : 0;
+    cdas::conv2d_direct(s, x.data_ptr<float>(), w.data_ptr<float>(), k.bias ? bias.data_ptr<float>() : nullptr,
+                        y.data_ptr<float>(), begin, k.b, scratch.data());
+    const auto shape = std::to_string(k.c) + "->" + std::to_string(k.o) + " at " + std::to_string(k.h) + "x" +
+                       std::to_string(k.w) + ", kernel " + std::to_string(k.kh) + "x" + std::to_string(k.kw) +
+                       ", stride " + std::to_string(k.sh) + "x" + std::to_string(k.sw);
+    const auto got = y.narrow(0, begin, k.b - begin), want = expected.narrow(0, begin, k.b - begin);
+    EXPECT_TRUE(torch::allclose(got, want, 1e-4, 1e-4)) << shape << ": max difference " << (got - want).abs().max().item<float>();
+    if (begin > 0) {
+      EXPECT_TRUE(y.narrow(0, 0, begin).eq(7.0f).all().item<bool>()) << shape << ": wrote outside [begin, end)";
+    }
+  }
+}
+
+TEST(Models, ConvolutionWithoutGradientsMatchesTheModuleAndKeepsGradientsWithThem) {
+  // cdas::conv2d_forward: the module's values without gradients (whichever path this host takes),
+  // and the module's own autograd with them.
+  torch::manual_seed(22);
+  torch::nn::Conv2d conv(torch::nn::Conv2dOptions(12, 24, 3).stride(2).padding(1));
+  const auto x = torch::randn({6, 12, 8, 8});
+  {
+    torch::NoGradGuard no_grad;
+    const auto got = cdas::conv2d_forward(*conv, x), want = conv->forward(x);
+    EXPECT_TRUE(torch::allclose(got, want, 1e-4, 1e-4)) << (got - want).abs().max().item<float>();
+  }
+  auto xg = x.clone().requires_grad_(true);
+  cdas::conv2d_forward(*conv, xg).sum().backward();
+  auto xr = x.clone().requires_grad_(true);
+  const auto wgrad = conv->weight.grad().clone();
+  conv->weight.mutable_grad() = torch::Tensor();
+  conv->forward(xr).sum().backward();
+  EXPECT_TRUE(torch::allclose(xg.grad(), xr.grad(), 1e-5, 1e-5));
+  EXPECT_TRUE(torch::allclose(wgrad, conv->weight.grad(), 1e-5, 1e-5));
 }
 
 TEST(Models, MishMatchesTorchMishAndItsGradient) {
