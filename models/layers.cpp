@@ -85,8 +85,10 @@ FiLMImpl::FiLMImpl(const FiLMOptions& o) : options(o) { reset(); }
 
 void FiLMImpl::reset() { proj = register_module("proj", torch::nn::Linear(options.cond_dim(), 2 * options.channels())); }
 
-torch::Tensor FiLMImpl::scale_shift(const torch::Tensor& cond) {
-  return proj(cdas::mish(cond)).view({cond.size(0), 2, options.channels()});
+torch::Tensor FiLMImpl::scale_shift(const torch::Tensor& cond) { return scale_shift_of_activated(cdas::mish(cond)); }
+
+torch::Tensor FiLMImpl::scale_shift_of_activated(const torch::Tensor& mish_cond) {
+  return proj(mish_cond).view({mish_cond.size(0), 2, options.channels()});
 }
 
 torch::Tensor FiLMImpl::forward(const torch::Tensor& x, const torch::Tensor& cond) {
@@ -127,21 +129,33 @@ __attribute__((always_inline)) inline void norm_mish_sample(const float* x, floa
                                                             const float* beta, const float* scale, const float* shift,
                                                             float eps, float* stats) {
   const int64_t sp = S > 0 ? S : spatial, per = C / G, count = per * sp;
-  for (int64_t g = 0; g < G; ++g) {
-    const float* xg = x + g * count;
-    float sum = 0;
+  // every group's statistics first, then the outputs: the groups' reductions are independent
+  // chains that the CPU overlaps, where one group's chain after another's outputs would wait
+  constexpr int64_t kMaxGroups = 64;
+  float means[kMaxGroups], rstds[kMaxGroups];
+  for (int64_t g0 = 0; g0 < G; g0 += kMaxGroups) {
+    const int64_t g1 = g0 + kMaxGroups < G ? g0 + kMaxGroups : G;
+    for (int64_t g = g0; g < g1; ++g) {
+      const float* xg = x + g * count;
+      float sum = 0;
 #pragma omp simd reduction(+ : sum)
-    for (int64_t i = 0; i < count; ++i) sum += xg[i];
-    const float mean = sum / static_cast<float>(count);
-    float sq = 0;
-#pragma omp simd reduction(+ : sq)
-    for (int64_t i = 0; i < count; ++i) sq += (xg[i] - mean) * (xg[i] - mean);
-    const float rstd = 1.0f / std::sqrt(sq / static_cast<float>(count) + eps);
-    if (stats) {
-      stats[2 * g] = mean;
-      stats[2 * g + 1] = rstd;
+      for (int64_t i = 0; i < count; ++i) sum += xg[i];
+      means[g - g0] = sum / static_cast<float>(count);
     }
-    for (int64_t c = g * per; c < (g + 1) * per; ++c) {
+    for (int64_t g = g0; g < g1; ++g) {
+      const float* xg = x + g * count;
+      const float mean = means[g - g0];
+      float sq = 0;
+#pragma omp simd reduction(+ : sq)
+      for (int64_t i = 0; i < count; ++i) sq += (xg[i] - mean) * (xg[i] - mean);
+      rstds[g - g0] = 1.0f / std::sqrt(sq / static_cast<float>(count) + eps);
+      if (stats) {
+        stats[2 * g] = mean;
+        stats[2 * g + 1] = rstds[g - g0];
+      }
+    }
+    for (int64_t c = g0 * per; c < g1 * per; ++c) {
+      const float mean = means[c / per - g0], rstd = rstds[c / per - g0];
       const float ac = rstd * gamma[c], bc = beta[c] - mean * ac;
       const float sc = scale ? scale[c] : 1.0f, sh = shift ? shift[c] : 0.0f;
       const float* xc = x + c * sp;
@@ -265,6 +279,9 @@ CDAS_VECTOR_CLONES void group_norm_mish_backward_samples(int64_t begin, int64_t 
   }
 }
 
+// x itself when contiguous (no dispatch), else a contiguous copy.
+torch::Tensor contiguous(const torch::Tensor& x) { return x.is_contiguous() ? x : x.contiguous(); }
+
 struct NormMishInputs {
   torch::Tensor x, scale, shift, residual, gamma, beta;  // contiguous; scale / shift [B, C] or one row
   int64_t B = 0, C = 0, S = 0, G = 0, ss_stride = 0;
@@ -275,19 +292,19 @@ NormMishInputs norm_mish_inputs(const torch::Tensor& x, const torch::Tensor& gam
                                 int64_t groups, double eps, const torch::Tensor& scale, const torch::Tensor& shift,
                                 const torch::Tensor& residual) {
   NormMishInputs in;
-  in.x = x.contiguous();
+  in.x = contiguous(x);
   in.B = in.x.size(0);
   in.C = in.x.size(1);
   in.S = in.x.numel() / std::max<int64_t>(1, in.B * in.C);
   in.G = groups;
   // scale and shift rows may be one row broadcast along the batch (stride 0): read it in place
   const bool shared = scale.defined() && in.B > 1 && scale.stride(0) == 0 && shift.stride(0) == 0;
-  in.scale = !scale.defined() ? scale : shared ? scale.select(0, 0).contiguous() : scale.contiguous();
-  in.shift = !shift.defined() ? shift : shared ? shift.select(0, 0).contiguous() : shift.contiguous();
+  in.scale = !scale.defined() ? scale : contiguous(shared ? scale.select(0, 0) : scale);
+  in.shift = !shift.defined() ? shift : contiguous(shared ? shift.select(0, 0) : shift);
   in.ss_stride = shared ? 0 : in.C;
-  in.residual = residual.defined() ? residual.contiguous() : residual;
-  in.gamma = gamma.contiguous();
-  in.beta = beta.contiguous();
+  in.residual = residual.defined() ? contiguous(residual) : residual;
+  in.gamma = contiguous(gamma);
+  in.beta = contiguous(beta);
   in.eps = static_cast<float>(eps);
   return in;
 }
@@ -461,8 +478,8 @@ torch::Tensor conv2d(const torch::Tensor& x, const torch::Tensor& weight, const 
   s.pad_w = padding[1];
   if (s.out_height() < 1 || s.out_width() < 1)
     return torch::conv2d(x, weight, bias, {stride[0], stride[1]}, {padding[0], padding[1]});
-  const auto xc = x.contiguous(), wc = weight.contiguous();
-  const auto bc = bias.defined() ? bias.contiguous() : bias;
+  const auto xc = contiguous(x), wc = contiguous(weight);
+  const auto bc = bias.defined() ? contiguous(bias) : bias;
   RECORD_FUNCTION("cdas::direct_convolution", std::vector<c10::IValue>({xc, wc}));
   auto y = torch::empty({x.size(0), s.out_channels, s.out_height(), s.out_width()}, x.options());
   const float* X = xc.data_ptr<float>();
@@ -510,7 +527,11 @@ void ResidualBlockImpl::reset() {
 // mish(norm1(conv1 x)) * scale + shift (FiLM), then mish(norm2(conv2 h)) + skip, each norm with its
 // Mish, FiLM and residual as one group_norm_mish call (fused in CPU inference).
 torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& cond) {
-  auto ss = film->scale_shift(cond);  // [B or 1, 2, C]: one row when the condition is shared
+  return forward_activated(x, cdas::mish(cond));
+}
+
+torch::Tensor ResidualBlockImpl::forward_activated(const torch::Tensor& x, const torch::Tensor& mish_cond) {
+  auto ss = film->scale_shift_of_activated(mish_cond);  // [B or 1, 2, C]: one row when the condition is shared
   if (ss.size(0) != x.size(0)) ss = ss.expand({x.size(0), -1, -1});
   auto h = group_norm_mish(conv2d_forward(*conv1, x), *norm1, ss.select(1, 0), ss.select(1, 1), {});
   return group_norm_mish(conv2d_forward(*conv2, h), *norm2, {}, {}, skip ? conv2d_forward(*skip, x) : x);

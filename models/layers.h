@@ -42,6 +42,7 @@ class FiLMImpl : public torch::nn::Cloneable<FiLMImpl> {
   void reset() override;
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& cond);  // x [B,C,H,W], cond [B,D]
   torch::Tensor scale_shift(const torch::Tensor& cond);                     // [B, 2, C]: (scale, shift)
+  torch::Tensor scale_shift_of_activated(const torch::Tensor& mish_cond);   // the same from mish(cond)
   FiLMOptions options;
   torch::nn::Linear proj{nullptr};
 };
@@ -61,6 +62,8 @@ class ResidualBlockImpl : public torch::nn::Cloneable<ResidualBlockImpl> {
   explicit ResidualBlockImpl(const ResidualBlockOptions& options);
   void reset() override;
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& cond);
+  // forward(x, cond) given mish(cond), the FiLM input, which a network computes once for all its blocks
+  torch::Tensor forward_activated(const torch::Tensor& x, const torch::Tensor& mish_cond);
   ResidualBlockOptions options;
   torch::nn::Conv2d conv1{nullptr}, conv2{nullptr}, skip{nullptr};
   torch::nn::GroupNorm norm1{nullptr}, norm2{nullptr};

@@ -20,6 +20,18 @@ torch::Tensor film_condition(TimeEmbedding& time, StateEncoder& encoder, const t
   return torch::cat({time(t), encoder(state)}, 1);
 }
 
+// Without gradients every block's FiLM takes mish(cond) computed once (the same values); with them
+// each block computes its own, so that training's gradients sum as they always have.
+struct FilmInput {
+  explicit FilmInput(const torch::Tensor& c) : cond(c) {
+    if (!torch::GradMode::is_enabled()) activated = cdas::mish(c);
+  }
+  torch::Tensor block(ResidualBlockImpl& b, const torch::Tensor& h) const {
+    return activated.defined() ? b.forward_activated(h, activated) : b.forward(h, cond);
+  }
+  torch::Tensor cond, activated;
+};
+
 torch::nn::AnyModule downsample(int64_t ch, bool row) {
   auto opt = row ? torch::nn::Conv2dOptions(ch, ch, {1, 3}).stride({1, 2}).padding({0, 1})
                  : torch::nn::Conv2dOptions(ch, ch, 3).stride(2).padding(1);
@@ -100,24 +112,24 @@ void UNet2dImpl::reset() {
 }
 
 torch::Tensor UNet2dImpl::forward(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t) {
-  const auto cond = film_condition(time, state_encoder, state, t);
+  const FilmInput film(film_condition(time, state_encoder, state, t));
   const auto L = static_cast<int64_t>(options.multipliers().size());
   std::vector<torch::Tensor> skips;
   const int64_t extra = options.extra_state_channels();
   auto h = extra > 0 ? torch::cat({x, state.narrow(1, 2, extra).expand({x.size(0), extra, x.size(2), x.size(3)})}, 1) : x;
   for (int64_t i = 0; i < L; ++i) {
-    h = down_blocks[size_t(2 * i)]->as<ResidualBlock>()->forward(h, cond);
-    h = down_blocks[size_t(2 * i + 1)]->as<ResidualBlock>()->forward(h, cond);
+    h = film.block(*down_blocks[size_t(2 * i)]->as<ResidualBlock>(), h);
+    h = film.block(*down_blocks[size_t(2 * i + 1)]->as<ResidualBlock>(), h);
     skips.push_back(h);
     if (i + 1 < L) h = conv2d_forward(*down_samples[size_t(i)]->as<torch::nn::Conv2d>(), h);
   }
-  h = mid[0]->as<ResidualBlock>()->forward(h, cond);
-  h = mid[1]->as<ResidualBlock>()->forward(h, cond);
+  h = film.block(*mid[0]->as<ResidualBlock>(), h);
+  h = film.block(*mid[1]->as<ResidualBlock>(), h);
   for (int64_t j = 0; j < L; ++j) {
     const int64_t i = L - 1 - j;
     h = torch::cat({h, skips[size_t(i)]}, 1);
-    h = up_blocks[size_t(2 * j)]->as<ResidualBlock>()->forward(h, cond);
-    h = up_blocks[size_t(2 * j + 1)]->as<ResidualBlock>()->forward(h, cond);
+    h = film.block(*up_blocks[size_t(2 * j)]->as<ResidualBlock>(), h);
+    h = film.block(*up_blocks[size_t(2 * j + 1)]->as<ResidualBlock>(), h);
     if (i > 0) h = upsample_2x(*up_samples[size_t(j)]->as<torch::nn::ConvTranspose2d>(), h);
   }
   return conv2d_forward(*out_conv, group_norm_mish(conv2d_forward(*final_conv, h), *final_norm, {}, {}, {}));
@@ -151,12 +163,13 @@ void UNetReturnImpl::reset() {
 }
 
 torch::Tensor UNetReturnImpl::forward(const torch::Tensor& state, const torch::Tensor& x, const torch::Tensor& t) {
-  const auto cond = film_condition(time, state_encoder, state, t);
+  const FilmInput film(film_condition(time, state_encoder, state, t));
+  const auto& cond = film.cond;
   const auto L = static_cast<int64_t>(options.unet().multipliers().size());
   auto h = x;
   for (int64_t i = 0; i < L; ++i) {
-    h = blocks[size_t(2 * i)]->as<ResidualBlock>()->forward(h, cond);
-    h = blocks[size_t(2 * i + 1)]->as<ResidualBlock>()->forward(h, cond);
+    h = film.block(*blocks[size_t(2 * i)]->as<ResidualBlock>(), h);
+    h = film.block(*blocks[size_t(2 * i + 1)]->as<ResidualBlock>(), h);
     if (i + 1 < L) h = conv2d_forward(*samples[size_t(i)]->as<torch::nn::Conv2d>(), h);
   }
   auto pooled = h.mean({2, 3});
