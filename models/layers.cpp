@@ -459,12 +459,10 @@ torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tenso
   return y.view({B, out, 2, H, Wd}).permute({0, 1, 3, 4, 2}).reshape({B, out, H, 2 * Wd});
 }
 
-torch::Tensor conv2d(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias,
-                     std::array<int64_t, 2> stride, std::array<int64_t, 2> padding) {
-  const bool direct = direct_conv_enabled() && !torch::GradMode::is_enabled() && x.device().is_cpu() &&
-                      x.scalar_type() == torch::kFloat32 && weight.scalar_type() == torch::kFloat32 && x.dim() == 4 &&
-                      weight.dim() == 4 && x.size(1) == weight.size(1) && (!bias.defined() || bias.numel() == weight.size(0));
-  if (!direct) return torch::conv2d(x, weight, bias, {stride[0], stride[1]}, {padding[0], padding[1]});
+namespace {
+
+Conv2dShape conv_shape(const torch::Tensor& x, const torch::Tensor& weight, std::array<int64_t, 2> stride,
+                       std::array<int64_t, 2> padding) {
   Conv2dShape s;
   s.in_channels = x.size(1);
   s.out_channels = weight.size(0);
@@ -476,10 +474,14 @@ torch::Tensor conv2d(const torch::Tensor& x, const torch::Tensor& weight, const 
   s.stride_w = stride[1];
   s.pad_h = padding[0];
   s.pad_w = padding[1];
-  if (s.out_height() < 1 || s.out_width() < 1)
-    return torch::conv2d(x, weight, bias, {stride[0], stride[1]}, {padding[0], padding[1]});
+  return s;
+}
+
+// The direct convolution's values (no autograd).
+torch::Tensor direct_conv2d(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias,
+                            const Conv2dShape& s) {
   const auto xc = contiguous(x), wc = contiguous(weight);
-  const auto bc = bias.defined() ? contiguous(bias) : bias;
+  const auto bc = bias.defined() && bias.numel() > 0 ? contiguous(bias) : torch::Tensor();
   RECORD_FUNCTION("cdas::direct_convolution", std::vector<c10::IValue>({xc, wc}));
   auto y = torch::empty({x.size(0), s.out_channels, s.out_height(), s.out_width()}, x.options());
   const float* X = xc.data_ptr<float>();
@@ -493,6 +495,53 @@ torch::Tensor conv2d(const torch::Tensor& x, const torch::Tensor& weight, const 
     conv2d_direct(s, X, Wt, Bs, Y, begin, end, buffer.data());
   });
   return y;
+}
+
+// Training through the direct convolution: its forward, LibTorch's convolution backward (an absent
+// bias is passed as an empty tensor: autograd functions take no undefined ones).
+class DirectConv2dFunction : public torch::autograd::Function<DirectConv2dFunction> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
+                               const torch::Tensor& weight, const torch::Tensor& bias, int64_t stride_h,
+                               int64_t stride_w, int64_t pad_h, int64_t pad_w) {
+    ctx->save_for_backward({x, weight});
+    ctx->saved_data["stride"] = std::vector<int64_t>{stride_h, stride_w};
+    ctx->saved_data["padding"] = std::vector<int64_t>{pad_h, pad_w};
+    ctx->saved_data["bias"] = bias.numel() > 0;
+    return direct_conv2d(x, weight, bias, conv_shape(x, weight, {stride_h, stride_w}, {pad_h, pad_w}));
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grad) {
+    const auto saved = ctx->get_saved_variables();
+    const auto &x = saved[0], &weight = saved[1];
+    const bool has_bias = ctx->saved_data["bias"].toBool();
+    const auto stride = ctx->saved_data["stride"].toIntVector(), padding = ctx->saved_data["padding"].toIntVector();
+    const std::vector<int64_t> bias_sizes{weight.size(0)};
+    auto [dx, dw, db] = at::convolution_backward(grad[0].contiguous(), x, weight,
+                                                 has_bias ? c10::OptionalIntArrayRef(bias_sizes) : c10::nullopt, stride,
+                                                 padding, {1, 1}, false, {0, 0}, 1,
+                                                 {x.requires_grad(), weight.requires_grad(), has_bias});
+    return {dx, dw, has_bias ? db : torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor()};
+  }
+};
+
+}  // namespace
+
+torch::Tensor conv2d(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias,
+                     std::array<int64_t, 2> stride, std::array<int64_t, 2> padding) {
+  const bool direct = direct_conv_enabled() && x.device().is_cpu() && x.scalar_type() == torch::kFloat32 &&
+                      weight.scalar_type() == torch::kFloat32 && x.dim() == 4 && weight.dim() == 4 &&
+                      x.size(1) == weight.size(1) && (!bias.defined() || bias.numel() == weight.size(0));
+  const Conv2dShape s = direct ? conv_shape(x, weight, stride, padding) : Conv2dShape{};
+  if (direct && s.out_height() >= 1 && s.out_width() >= 1) {
+    if (!torch::GradMode::is_enabled()) return direct_conv2d(x, weight, bias, s);
+    // training (the weights take gradients); guidance through a loaded model keeps LibTorch's
+    if (weight.requires_grad())
+      return DirectConv2dFunction::apply(x, weight, bias.defined() ? bias : torch::empty({0}, x.options()), stride[0],
+                                         stride[1], padding[0], padding[1]);
+  }
+  return torch::conv2d(x, weight, bias, {stride[0], stride[1]}, {padding[0], padding[1]});
 }
 
 torch::Tensor conv2d_forward(torch::nn::Conv2dImpl& conv, const torch::Tensor& x) {

@@ -99,10 +99,11 @@ torch::Tensor group_norm_mish(const torch::Tensor& x, const torch::nn::GroupNorm
 // guidance through a loaded model and CUDA take the module's own forward.
 torch::Tensor upsample_2x(torch::nn::ConvTranspose2dImpl& up, const torch::Tensor& x);
 
-// A 2D convolution (groups 1, dilation 1, zero padding). On the CPU in float without gradients
-// (the planners' trajectory forward, the return heads' ranking) it runs cdas's direct convolution
-// (models/direct_conv.h) where direct_conv_enabled() (models/cpu_isa.h) says so; otherwise, and
-// for training and guidance gradients, torch::conv2d.
+// A 2D convolution (groups 1, dilation 1, zero padding). On the CPU in float, where
+// direct_conv_enabled() (models/cpu_isa.h) says so, it runs cdas's direct convolution
+// (models/direct_conv.h): without gradients (the planners' trajectory forward, ranking), and in
+// training (the weights take gradients; LibTorch's convolution backward). Otherwise, and for
+// guidance gradients through a loaded model, torch::conv2d.
 torch::Tensor conv2d(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias,
                      std::array<int64_t, 2> stride, std::array<int64_t, 2> padding);
 // A Conv2d module's forward through conv2d above when its options allow it (else the module's own).

@@ -436,8 +436,8 @@ TEST(Models, DirectConvolutionMatchesLibTorchsForEveryShapeTheNetworksUse) {
 }
 
 TEST(Models, ConvolutionWithoutGradientsMatchesTheModuleAndKeepsGradientsWithThem) {
-  // cdas::conv2d_forward: the module's values without gradients (whichever path this host takes),
-  // and the module's own autograd with them.
+  // cdas::conv2d_forward: the module's values without gradients, and its values and gradients in
+  // training, on whichever path this host takes (ctest runs the suite with each path forced).
   torch::manual_seed(22);
   torch::nn::Conv2d conv(torch::nn::Conv2dOptions(12, 24, 3).stride(2).padding(1));
   const auto x = torch::randn({6, 12, 8, 8});
@@ -446,14 +446,20 @@ TEST(Models, ConvolutionWithoutGradientsMatchesTheModuleAndKeepsGradientsWithThe
     const auto got = cdas::conv2d_forward(*conv, x), want = conv->forward(x);
     EXPECT_TRUE(torch::allclose(got, want, 1e-4, 1e-4)) << (got - want).abs().max().item<float>();
   }
+  const auto dy = torch::randn({6, 24, 4, 4});
   auto xg = x.clone().requires_grad_(true);
-  cdas::conv2d_forward(*conv, xg).sum().backward();
-  auto xr = x.clone().requires_grad_(true);
-  const auto wgrad = conv->weight.grad().clone();
+  const auto yg = cdas::conv2d_forward(*conv, xg);
+  (yg * dy).sum().backward();
+  const auto wgrad = conv->weight.grad().clone(), bgrad = conv->bias.grad().clone();
   conv->weight.mutable_grad() = torch::Tensor();
-  conv->forward(xr).sum().backward();
-  EXPECT_TRUE(torch::allclose(xg.grad(), xr.grad(), 1e-5, 1e-5));
-  EXPECT_TRUE(torch::allclose(wgrad, conv->weight.grad(), 1e-5, 1e-5));
+  conv->bias.mutable_grad() = torch::Tensor();
+  auto xr = x.clone().requires_grad_(true);
+  const auto yr = conv->forward(xr);
+  (yr * dy).sum().backward();
+  EXPECT_TRUE(torch::allclose(yg, yr, 1e-4, 1e-4));
+  EXPECT_TRUE(torch::allclose(xg.grad(), xr.grad(), 1e-4, 1e-4));
+  EXPECT_TRUE(torch::allclose(wgrad, conv->weight.grad(), 1e-4, 1e-4));
+  EXPECT_TRUE(torch::allclose(bgrad, conv->bias.grad(), 1e-4, 1e-4));
 }
 
 TEST(Models, MishMatchesTorchMishAndItsGradient) {
