@@ -1,10 +1,10 @@
 // A direct 2D convolution for the small feature maps of the planners' networks (8 x 8 and 4 x 4 cells,
 // 10 to 128 channels, batches of tens of plans), in plain C++ built once per instruction set
-// (models/vectorize.h). Per sample: the input unfolded into [C_in K_h K_w, positions], then a
-// register-blocked product with the weights, 6 output channels by 16 positions per block, the bias
-// as the accumulators' start. At these sizes oneDNN's AVX2 convolutions reach about two thirds of
-// the FMA peak and spend a sizeable part of each call in reorders and primitive look-up; this loop
-// has neither. The sum runs over (c_in, k_h, k_w) in order, so the values equal a float reference
+// (models/vectorize.h). Per sample: the input zero-padded once, then register blocks of 16 output
+// channels (two vectors of 8) by 5 or 6 output positions, the accumulators starting at the bias and
+// taking, for each (c_in, k_h, k_w) in order, the repacked weight vector times the input value under
+// that tap. At these sizes oneDNN's AVX2 convolutions reach about two thirds of the FMA peak and
+// spend part of each call in reorders; this loop has neither. The values equal a float reference
 // convolution to rounding.
 #pragma once
 
@@ -20,7 +20,7 @@ struct Conv2dShape {
   int64_t out_width() const { return (width + 2 * pad_w - kernel_w) / stride_w + 1; }
 };
 
-// Floats of scratch one call of conv2d_direct needs (the unfolded input of one sample).
+// Floats of scratch one call of conv2d_direct needs (the repacked weights and one padded sample).
 size_t conv2d_direct_scratch(const Conv2dShape& shape);
 
 // y[b, o, i, j] = bias[o] + sum_{c, p, q} w[o, c, p, q] x[b, c, i s_h - pad_h + p, j s_w - pad_w + q]
