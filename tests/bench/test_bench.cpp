@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -133,11 +134,17 @@ TEST(BenchCli, ProfileSplitsADecisionAndATrainingStepByOperator) {
   ASSERT_EQ(rc, 0) << read_file(out.string());
   const auto j = nlohmann::json::parse(read_file(out.string()));
   const auto& m = j.at("machine");
-  for (const char* k : {"cpu isa", "cdas kernels", "oneDNN isa", "ATen isa", "OpenBLAS core"}) EXPECT_TRUE(m.contains(k)) << k;
+  for (const char* k : {"cpu isa", "cdas kernels", "convolutions", "oneDNN isa", "ATen isa", "OpenBLAS core"})
+    EXPECT_TRUE(m.contains(k)) << k;
   EXPECT_EQ(m.at("cdas kernels").get<std::string>().rfind("x86-64", 0), 0u) << m.at("cdas kernels");
   const std::string onednn = m.at("oneDNN isa");
-  if (onednn != "unknown" && m.at("cpu isa").get<std::string>().find("AVX") != std::string::npos)
+  if (onednn != "unknown" && m.at("cpu isa").get<std::string>().find("AVX") != std::string::npos) {
     EXPECT_EQ(onednn, "avx2 (ONEDNN_MAX_CPU_ISA=AVX2)");
+    // below AVX-512 the convolutions take cdas's direct path unless CDAS_DIRECT_CONV says otherwise
+    if (!std::getenv("CDAS_DIRECT_CONV")) {
+      EXPECT_EQ(m.at("convolutions"), "cdas direct (auto: oneDNN avx2)");
+    }
+  }
   const auto& rows = j.at("rows");
   ASSERT_EQ(rows.size(), 1u + 1u + 3u);  // the train step; the decision and its three parts
   EXPECT_EQ(rows.at(0).at("test"), "train");
@@ -151,7 +158,7 @@ TEST(BenchCli, ProfileSplitsADecisionAndATrainingStepByOperator) {
       if (op == "all operators (CPU time, summed over threads)") total = r.at("ms");
       if (r.at("calls").is_null() || op == "the call (wall time)") continue;
       sum += r.at("ms").get<double>();
-      conv |= op.rfind("aten::convolution [", 0) == 0;
+      conv |= op.rfind("aten::convolution [", 0) == 0 || op.rfind("cdas::direct_convolution [", 0) == 0;
       backward |= r.at("phase") == "backward";
       fused |= op == "cdas::group_norm_mish" && r.at("phase") == "forward (inference)";
     }
