@@ -1,12 +1,15 @@
 // Planner throughput (Google Benchmark) with the shipped checkpoints: the trajectory model's
-// forward, the guidance gradient, and whole decisions. Run: build/bin/bench_planner
+// forward, the guidance gradient, and whole decisions; and, one thread, the U-Net's 3x3 convolutions
+// (cdas's direct one against torch::conv2d) and its fused group norm + Mish. Run: build/bin/bench_planner
 #include <ATen/CPUGeneratorImpl.h>
 #include <benchmark/benchmark.h>
 
 #include "planner/diffusion_planner.h"
 #include "models/checkpoint.h"
 #include "models/compute.h"
+#include "models/direct_conv.h"
 #include "models/flops.h"
+#include "models/layers.h"
 
 #ifndef CDAS_SOURCE_DIR
 #define CDAS_SOURCE_DIR "."
@@ -110,8 +113,53 @@ void BM_Gemm(benchmark::State& state) {
                                                  benchmark::Counter::kIsRate);
 }
 
+// One 3x3 convolution (padding 1) of 50 plans at the 8x8 U-Net's shapes, one thread: range(0) =
+// in channels, range(1) = out channels, range(2) = side (8 or 4), range(3) = 1 cdas's direct
+// convolution, 0 torch::conv2d (oneDNN; ONEDNN_MAX_CPU_ISA caps it).
+void BM_Convolution(benchmark::State& state) {
+  set_compute_threads(1);
+  Conv2dShape s;
+  s.in_channels = state.range(0);
+  s.out_channels = state.range(1);
+  s.height = s.width = state.range(2);
+  s.kernel_h = s.kernel_w = 3;
+  s.pad_h = s.pad_w = 1;
+  const int64_t B = 50;
+  torch::NoGradGuard g;
+  const auto x = torch::randn({B, s.in_channels, s.height, s.width});
+  const auto w = torch::randn({s.out_channels, s.in_channels, 3, 3}), b = torch::randn({s.out_channels});
+  auto y = torch::empty({B, s.out_channels, s.height, s.width});
+  std::vector<float> scratch(conv2d_direct_scratch(s));
+  for (auto _ : state) {
+    if (state.range(3))
+      conv2d_direct(s, x.data_ptr<float>(), w.data_ptr<float>(), b.data_ptr<float>(), y.data_ptr<float>(), 0, B, scratch.data());
+    else
+      y = torch::conv2d(x, w, b, 1, 1);
+    benchmark::DoNotOptimize(y.data_ptr<float>());
+  }
+  const double flops = 2.0 * static_cast<double>(B * s.out_channels * s.in_channels * 9 * s.height * s.width);
+  state.counters["GFLOP/s"] = benchmark::Counter(flops * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+}
+
+// group_norm_mish without gradients (FiLM scale and shift shared by the batch), one thread:
+// 50 plans, range(0) channels in 8 groups, range(1) cells.
+void BM_GroupNormMish(benchmark::State& state) {
+  set_compute_threads(1);
+  const int64_t C = state.range(0), S = state.range(1);
+  torch::nn::GroupNorm norm(8, C);
+  torch::NoGradGuard g;
+  const auto x = torch::randn({50, C, S, 1});
+  const auto scale = torch::randn({1, C}).expand({50, C}), shift = torch::randn({1, C}).expand({50, C});
+  for (auto _ : state) benchmark::DoNotOptimize(group_norm_mish(x, *norm, scale, shift, {}));
+}
+
 }  // namespace
 
+// args: in channels, out channels, side, direct (1) or torch::conv2d (0)
+BENCHMARK(BM_Convolution)->Args({16, 16, 8, 1})->Args({16, 16, 8, 0})->Args({32, 32, 4, 1})->Args({32, 32, 4, 0})
+    ->Args({32, 16, 8, 1})->Args({32, 16, 8, 0})->Args({64, 32, 4, 1})->Args({64, 32, 4, 0})->Unit(benchmark::kMicrosecond);
+// args: channels, cells
+BENCHMARK(BM_GroupNormMish)->Args({16, 64})->Args({32, 16})->Unit(benchmark::kMicrosecond);
 // args: grid (1 = 1x16, 8 = 8x8), N, threads
 BENCHMARK(BM_Gemm)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TrajectoryForward)->Args({1, 1000, 1})->Args({1, 1000, 2})->Args({8, 100, 1})->Args({8, 100, 2})->Unit(benchmark::kMillisecond)->UseRealTime();

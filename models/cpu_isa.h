@@ -16,8 +16,8 @@ std::string kernel_isa();
 // "unknown" when the loaded LibTorch does not expose it.
 std::string onednn_isa();
 
-// Whether float convolutions without gradients run cdas's direct convolution (models/direct_conv.h)
-// rather than LibTorch's oneDNN call. CDAS_DIRECT_CONV=1 or 0 forces it; otherwise (auto) it is on
+// Whether float convolutions on the CPU (without gradients, and training's forward) run cdas's direct
+// convolution (models/direct_conv.h) rather than LibTorch's oneDNN call. CDAS_DIRECT_CONV=1 or 0 forces it; otherwise (auto) it is on
 // where oneDNN runs below AVX-512 (an AVX2-only CPU, or ONEDNN_MAX_CPU_ISA capping it), or where
 // oneDNN's ISA is unknown and the CPU has no AVX-512: on AVX2 the direct convolution is the faster,
 // on AVX-512 oneDNN's. Read once per process.

@@ -3,8 +3,8 @@
 // (models/vectorize.h). Per sample: the input zero-padded once, then register blocks of 16 output
 // channels (two vectors of 8) by 5 or 6 output positions, the accumulators starting at the bias and
 // taking, for each (c_in, k_h, k_w) in order, the repacked weight vector times the input value under
-// that tap. At these sizes oneDNN's AVX2 convolutions reach about two thirds of the FMA peak and
-// spend part of each call in reorders; this loop has neither. The values equal a float reference
+// that tap. At the 8 x 8 sizes oneDNN's AVX2 convolutions reach about two thirds of the FMA peak, and
+// in the planner's calls they also reorder between layouts; this loop does neither. The values equal a float reference
 // convolution to rounding.
 #pragma once
 
